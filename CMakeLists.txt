@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(crackmesh VERSION 0.1.0 DESCRIPTION "Tetrahedral meshing of cracked solids" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+option(CRACKMESH_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+# CGAL: header-only use of the kernel; keep its configuration quiet.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL REQUIRED)
+find_package(pugixml REQUIRED)
+
+# -Wno-restrict: GCC 12 reports false positives inside std::string (GCC bug 105329).
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+
+add_subdirectory(geometry)
+add_subdirectory(surface)
+add_subdirectory(cracks)
+add_subdirectory(volume)
+add_subdirectory(apps)
+add_subdirectory(samples)
+
+if(CRACKMESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

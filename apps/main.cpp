@@ -1,0 +1,42 @@
+// crackmesh: tetrahedral meshes of cracked solids. Parses the command line and runs one
+// subcommand; library errors become "crackmesh: error: ..." and exit code 1, usage
+// errors exit code 2.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "commands.h"
+#include "crackmesh/geometry/error.h"
+#include "version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"crackmesh " CRACKMESH_VERSION " - tetrahedral meshes of cracked solids for fracture mechanics",
+               "crackmesh"};
+  app.set_version_flag("--version", "crackmesh " CRACKMESH_VERSION);
+  app.require_subcommand(1);
+  crackmesh::app::Command run;
+  crackmesh::app::add_quality(app, run);
+  crackmesh::app::add_convert(app, run);
+  crackmesh::app::add_validate(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    return run ? run() : 2;
+  } catch (const crackmesh::geometry::Error& e) {
+    std::cerr << "crackmesh: error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "crackmesh: internal error: " << e.what() << '\n';
+    return 1;
+  }
+}

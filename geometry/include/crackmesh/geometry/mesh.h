@@ -1,0 +1,85 @@
+// crackmesh::geometry — the mesh data passed between stages.
+//
+// Flat index arrays, no pointer graphs (DESIGN.md, "Data"). Point ids are indices into
+// `points`. Coincident points are never merged implicitly: two ids at one position are
+// two distinct points (crack twins depend on it).
+//
+// Local numbering of a tetrahedron (a, b, c, d), positive orientation meaning
+// orient3d(a, b, c, d) > 0, i.e. d lies on the side the right-hand normal of (a, b, c)
+// points to:
+//
+//                d
+//               /|\            face i is opposite vertex i, wound so that its
+//              / | \           right-hand normal points out of the tet:
+//             /  |  \            face 0 = (b, c, d)   face 1 = (a, d, c)
+//            a---|---c           face 2 = (a, b, d)   face 3 = (a, c, b)
+//             \  |  /
+//              \ | /           edges: (a,b) (a,c) (a,d) (b,c) (b,d) (c,d)
+//                b
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "crackmesh/geometry/vec3.h"
+
+namespace crackmesh::geometry {
+
+using Index = std::int32_t;
+inline constexpr Index NO_INDEX = -1;
+
+using Triangle = std::array<Index, 3>;
+using Tet = std::array<Index, 4>;
+
+// Outward-wound faces of a positively oriented tet, face i opposite vertex i.
+inline constexpr std::array<std::array<int, 3>, 4> TET_FACES = {{{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}};
+// The six edges of a tet as local vertex pairs.
+inline constexpr std::array<std::array<int, 2>, 6> TET_EDGES = {{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+
+// A closed (or, for crack surfaces, open) triangulated surface.
+//   points     n by 3 coordinates
+//   triangles  m by 3 point ids, counter-clockwise seen from outside the solid
+//              (right-hand normal out of the material)
+//   patch      m ids >= 0: the CAD face id, or a crack side id
+//   patch_names optional names for patch ids (written as physical group / set names)
+struct SurfaceMesh {
+  std::vector<Vec3> points;
+  std::vector<Triangle> triangles;
+  std::vector<Index> patch;
+  std::map<Index, std::string> patch_names;
+
+  Index nb_points() const { return static_cast<Index>(points.size()); }
+  Index nb_triangles() const { return static_cast<Index>(triangles.size()); }
+};
+
+// A tetrahedral mesh with the boundary triangles it conforms to.
+//   points         n by 3 coordinates
+//   tets           k by 4 point ids, positive orientation (see the diagram above)
+//   region         k ids >= 0, one per tet (one per solid / shell)
+//   boundary       m by 3 point ids, outward wound, the input surface's triangles
+//   boundary_patch m patch ids >= 0
+//   patch_names, region_names  optional names, used for physical groups and sets
+struct TetMesh {
+  std::vector<Vec3> points;
+  std::vector<Tet> tets;
+  std::vector<Index> region;
+  std::vector<Triangle> boundary;
+  std::vector<Index> boundary_patch;
+  std::map<Index, std::string> patch_names;
+  std::map<Index, std::string> region_names;
+
+  Index nb_points() const { return static_cast<Index>(points.size()); }
+  Index nb_tets() const { return static_cast<Index>(tets.size()); }
+  Index nb_boundary_triangles() const { return static_cast<Index>(boundary.size()); }
+};
+
+// Bounding box of a point set.
+Box3 bounding_box(const std::vector<Vec3>& points);
+
+// Name of a patch or region: the stored name, else "<prefix>_<id>".
+std::string patch_name(const std::map<Index, std::string>& names, Index id, const char* prefix);
+
+}  // namespace crackmesh::geometry
