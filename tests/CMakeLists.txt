@@ -1,1 +1,35 @@
+find_package(GTest REQUIRED)
+find_package(nlohmann_json REQUIRED)
+include(GoogleTest)
 
+# Real CAD parts and independent checkers live beside the repository; tests that need
+# them skip when the folder is absent.
+get_filename_component(CRACKMESH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+function(crackmesh_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main geometry surface cracks volume crackmesh_samples)
+  target_compile_definitions(${name} PRIVATE
+    CRACKMESH_SHARED_DIR="${CRACKMESH_SHARED_DIR}"
+    CRACKMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CRACKMESH_BIN="$<TARGET_FILE:crackmesh>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+crackmesh_test(geometry_tests
+  geometry/predicates_test.cpp
+  geometry/intersect_test.cpp
+  geometry/quality_test.cpp
+  geometry/io_roundtrip_test.cpp
+  geometry/io_errors_test.cpp
+  geometry/surface_check_test.cpp
+)
+target_link_libraries(geometry_tests PRIVATE CGAL::CGAL)
+
+crackmesh_test(volume_tests volume/validate_test.cpp)
+crackmesh_test(surface_tests surface/surface_test.cpp)
+crackmesh_test(cracks_tests cracks/crack_spec_test.cpp)
+crackmesh_test(app_tests apps/cli_test.cpp apps/interop_test.cpp)
+target_link_libraries(app_tests PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(app_tests crackmesh)

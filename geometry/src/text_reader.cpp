@@ -42,7 +42,8 @@ void TextReader::skip_space() {
 
 std::string_view TextReader::next() {
   skip_space();
-  token_line_ = line_;
+  // At the end of the file, errors point at the last line that had content.
+  token_line_ = pos_ < text_.size() ? line_ : last_token_line_;
   const std::size_t start = pos_;
   while (pos_ < text_.size()) {
     const char ch = text_[pos_];
@@ -50,16 +51,18 @@ std::string_view TextReader::next() {
     if (comment_ != '\0' && ch == comment_) break;
     ++pos_;
   }
+  if (pos_ > start) last_token_line_ = token_line_;
   return std::string_view(text_).substr(start, pos_ - start);
 }
 
 std::string_view TextReader::peek() {
   const std::size_t pos = pos_;
-  const int line = line_, token_line = token_line_;
+  const int line = line_, token_line = token_line_, last = last_token_line_;
   const std::string_view t = next();
   pos_ = pos;
   line_ = line;
   token_line_ = token_line;
+  last_token_line_ = last;
   return t;
 }
 

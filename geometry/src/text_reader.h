@@ -55,6 +55,7 @@ class TextReader {
   std::size_t pos_ = 0;
   int line_ = 1;        // line of pos_
   int token_line_ = 1;  // line of the last token returned
+  int last_token_line_ = 1;  // line of the last non-empty token
 };
 
 std::string quoted(std::string_view token);
