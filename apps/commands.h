@@ -13,5 +13,6 @@ using Command = std::function<int()>;  // returns the exit code
 void add_quality(CLI::App& app, Command& run);
 void add_convert(CLI::App& app, Command& run);
 void add_validate(CLI::App& app, Command& run);
+void add_volume(CLI::App& app, Command& run);
 
 }  // namespace crackmesh::app

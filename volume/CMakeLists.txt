@@ -1,5 +1,11 @@
 add_library(volume
   src/validate.cpp
+  src/size_field.cpp
+  src/aabb_tree.cpp
+  src/input_check.cpp
+  src/front_mesher.cpp
+  src/advancing_front.cpp
+  src/backtracking.cpp
 )
 add_library(crackmesh::volume ALIAS volume)
 target_include_directories(volume

@@ -1,0 +1,89 @@
+// crackmesh volume SURFACE -o OUT: fill a closed surface with tets (advancing front).
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/predicates.h"
+#include "crackmesh/geometry/quality.h"
+#include "crackmesh/volume/mesher.h"
+#include "crackmesh/volume/validate.h"
+
+namespace crackmesh::app {
+
+void add_volume(CLI::App& app, Command& run) {
+  auto* cmd = app.add_subcommand("volume", "Fill a closed surface mesh with tetrahedra (advancing front)");
+  struct Options {
+    std::string input, output;
+    double size = 0.0, max_size = 0.0;
+    bool quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("SURFACE", opt->input, "Closed surface (.stl .obj .off .mesh), normals out of the solid")->required();
+  cmd->add_option("-o,--output", opt->output, "Tet mesh to write (.msh .vtu .inp .mesh)")->required();
+  cmd->add_option("--size", opt->size, "Target edge length inside the volume (model units)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-size", opt->max_size, "Largest edge length inside the volume (model units)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("-q,--quiet", opt->quiet, "No progress and no summary");
+  cmd->callback([&run, opt] {
+    run = [opt] {
+      if (!geometry::is_volume_format(opt->output))
+        throw geometry::Error(geometry::ErrorCode::UnsupportedFormat,
+                              opt->output + ": the output must be .msh, .vtu, .inp or .mesh");
+      const geometry::SurfaceMesh surface = geometry::read_surface(opt->input);
+      volume::MesherParams params;
+      if (opt->size > 0) params.min_size = params.max_size = opt->size;
+      if (opt->max_size > 0) params.max_size = params.max_size > 0 ? std::min(params.max_size, opt->max_size) : opt->max_size;
+      const bool tty = !opt->quiet && isatty(fileno(stderr));
+      if (tty)
+        params.progress = [](std::int64_t tets, std::int64_t faces) {
+          std::fprintf(stderr, "\r  advancing front: %lld tets, %lld front faces   ", static_cast<long long>(tets),
+                       static_cast<long long>(faces));
+        };
+      volume::MesherStats stats;
+      geometry::TetMesh mesh;
+      try {
+        mesh = volume::generate(surface, params, &stats);
+      } catch (const geometry::Error& e) {
+        if (tty) std::fprintf(stderr, "\n");
+        throw geometry::Error(e.code(), opt->input + ": " + e.what());
+      }
+      if (tty) std::fprintf(stderr, "\r%70s\r", "");
+      const volume::ValidationReport report = volume::validate(mesh, surface);
+      if (!report.ok())
+        throw geometry::Error(geometry::ErrorCode::MeshingFailed,
+                              opt->input + ": the mesh fails validation, nothing written:\n" + report.describe());
+      geometry::write_volume(mesh, opt->output);
+      if (!opt->quiet) {
+        const geometry::QualityStats q = geometry::quality_stats(mesh);
+        std::printf("crackmesh volume: %s -> %s\n", opt->input.c_str(), opt->output.c_str());
+        std::printf("  %lld tets, %lld points (%lld inserted), %lld regions\n", static_cast<long long>(stats.tets),
+                    static_cast<long long>(mesh.points.size()), static_cast<long long>(stats.inserted_points),
+                    static_cast<long long>(mesh.region.empty() ? 0 : *std::max_element(mesh.region.begin(), mesh.region.end()) + 1));
+        std::printf("  octree %.3f s (%lld cells), front %.3f s: %.0f tets/s\n", stats.seconds_octree,
+                    static_cast<long long>(stats.octree_cells), stats.seconds_front,
+                    stats.seconds_front > 0 ? static_cast<double>(stats.tets) / stats.seconds_front : 0.0);
+        std::printf("  phases: geometry %lld tets, topology %lld, back-tracking %lld (%lld steps, %lld tets deleted)\n",
+                    static_cast<long long>(stats.geometry_tets), static_cast<long long>(stats.topology_tets),
+                    static_cast<long long>(stats.backtracking_tets), static_cast<long long>(stats.backtracks),
+                    static_cast<long long>(stats.deleted_tets));
+        std::printf("  quality: alpha mean %.4f min %.4f, %.3f%% below 0.1, %.3f%% below 0.2, dihedral %.2f-%.2f deg\n",
+                    q.alpha_mean, q.alpha_min, 100.0 * q.alpha_below_01 / std::max<double>(1, q.tets),
+                    100.0 * q.alpha_below_02 / std::max<double>(1, q.tets), q.dihedral_min, q.dihedral_max);
+        std::printf("  validated: exact boundary conformity, positive orientation, volume error %.2e\n",
+                    report.relative_volume_error);
+        const auto ps = geometry::predicate_stats();
+        std::printf("  exact predicate fallbacks: orient3d %llu, orient2d %llu\n",
+                    static_cast<unsigned long long>(ps.orient3d_exact), static_cast<unsigned long long>(ps.orient2d_exact));
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace crackmesh::app

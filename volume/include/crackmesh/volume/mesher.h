@@ -1,0 +1,70 @@
+// crackmesh::volume — tetrahedral meshing of a closed boundary by the advancing front of
+// reference/aft-cracks-paper.txt (Cavalcante-Neto, Wawrzynek, Carvalho, Martha,
+// Ingraffea): octree size function, geometry-based phase, topology-based phase,
+// back-tracking with face deletion.
+//
+// The mesh conforms exactly to the input: its boundary faces are the input triangles
+// (same point ids, same winding) and the input points keep their ids and coordinates;
+// inserted points follow them. Tets are positively oriented (exact orient3d > 0).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "crackmesh/geometry/mesh.h"
+
+namespace crackmesh::volume {
+
+struct MesherParams {
+  // ---- Sizing (model units) ----
+  double max_size = 0.0;  // largest target edge length inside the volume; 0: none
+  double min_size = 0.0;  // smallest target edge length; 0: none
+  // Optional target edge length at a point; the smaller of it and the octree size wins.
+  std::function<double(const geometry::Vec3&)> size_function;
+
+  // ---- Advancing front (dimensionless, relative to the local target size h) ----
+  double search_radius = 1.0;     // geometry phase: candidate sphere radius / ideal height (paper: 1.0)
+  double min_height = 0.1;        // geometry phase: lowest apex height / ideal height (paper: 1/10)
+  double min_new_distance = 0.5;  // a new point keeps this / ideal height away from front points
+  double growth = 1.5;            // target size per layer: at most growth x the base face's edge
+  double shrink = 0.6;            //                         at least shrink x the base face's edge
+  int max_backtracks = 200000;    // total back-tracking steps before giving up
+
+  // ---- Reporting ----
+  // Called now and then with (tets so far, front faces left); may be empty.
+  std::function<void(std::int64_t, std::int64_t)> progress;
+};
+
+struct MesherStats {
+  std::int64_t tets = 0;
+  std::int64_t inserted_points = 0;
+  std::int64_t geometry_tets = 0;       // tets made by the geometry-based phase
+  std::int64_t topology_tets = 0;       // ... by the topology-based phase
+  std::int64_t backtracking_tets = 0;   // ... by filling back-tracked cavities
+  std::int64_t backtracks = 0;          // back-tracking steps
+  std::int64_t deleted_tets = 0;        // tets deleted by back-tracking
+  std::int64_t candidate_tests = 0;     // candidate tets checked for validity
+  std::int64_t octree_cells = 0;
+  double seconds_octree = 0.0;
+  double seconds_front = 0.0;
+  double seconds_total = 0.0;
+};
+
+// Fills the closed surface `boundary` with tetrahedra. Several shells are allowed (voids,
+// disjoint solids); each connected set of tets becomes a region (0, 1, ... in the order
+// of their first boundary triangle), and the boundary keeps its patch ids.
+// Throws geometry::Error:
+//   InvalidMesh    the boundary is not closed, manifold and outward oriented, has
+//                  degenerate, duplicate or self-intersecting triangles, or points no
+//                  triangle uses (the message names the first offending ids);
+//   MeshingFailed  the front could not be closed (the message gives where and how big
+//                  the remaining cavity is).
+// Nothing is returned on failure: never a partial mesh.
+geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherParams& params = {},
+                           MesherStats* stats = nullptr);
+
+// The input checks of generate() alone: a description of the first problems, or "".
+std::string check_boundary(const geometry::SurfaceMesh& boundary);
+
+}  // namespace crackmesh::volume

@@ -1,0 +1,54 @@
+// crackmesh::volume — the octree size function of the advancing front (paper, 2.1).
+//
+// Built from the boundary triangles in the paper's three steps:
+//   a. the root cube spans the largest coordinate range of the boundary; the cell holding
+//      each boundary face's centroid is split until its face area is below
+//      `boundary_factor` (0.4) times the triangle's area;
+//   b. every cell larger than the largest cell touched in step a is split, so no interior
+//      cell is bigger than the largest boundary cell;
+//   c. neighbouring cells (sharing a face) are balanced to differ by at most one level.
+// size(p) is the target edge length at p: the edge of the leaf holding p times a factor
+// calibrated so that, at the boundary, it equals the boundary triangles' edge length
+// (median over the triangles), then limited by the user's maximum / minimum size and
+// size function.
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "crackmesh/geometry/mesh.h"
+
+namespace crackmesh::volume {
+
+struct SizeFieldParams {
+  double boundary_factor = 0.4;  // step a: stop when cell face area < factor x triangle area
+  double max_size = 0.0;         // model units; 0: no maximum
+  double min_size = 0.0;         // model units; 0: no minimum
+  // Optional user size (model units) at a point; the field takes the smaller value.
+  std::function<double(const geometry::Vec3&)> size_function;
+};
+
+class SizeField {
+ public:
+  // Throws geometry::Error{InvalidArgument} for an empty boundary or bad parameters.
+  SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParams& params = {});
+  ~SizeField();
+  SizeField(SizeField&&) noexcept;
+  SizeField& operator=(SizeField&&) noexcept;
+
+  // Target edge length at p (model units, > 0). Points outside the root cube take the
+  // size of the nearest cell.
+  double size(const geometry::Vec3& p) const;
+
+  // ---- Information ----
+  std::size_t nb_cells() const;   // all octree cells, leaves included
+  std::size_t nb_leaves() const;
+  int max_level() const;
+  double calibration() const;     // target size / leaf edge
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crackmesh::volume

@@ -1,0 +1,138 @@
+#include "aabb_tree.h"
+
+namespace crackmesh::volume::detail {
+
+std::int32_t AabbTree::allocate() {
+  if (!free_.empty()) {
+    const std::int32_t n = free_.back();
+    free_.pop_back();
+    nodes_[n] = Node{};
+    return n;
+  }
+  nodes_.emplace_back();
+  return static_cast<std::int32_t>(nodes_.size() - 1);
+}
+
+void AabbTree::release(std::int32_t n) { free_.push_back(n); }
+
+std::int32_t AabbTree::insert(std::int32_t id, const Aabb& box) {
+  const std::int32_t leaf = allocate();
+  nodes_[leaf].box = box;
+  nodes_[leaf].object = id;
+  ++leaves_;
+  if (root_ == NONE) {
+    root_ = leaf;
+    return leaf;
+  }
+  // Descend toward the sibling whose merge costs the least surface area.
+  std::int32_t s = root_;
+  while (nodes_[s].child[0] != NONE) {
+    const Node& n = nodes_[s];
+    const double area = n.box.half_area();
+    const double merged = Aabb::merge(n.box, box).half_area();
+    const double cost_here = 2.0 * merged;
+    const double inherit = 2.0 * (merged - area);
+    double cost[2];
+    for (int k = 0; k < 2; ++k) {
+      const Node& c = nodes_[n.child[k]];
+      const double m = Aabb::merge(c.box, box).half_area();
+      cost[k] = (c.child[0] == NONE ? m : m - c.box.half_area()) + inherit;
+    }
+    if (cost_here < cost[0] && cost_here < cost[1]) break;
+    s = cost[0] <= cost[1] ? n.child[0] : n.child[1];
+  }
+  // New parent for the sibling and the leaf.
+  const std::int32_t old_parent = nodes_[s].parent;
+  const std::int32_t parent = allocate();
+  nodes_[parent].parent = old_parent;
+  nodes_[parent].box = Aabb::merge(nodes_[s].box, box);
+  nodes_[parent].height = nodes_[s].height + 1;
+  nodes_[parent].child[0] = s;
+  nodes_[parent].child[1] = leaf;
+  nodes_[s].parent = parent;
+  nodes_[leaf].parent = parent;
+  if (old_parent == NONE) {
+    root_ = parent;
+  } else {
+    Node& op = nodes_[old_parent];
+    op.child[op.child[0] == s ? 0 : 1] = parent;
+  }
+  refit_upward(parent);
+  return leaf;
+}
+
+void AabbTree::remove(std::int32_t leaf) {
+  --leaves_;
+  if (leaf == root_) {
+    root_ = NONE;
+    release(leaf);
+    return;
+  }
+  const std::int32_t parent = nodes_[leaf].parent;
+  const std::int32_t grand = nodes_[parent].parent;
+  const std::int32_t sibling = nodes_[parent].child[0] == leaf ? nodes_[parent].child[1] : nodes_[parent].child[0];
+  if (grand == NONE) {
+    root_ = sibling;
+    nodes_[sibling].parent = NONE;
+  } else {
+    Node& g = nodes_[grand];
+    g.child[g.child[0] == parent ? 0 : 1] = sibling;
+    nodes_[sibling].parent = grand;
+    refit_upward(grand);
+  }
+  release(parent);
+  release(leaf);
+}
+
+void AabbTree::refit_upward(std::int32_t n) {
+  while (n != NONE) {
+    n = balance(n);
+    Node& node = nodes_[n];
+    const Node& a = nodes_[node.child[0]];
+    const Node& b = nodes_[node.child[1]];
+    node.height = 1 + std::max(a.height, b.height);
+    node.box = Aabb::merge(a.box, b.box);
+    n = node.parent;
+  }
+}
+
+// One AVL rotation at `a` when its subtrees' heights differ by more than one; returns the
+// node now at a's place.
+std::int32_t AabbTree::balance(std::int32_t a) {
+  Node& A = nodes_[a];
+  if (A.child[0] == NONE || A.height < 2) return a;
+  const std::int32_t b = A.child[0], c = A.child[1];
+  const std::int32_t diff = nodes_[c].height - nodes_[b].height;
+  if (diff > 1 || diff < -1) {
+    // Rotate the taller child `up` above a.
+    const int tall_side = diff > 1 ? 1 : 0;
+    const std::int32_t up = A.child[tall_side];
+    const std::int32_t keep = A.child[1 - tall_side];
+    Node& U = nodes_[up];
+    const std::int32_t f = U.child[0], g = U.child[1];
+    U.child[0] = a;
+    U.parent = A.parent;
+    A.parent = up;
+    if (U.parent == NONE) {
+      root_ = up;
+    } else {
+      Node& p = nodes_[U.parent];
+      p.child[p.child[0] == a ? 0 : 1] = up;
+    }
+    // The taller grandchild stays under `up`, the shorter one moves to a.
+    const bool f_taller = nodes_[f].height > nodes_[g].height;
+    const std::int32_t stay = f_taller ? f : g, move = f_taller ? g : f;
+    U.child[1] = stay;
+    A.child[tall_side] = move;
+    A.child[1 - tall_side] = keep;
+    nodes_[move].parent = a;
+    A.box = Aabb::merge(nodes_[keep].box, nodes_[move].box);
+    A.height = 1 + std::max(nodes_[keep].height, nodes_[move].height);
+    U.box = Aabb::merge(A.box, nodes_[stay].box);
+    U.height = 1 + std::max(A.height, nodes_[stay].height);
+    return up;
+  }
+  return a;
+}
+
+}  // namespace crackmesh::volume::detail

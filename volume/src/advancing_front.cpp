@@ -1,0 +1,244 @@
+// The advancing front (paper 2.2): the driver, the geometry-based phase and the
+// topology-based phase. Back-tracking is in backtracking.cpp.
+//
+// Phases are kept per face: every face starts in the geometry phase; a face that fails
+// twice there moves to the topology phase; the heap serves geometry faces first, smallest
+// area first (paper 2.2.1). Failed faces wait in a list and are retried once the front has
+// changed. When a whole pass over the waiting faces makes no tet, the front is stuck and
+// the smallest stuck face is back-tracked (paper 2.2.3).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/predicates.h"
+#include "crackmesh/geometry/quality.h"
+#include "crackmesh/volume/mesher.h"
+#include "front_mesher.h"
+
+namespace crackmesh::volume {
+namespace detail {
+namespace {
+
+constexpr double IDEAL_HEIGHT = 0.816496580927726;  // height of the regular tet of unit edge
+
+double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Closest point on a triangle by regions (floating point; a sizing decision only).
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return squared_norm(ap);
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return squared_norm(bp);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return squared_norm(ap - (d1 / (d1 - d3)) * ab);
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return squared_norm(cp);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return squared_norm(ap - (d2 / (d2 - d6)) * ac);
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return squared_norm(bp - ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b));
+  const double denom = 1.0 / (va + vb + vc);
+  const Vec3 q = a + (vb * denom) * ab + (vc * denom) * ac;
+  return squared_norm(p - q);
+}
+
+Aabb box_around(const Vec3& c, double r) { return {c - Vec3{r, r, r}, c + Vec3{r, r, r}}; }
+
+}  // namespace
+
+// Tries candidates (quality, point id) in the given order; NO_INDEX in the list stands
+// for nothing. Returns true when a tet was made.
+bool FrontMesher::try_candidates(Index f, std::span<const std::pair<double, Index>> ranked, std::size_t max_tries) {
+  std::size_t tries = 0;
+  for (const auto& [q, p] : ranked) {
+    if (tries++ >= max_tries) break;
+    if (is_valid_tet(f, p)) {
+      make_tet(f, p);
+      return true;
+    }
+  }
+  return false;
+}
+
+bool FrontMesher::try_geometry(Index f) {
+  const FrontFace face = faces_[f];
+  const Vec3 a = points_[face.v[0]], b = points_[face.v[1]], c = points_[face.v[2]];
+  const Vec3 normal = geometry::normalized(cross(b - a, c - a));
+  const Vec3 centroid = (a + b + c) / 3.0;
+  const double edge = (distance(a, b) + distance(b, c) + distance(c, a)) / 3.0;
+  const double h = std::clamp(size_.size(centroid), params_.shrink * edge, params_.growth * edge);
+  const double height = IDEAL_HEIGHT * h;
+  const Vec3 ideal = centroid + height * normal;
+  const double radius = params_.search_radius * height;
+  const double keep_away = params_.min_new_distance * height;
+
+  // Candidate region: a sphere around the ideal point, above the lower bound height.
+  ranked_.clear();
+  bool crowded = false;  // an existing point is too close to the ideal one to add it
+  point_tree_.query(box_around(ideal, std::max(radius, keep_away)), [&](std::int32_t q) {
+    const Vec3& pq = points_[q];
+    const double d2 = squared_distance(pq, ideal);
+    if (d2 < keep_away * keep_away) crowded = true;
+    if (q == face.v[0] || q == face.v[1] || q == face.v[2] || d2 > radius * radius) return true;
+    if (dot(pq - centroid, normal) < params_.min_height * height) return true;
+    ranked_.push_back({geometry::radius_ratio(a, b, c, pq), q});
+    return true;
+  });
+  std::sort(ranked_.begin(), ranked_.end(),
+            [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
+
+  // The ideal point may be inserted when nothing crowds it and no front face is near.
+  bool may_insert = !crowded;
+  if (may_insert) {
+    const double clear2 = 0.25 * height * height;
+    face_tree_.query(box_around(ideal, 0.5 * height), [&](std::int32_t g) {
+      if (g == f) return true;
+      const FrontFace& o = faces_[g];
+      if (point_triangle_distance2(ideal, points_[o.v[0]], points_[o.v[1]], points_[o.v[2]]) < clear2) {
+        may_insert = false;
+        return false;
+      }
+      return true;
+    });
+  }
+  const double ideal_quality = geometry::radius_ratio(a, b, c, ideal);
+  // Existing points first when they are nearly as good as a new one.
+  std::size_t good = 0;
+  while (good < ranked_.size() && ranked_[good].first >= 0.8 * ideal_quality) ++good;
+  const std::span<const std::pair<double, Index>> all(ranked_);
+  if (try_candidates(f, all.first(good), 8)) {
+    ++stats_.geometry_tets;
+    return true;
+  }
+  if (may_insert) {
+    const Index p = add_point(ideal);
+    front_count_[p] = 0;
+    if (is_valid_tet(f, p)) {
+      make_tet(f, p);
+      ++stats_.geometry_tets;
+      return true;
+    }
+    // Not taken: forget the point (it is the last one and nothing refers to it).
+    points_.pop_back();
+    front_count_.pop_back();
+    point_leaf_.pop_back();
+    --stats_.inserted_points;
+  }
+  if (try_candidates(f, all.subspan(good), 8)) {
+    ++stats_.geometry_tets;
+    return true;
+  }
+  return false;
+}
+
+bool FrontMesher::try_topology(Index f) {
+  const FrontFace face = faces_[f];
+  const Vec3 a = points_[face.v[0]], b = points_[face.v[1]], c = points_[face.v[2]];
+  const Vec3 centroid = (a + b + c) / 3.0;
+  const double longest = std::max({distance(a, b), distance(b, c), distance(c, a)});
+  const double h = std::max(size_.size(centroid), longest);
+  ranked_.clear();
+  point_tree_.query(box_around(centroid, 2.0 * h), [&](std::int32_t q) {
+    if (q == face.v[0] || q == face.v[1] || q == face.v[2]) return true;
+    const Vec3& pq = points_[q];
+    if (geometry::orient3d(a, b, c, pq) <= 0) return true;
+    ranked_.push_back({geometry::radius_ratio(a, b, c, pq), q});
+    return true;
+  });
+  std::sort(ranked_.begin(), ranked_.end(),
+            [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
+  if (try_candidates(f, ranked_, 40)) {
+    ++stats_.topology_tets;
+    return true;
+  }
+  return false;
+}
+
+void FrontMesher::run() {
+  std::vector<Index> waiting;
+  std::int64_t last_report = 0;
+  for (;;) {
+    bool progress = false;
+    while (!heap_.empty()) {
+      const HeapEntry e = heap_.top();
+      heap_.pop();
+      FrontFace& face = faces_[e.face];
+      if (!face.alive || face.stamp != e.stamp) continue;
+      const bool made = face.phase == GEOMETRY ? try_geometry(e.face) : try_topology(e.face);
+      if (made) {
+        progress = true;
+        if (params_.progress && stats_.tets - last_report >= 20000) {
+          last_report = stats_.tets;
+          params_.progress(stats_.tets, nb_alive_faces_);
+        }
+        continue;
+      }
+      FrontFace& failed = faces_[e.face];
+      if (++failed.fails >= 2 && failed.phase == GEOMETRY) {
+        failed.phase = TOPOLOGY;
+        failed.fails = 0;
+      }
+      waiting.push_back(e.face);
+    }
+    if (nb_alive_faces_ == 0) break;
+    // Everything left is waiting. Retry after progress; else back-track the smallest.
+    std::vector<Index> alive;
+    for (Index f : waiting)
+      if (faces_[f].alive) alive.push_back(f);
+    std::sort(alive.begin(), alive.end());
+    alive.erase(std::unique(alive.begin(), alive.end()), alive.end());
+    waiting.clear();
+    if (alive.empty()) fail(NO_INDEX, "the front has faces left but none is waiting");
+    if (!progress) {
+      bool escalated = false;
+      for (Index f : alive)
+        if (faces_[f].phase == GEOMETRY) {
+          faces_[f].phase = TOPOLOGY;
+          faces_[f].fails = 0;
+          escalated = true;
+        }
+      if (!escalated) {
+        Index smallest = alive.front();
+        for (Index f : alive)
+          if (faces_[f].area < faces_[smallest].area) smallest = f;
+        backtrack(smallest);
+      }
+    }
+    for (Index f : alive)
+      if (faces_[f].alive) push(f);
+  }
+}
+
+}  // namespace detail
+
+geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherParams& params, MesherStats* stats) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const std::string problems = check_boundary(boundary);
+  if (!problems.empty())
+    throw geometry::Error(geometry::ErrorCode::InvalidMesh, "the boundary cannot be meshed:\n" + problems);
+  MesherStats local;
+  MesherStats& s = stats ? *stats : local;
+  s = MesherStats{};
+  SizeFieldParams sp;
+  sp.max_size = params.max_size;
+  sp.min_size = params.min_size;
+  sp.size_function = params.size_function;
+  const SizeField size(boundary, sp);
+  s.octree_cells = static_cast<std::int64_t>(size.nb_cells());
+  const auto t1 = Clock::now();
+  detail::FrontMesher mesher(boundary, size, params, s);
+  mesher.run();
+  geometry::TetMesh mesh = mesher.result(boundary);
+  const auto t2 = Clock::now();
+  s.tets = mesh.nb_tets();
+  s.seconds_octree = std::chrono::duration<double>(t1 - t0).count();
+  s.seconds_front = std::chrono::duration<double>(t2 - t1).count();
+  s.seconds_total = std::chrono::duration<double>(t2 - t0).count();
+  return mesh;
+}
+
+}  // namespace crackmesh::volume

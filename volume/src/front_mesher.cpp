@@ -1,0 +1,247 @@
+// Front records and the validity test of a candidate tet (see front_mesher.h).
+#include "front_mesher.h"
+
+#include <algorithm>
+
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/intersect.h"
+#include "crackmesh/geometry/predicates.h"
+
+namespace crackmesh::volume::detail {
+
+FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const SizeField& size, const MesherParams& params,
+                         MesherStats& stats)
+    : size_(size), params_(params), stats_(stats), nb_input_points_(boundary.nb_points()) {
+  points_ = boundary.points;
+  front_count_.assign(points_.size(), 0);
+  point_leaf_.assign(points_.size(), AabbTree::NONE);
+  faces_.reserve(boundary.triangles.size() * 2);
+  face_index_.reserve(boundary.triangles.size() * 2);
+  for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
+}
+
+// ---- Front records --------------------------------------------------------------------
+
+Aabb FrontMesher::face_box(Index f) const {
+  const FrontFace& face = faces_[f];
+  Aabb b = Aabb::of(points_[face.v[0]]);
+  b.extend(points_[face.v[1]]);
+  b.extend(points_[face.v[2]]);
+  return b;
+}
+
+void FrontMesher::push(Index f) {
+  const FrontFace& face = faces_[f];
+  heap_.push({face.phase, face.area, f, face.stamp});
+}
+
+Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int behind_local) {
+  Index f;
+  if (!free_faces_.empty()) {
+    f = free_faces_.back();
+    free_faces_.pop_back();
+  } else {
+    f = static_cast<Index>(faces_.size());
+    faces_.emplace_back();
+  }
+  FrontFace& face = faces_[f];
+  face.v[0] = a;
+  face.v[1] = b;
+  face.v[2] = c;
+  face.behind_tet = behind_tet;
+  face.behind_local = static_cast<std::int8_t>(behind_local);
+  face.phase = GEOMETRY;
+  face.fails = 0;
+  face.alive = true;
+  face.stamp += 1;
+  face.area = 0.5 * geometry::norm(geometry::cross(points_[b] - points_[a], points_[c] - points_[a]));
+  face.leaf = face_tree_.insert(f, face_box(f));
+  face_index_[key_of(a, b, c)] = f;
+  for (Index v : face.v) point_gains_face(v);
+  ++nb_alive_faces_;
+  push(f);
+  return f;
+}
+
+void FrontMesher::remove_face(Index f) {
+  FrontFace& face = faces_[f];
+  face.alive = false;
+  face.stamp += 1;
+  face_tree_.remove(face.leaf);
+  face.leaf = AabbTree::NONE;
+  face_index_.erase(key_of(face.v[0], face.v[1], face.v[2]));
+  for (Index v : face.v) point_loses_face(v);
+  free_faces_.push_back(f);
+  --nb_alive_faces_;
+}
+
+Index FrontMesher::find_face(Index a, Index b, Index c) const {
+  const auto it = face_index_.find(key_of(a, b, c));
+  return it == face_index_.end() ? NO_INDEX : it->second;
+}
+
+Index FrontMesher::add_point(const Vec3& p) {
+  const Index v = static_cast<Index>(points_.size());
+  points_.push_back(p);
+  front_count_.push_back(0);
+  point_leaf_.push_back(AabbTree::NONE);
+  ++stats_.inserted_points;
+  return v;
+}
+
+void FrontMesher::point_gains_face(Index v) {
+  if (front_count_[v]++ == 0) point_leaf_[v] = point_tree_.insert(v, Aabb::of(points_[v]));
+}
+
+void FrontMesher::point_loses_face(Index v) {
+  if (--front_count_[v] == 0) {
+    point_tree_.remove(point_leaf_[v]);
+    point_leaf_[v] = AabbTree::NONE;
+  }
+}
+
+// The tet (a, b, c, p) on base face (a, b, c): face 3 is the base, faces 0..2 are new.
+Index FrontMesher::make_tet(Index base, Index p) {
+  const FrontFace bf = faces_[base];
+  const Index t = static_cast<Index>(tets_.size());
+  const Tet tet{bf.v[0], bf.v[1], bf.v[2], p};
+  tets_.push_back(tet);
+  neighbours_.push_back({NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX});
+  tet_alive_.push_back(1);
+  auto link = [&](int local, Index other, int other_local) {
+    neighbours_[t][local] = other;
+    if (other != NO_INDEX) neighbours_[other][other_local] = t;
+  };
+  link(3, bf.behind_tet, bf.behind_local);
+  remove_face(base);
+  for (int i = 0; i < 3; ++i) {
+    const auto& lf = geometry::TET_FACES[i];
+    const Index a = tet[lf[0]], b = tet[lf[1]], c = tet[lf[2]];
+    const Index existing = find_face(a, b, c);
+    if (existing != NO_INDEX) {
+      link(i, faces_[existing].behind_tet, faces_[existing].behind_local);
+      remove_face(existing);
+    } else {
+      add_face(a, b, c, t, i);
+    }
+  }
+  ++stats_.tets;
+  return t;
+}
+
+void FrontMesher::delete_tet(Index t) {
+  const Tet tet = tets_[t];
+  tet_alive_[t] = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto& lf = geometry::TET_FACES[i];
+    const Index a = tet[lf[0]], b = tet[lf[1]], c = tet[lf[2]];
+    const Index n = neighbours_[t][i];
+    neighbours_[t][i] = NO_INDEX;
+    if (n != NO_INDEX) {
+      // An interior face: it becomes front, facing into t's old place.
+      int j = 0;
+      while (neighbours_[n][j] != t) ++j;
+      neighbours_[n][j] = NO_INDEX;
+      add_face(a, c, b, n, j);
+      continue;
+    }
+    const Index existing = find_face(a, b, c);
+    if (existing != NO_INDEX && faces_[existing].behind_tet == t) {
+      remove_face(existing);  // t was behind a front face: both sides are open now
+    } else {
+      add_face(a, c, b, NO_INDEX, -1);  // an original boundary face that t had closed
+    }
+  }
+  --stats_.tets;
+  ++stats_.deleted_tets;
+}
+
+// ---- Validity -------------------------------------------------------------------------
+
+bool FrontMesher::is_valid_tet(Index base, Index p) const {
+  const FrontFace& bf = faces_[base];
+  const Index a = bf.v[0], b = bf.v[1], c = bf.v[2];
+  if (p == a || p == b || p == c) return false;
+  const auto& P = points_;
+  if (geometry::orient3d(P[a], P[b], P[c], P[p]) <= 0) return false;
+  ++stats_.candidate_tests;
+  const Triangle fresh[3] = {{b, c, p}, {a, p, c}, {a, b, p}};  // faces 0..2, opposite a, b, c
+  const Index opposite[3] = {a, b, c};
+  const FaceKey fresh_key[3] = {key_of(b, c, p), key_of(a, p, c), key_of(a, b, p)};
+  Aabb box = Aabb::of(P[a]);
+  box.extend(P[b]);
+  box.extend(P[c]);
+  box.extend(P[p]);
+
+  bool ok = face_tree_.query(box, [&](std::int32_t fid) {
+    if (fid == base) return true;
+    const FrontFace& f = faces_[fid];
+    const FaceKey k = key_of(f.v[0], f.v[1], f.v[2]);
+    for (int i = 0; i < 3; ++i)
+      if (k == fresh_key[i]) {
+        // A face the tet would close: the tet must lie on its open side.
+        return geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[opposite[i]]) > 0;
+      }
+    const Triangle other{f.v[0], f.v[1], f.v[2]};
+    for (const Triangle& t : fresh)
+      if (geometry::triangles_cross(P, t, other)) return false;
+    return true;
+  });
+  if (!ok) return false;
+  ok = point_tree_.query(box, [&](std::int32_t q) {
+    if (q == a || q == b || q == c || q == p) return true;
+    return geometry::locate_in_tet(P[q], P[a], P[b], P[c], P[p]) == geometry::TetLocation::Outside;
+  });
+  return ok;
+}
+
+// ---- Result ---------------------------------------------------------------------------
+
+geometry::TetMesh FrontMesher::result(const geometry::SurfaceMesh& boundary) const {
+  geometry::TetMesh mesh;
+  // Keep the input points as they are; number inserted points still used in order.
+  std::vector<Index> new_id(points_.size(), NO_INDEX);
+  for (Index v = 0; v < nb_input_points_; ++v) new_id[v] = v;
+  std::vector<char> used(points_.size(), 0);
+  for (std::size_t t = 0; t < tets_.size(); ++t)
+    if (tet_alive_[t])
+      for (Index v : tets_[t]) used[v] = 1;
+  mesh.points.assign(points_.begin(), points_.begin() + nb_input_points_);
+  for (Index v = nb_input_points_; v < static_cast<Index>(points_.size()); ++v)
+    if (used[v]) {
+      new_id[v] = mesh.nb_points();
+      mesh.points.push_back(points_[v]);
+    }
+  // Regions: connected sets of tets across interior faces, numbered by first tet.
+  std::vector<Index> alive_index(tets_.size(), NO_INDEX);
+  for (std::size_t t = 0; t < tets_.size(); ++t)
+    if (tet_alive_[t]) {
+      alive_index[t] = mesh.nb_tets();
+      const Tet& k = tets_[t];
+      mesh.tets.push_back({new_id[k[0]], new_id[k[1]], new_id[k[2]], new_id[k[3]]});
+    }
+  mesh.region.assign(mesh.tets.size(), NO_INDEX);
+  Index region = 0;
+  std::vector<Index> stack;
+  for (std::size_t t = 0; t < tets_.size(); ++t) {
+    if (!tet_alive_[t] || mesh.region[alive_index[t]] != NO_INDEX) continue;
+    mesh.region[alive_index[t]] = region;
+    stack.push_back(static_cast<Index>(t));
+    while (!stack.empty()) {
+      const Index u = stack.back();
+      stack.pop_back();
+      for (Index n : neighbours_[u])
+        if (n != NO_INDEX && tet_alive_[n] && mesh.region[alive_index[n]] == NO_INDEX) {
+          mesh.region[alive_index[n]] = region;
+          stack.push_back(n);
+        }
+    }
+    ++region;
+  }
+  mesh.boundary = boundary.triangles;
+  mesh.boundary_patch = boundary.patch.empty() ? std::vector<Index>(boundary.triangles.size(), 0) : boundary.patch;
+  mesh.patch_names = boundary.patch_names;
+  return mesh;
+}
+
+}  // namespace crackmesh::volume::detail

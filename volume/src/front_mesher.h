@@ -1,0 +1,146 @@
+// Private: the state of one advancing-front run and its operations.
+//
+// The front is the surface between the meshed and the unmeshed region. Each front face
+// is wound so that the unmeshed side is positive: orient3d(v0, v1, v2, p) > 0 for p in
+// front of it, so a tet (v0, v1, v2, p) on it is positively oriented. Original boundary
+// triangles, wound outward (normal out of the material), enter the front reversed.
+//
+// Records (DESIGN.md, "The advancing front in practice"):
+//   FrontFace   three ids, area, the tet behind it (NO_INDEX for an original boundary
+//               face) and its local face there, phase and failure count, alive flag,
+//               a stamp for lazy heap deletion, its leaf in the face tree;
+//   points      coordinates, the number of live front faces using each (a point with
+//               none left is never a candidate again), its leaf in the point tree;
+//   tets        four ids, four neighbours across faces 0..3 (face i opposite vertex i,
+//               NO_INDEX for none), alive flag (back-tracking deletes tets).
+// The heap holds (phase, area, face) with lazy deletion; a hash of the sorted id triple
+// finds the face a new tet closes; AABB trees find the faces and points near a candidate.
+#pragma once
+
+#include <cstdint>
+#include <queue>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "aabb_tree.h"
+#include "crackmesh/geometry/mesh.h"
+#include "crackmesh/volume/mesher.h"
+#include "crackmesh/volume/size_field.h"
+
+namespace crackmesh::volume::detail {
+
+using geometry::Index;
+using geometry::NO_INDEX;
+using geometry::Tet;
+using geometry::Triangle;
+using geometry::Vec3;
+
+enum Phase : std::int8_t { GEOMETRY = 0, TOPOLOGY = 1 };
+
+struct FrontFace {
+  Index v[3];
+  Index behind_tet = NO_INDEX;
+  std::int8_t behind_local = -1;
+  std::int8_t phase = GEOMETRY;
+  std::int8_t fails = 0;
+  bool alive = false;
+  std::uint32_t stamp = 0;
+  std::int32_t leaf = AabbTree::NONE;
+  double area = 0.0;
+};
+
+struct FaceKey {
+  Index a, b, c;  // sorted
+  bool operator==(const FaceKey&) const = default;
+};
+struct FaceKeyHash {
+  std::size_t operator()(const FaceKey& k) const {
+    std::uint64_t h = static_cast<std::uint64_t>(k.a) * 0x9E3779B97F4A7C15ull;
+    h ^= (static_cast<std::uint64_t>(k.b) + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full;
+    h ^= (static_cast<std::uint64_t>(k.c) + 0x85EBCA77C2B2AE63ull) * 0x165667B19E3779F9ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+inline FaceKey key_of(Index a, Index b, Index c) {
+  if (a > b) std::swap(a, b);
+  if (b > c) std::swap(b, c);
+  if (a > b) std::swap(a, b);
+  return {a, b, c};
+}
+
+struct HeapEntry {
+  std::int8_t phase;
+  double area;
+  Index face;
+  std::uint32_t stamp;
+  // std::priority_queue is a max-heap: "less" means "later".
+  bool operator<(const HeapEntry& o) const {
+    if (phase != o.phase) return phase > o.phase;
+    if (area != o.area) return area > o.area;
+    return face > o.face;
+  }
+};
+
+class FrontMesher {
+ public:
+  FrontMesher(const geometry::SurfaceMesh& boundary, const SizeField& size, const MesherParams& params,
+              MesherStats& stats);
+  void run();
+  geometry::TetMesh result(const geometry::SurfaceMesh& boundary) const;
+
+ private:
+  // ---- Front records (front_mesher.cpp) ----
+  Index add_face(Index a, Index b, Index c, Index behind_tet, int behind_local);
+  void remove_face(Index f);
+  Index find_face(Index a, Index b, Index c) const;
+  void push(Index f);
+  Index add_point(const Vec3& p);
+  void point_gains_face(Index v);
+  void point_loses_face(Index v);
+  Index make_tet(Index base, Index p);
+  void delete_tet(Index t);
+  Aabb face_box(Index f) const;
+
+  // ---- Validity of a candidate tet on a base face (front_mesher.cpp) ----
+  bool is_valid_tet(Index base, Index p) const;
+
+  // ---- Phases (advancing_front.cpp) ----
+  bool try_geometry(Index f);
+  bool try_topology(Index f);
+  bool try_candidates(Index f, std::span<const std::pair<double, Index>> ranked, std::size_t max_tries);
+
+  // ---- Back-tracking with face deletion (backtracking.cpp) ----
+  void backtrack(Index f);
+  bool closed_component(const Vec3& centre, double reach, std::vector<Index>& component);
+  bool fill_star(const std::vector<Index>& component, std::vector<Index>& hiding);
+  [[noreturn]] void fail(Index f, const std::string& why) const;
+
+  const SizeField& size_;
+  const MesherParams& params_;
+  MesherStats& stats_;
+  Index nb_input_points_;
+
+  std::vector<Vec3> points_;
+  std::vector<std::int32_t> front_count_;
+  std::vector<std::int32_t> point_leaf_;
+
+  std::vector<FrontFace> faces_;
+  std::vector<Index> free_faces_;
+  std::unordered_map<FaceKey, Index, FaceKeyHash> face_index_;
+  std::priority_queue<HeapEntry> heap_;
+  Index nb_alive_faces_ = 0;
+
+  std::vector<Tet> tets_;
+  std::vector<std::array<Index, 4>> neighbours_;
+  std::vector<char> tet_alive_;
+
+  AabbTree face_tree_, point_tree_;
+  std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
+  std::int8_t current_phase_ = GEOMETRY;                     // of the face being tried
+  mutable std::vector<Index> scratch_;
+  std::vector<std::pair<double, Index>> ranked_;
+};
+
+}  // namespace crackmesh::volume::detail

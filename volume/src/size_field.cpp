@@ -1,0 +1,173 @@
+// Octree size function (paper 2.1). Cells are addressed by integer coordinates: the root
+// spans [0, 2^DEPTH)^3 and a cell of level l has integer edge 2^(DEPTH - l), so point
+// location and neighbour finding are exact.
+#include "crackmesh/volume/size_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "crackmesh/geometry/error.h"
+
+namespace crackmesh::volume {
+
+using geometry::Vec3;
+
+namespace {
+constexpr int DEPTH = 30;
+constexpr std::int64_t SPAN = std::int64_t{1} << DEPTH;
+
+struct Cell {
+  std::int32_t child = -1;  // first of eight consecutive children, -1 for a leaf
+  std::int32_t level = 0;
+  std::int64_t ix = 0, iy = 0, iz = 0;  // integer corner
+};
+}  // namespace
+
+struct SizeField::Impl {
+  std::vector<Cell> cells;
+  Vec3 origin;
+  double root_edge = 1.0;
+  double scale = 1.0;  // target size = scale x leaf edge
+  SizeFieldParams params;
+  std::size_t leaves = 1;
+  int max_level = 0;
+
+  double edge(int level) const { return std::ldexp(root_edge, -level); }
+
+  std::int64_t to_int(double v, double o) const {
+    const double t = (v - o) / root_edge * static_cast<double>(SPAN);
+    if (!(t > 0.0)) return 0;
+    if (t >= static_cast<double>(SPAN - 1)) return SPAN - 1;
+    return static_cast<std::int64_t>(t);
+  }
+
+  std::int32_t locate(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    std::int32_t c = 0;
+    while (cells[c].child >= 0) {
+      const std::int64_t half = std::int64_t{1} << (DEPTH - cells[c].level - 1);
+      const int k = (x >= cells[c].ix + half ? 1 : 0) | (y >= cells[c].iy + half ? 2 : 0) |
+                    (z >= cells[c].iz + half ? 4 : 0);
+      c = cells[c].child + k;
+    }
+    return c;
+  }
+  std::int32_t locate(const Vec3& p) const {
+    return locate(to_int(p.x, origin.x), to_int(p.y, origin.y), to_int(p.z, origin.z));
+  }
+
+  void split(std::int32_t c) {
+    const std::int32_t first = static_cast<std::int32_t>(cells.size());
+    const Cell parent = cells[c];
+    const std::int64_t half = std::int64_t{1} << (DEPTH - parent.level - 1);
+    for (int k = 0; k < 8; ++k) {
+      Cell ch;
+      ch.level = parent.level + 1;
+      ch.ix = parent.ix + ((k & 1) ? half : 0);
+      ch.iy = parent.iy + ((k & 2) ? half : 0);
+      ch.iz = parent.iz + ((k & 4) ? half : 0);
+      cells.push_back(ch);
+    }
+    cells[c].child = first;
+    leaves += 7;
+    max_level = std::max(max_level, parent.level + 1);
+  }
+
+  // Step c: split face neighbours more than one level coarser, rippling outward.
+  void balance() {
+    std::vector<std::int32_t> work;
+    for (std::int32_t c = 0; c < static_cast<std::int32_t>(cells.size()); ++c)
+      if (cells[c].child < 0) work.push_back(c);
+    while (!work.empty()) {
+      const std::int32_t c = work.back();
+      work.pop_back();
+      if (cells[c].child >= 0) continue;
+      const Cell cell = cells[c];
+      const std::int64_t s = std::int64_t{1} << (DEPTH - cell.level);
+      const std::int64_t h = s / 2 > 0 ? s / 2 : 0;
+      const std::int64_t probes[6][3] = {{cell.ix - 1, cell.iy + h, cell.iz + h}, {cell.ix + s, cell.iy + h, cell.iz + h},
+                                         {cell.ix + h, cell.iy - 1, cell.iz + h}, {cell.ix + h, cell.iy + s, cell.iz + h},
+                                         {cell.ix + h, cell.iy + h, cell.iz - 1}, {cell.ix + h, cell.iy + h, cell.iz + s}};
+      for (const auto& q : probes) {
+        if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= SPAN || q[1] >= SPAN || q[2] >= SPAN) continue;
+        const std::int32_t n = locate(q[0], q[1], q[2]);
+        if (cells[n].level < cell.level - 1) {
+          split(n);
+          const std::int32_t first = cells[n].child;
+          for (int k = 0; k < 8; ++k) work.push_back(first + k);
+          work.push_back(c);  // re-check: the neighbour may still be too coarse
+        }
+      }
+    }
+  }
+};
+
+SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.params = params;
+  if (boundary.triangles.empty())
+    throw geometry::Error(geometry::ErrorCode::InvalidArgument, "size field: the boundary has no triangles");
+  if (!(params.boundary_factor > 0.0) || params.max_size < 0.0 || params.min_size < 0.0)
+    throw geometry::Error(geometry::ErrorCode::InvalidArgument, "size field: factors and sizes must be positive");
+  const auto& P = boundary.points;
+  geometry::Box3 box;
+  for (const auto& t : boundary.triangles)
+    for (auto v : t) box.extend(P[v]);
+  const Vec3 e = box.extent();
+  const double range = std::max({e.x, e.y, e.z});
+  // A margin so that boundary points never sit on the root's faces.
+  m.root_edge = range * 1.0625 + std::numeric_limits<double>::min();
+  const Vec3 centre = (box.min + box.max) / 2.0;
+  m.origin = centre - Vec3{m.root_edge / 2, m.root_edge / 2, m.root_edge / 2};
+  m.cells.push_back(Cell{});
+
+  // Step a: refine at each triangle's centroid.
+  int deepest_touched = 0;
+  double largest_boundary_edge = 0.0;
+  std::vector<double> ratios;
+  ratios.reserve(boundary.triangles.size());
+  for (const auto& t : boundary.triangles) {
+    const Vec3 a = P[t[0]], b = P[t[1]], c = P[t[2]];
+    const double area = 0.5 * geometry::norm(geometry::cross(b - a, c - a));
+    const Vec3 g = (a + b + c) / 3.0;
+    std::int32_t cell = m.locate(g);
+    while (m.cells[cell].level < DEPTH - 1 && std::pow(m.edge(m.cells[cell].level), 2) >= params.boundary_factor * area) {
+      m.split(cell);
+      cell = m.locate(g);
+    }
+    const double leaf_edge = m.edge(m.cells[cell].level);
+    largest_boundary_edge = std::max(largest_boundary_edge, leaf_edge);
+    deepest_touched = std::max(deepest_touched, m.cells[cell].level);
+    const double mean_edge = (geometry::distance(a, b) + geometry::distance(b, c) + geometry::distance(c, a)) / 3.0;
+    ratios.push_back(mean_edge / leaf_edge);
+  }
+  // Step b: no cell larger than the largest boundary cell.
+  for (std::size_t c = 0; c < m.cells.size(); ++c)
+    if (m.cells[c].child < 0 && m.edge(m.cells[c].level) > largest_boundary_edge * (1 + 1e-12))
+      m.split(static_cast<std::int32_t>(c));
+  // Step c.
+  m.balance();
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  m.scale = ratios[ratios.size() / 2];
+}
+
+SizeField::~SizeField() = default;
+SizeField::SizeField(SizeField&&) noexcept = default;
+SizeField& SizeField::operator=(SizeField&&) noexcept = default;
+
+double SizeField::size(const Vec3& p) const {
+  const Impl& m = *impl_;
+  double h = m.scale * m.edge(m.cells[m.locate(p)].level);
+  if (m.params.size_function) h = std::min(h, m.params.size_function(p));
+  if (m.params.max_size > 0.0) h = std::min(h, m.params.max_size);
+  if (m.params.min_size > 0.0) h = std::max(h, m.params.min_size);
+  return h;
+}
+
+std::size_t SizeField::nb_cells() const { return impl_->cells.size(); }
+std::size_t SizeField::nb_leaves() const { return impl_->leaves; }
+int SizeField::max_level() const { return impl_->max_level; }
+double SizeField::calibration() const { return impl_->scale; }
+
+}  // namespace crackmesh::volume
