@@ -176,34 +176,32 @@ SurfaceMesh cylinder_surface(const Vec3& base, const Vec3& axis_in, double radiu
           m.points.push_back(at(2 * PI * (i + offset) / count, rad, z));
         }
       }
-      // Stitch the two rings by advancing along whichever is behind in angle.
+      // Stitch the rings: both sorted by angle, advance along whichever is behind.
       auto angle_of = [&](Index p) {
         const Vec3 d = m.points[p] - base;
-        double a = std::atan2(dot(d, e2), dot(d, e1));
+        const double a = std::atan2(dot(d, e2), dot(d, e1));
         return a < 0 ? a + 2 * PI : a;
       };
+      auto by_angle = [&](std::vector<Index>& r) {
+        std::sort(r.begin(), r.end(), [&](Index x, Index y) { return angle_of(x) < angle_of(y); });
+      };
+      by_angle(outer);
+      by_angle(inner);
       const std::size_t no = outer.size(), ni = inner.size();
+      auto next_angle = [&](const std::vector<Index>& r, std::size_t k) {
+        return k + 1 < r.size() ? angle_of(r[k + 1]) : angle_of(r[0]) + 2 * PI;
+      };
       std::size_t i = 0, j = 0;
-      // Start both rings at their smallest angle.
-      std::size_t so = 0, si = 0;
-      for (std::size_t k = 1; k < no; ++k)
-        if (angle_of(outer[k]) < angle_of(outer[so])) so = k;
-      for (std::size_t k = 1; k < ni; ++k)
-        if (angle_of(inner[k]) < angle_of(inner[si])) si = k;
-      while (i < no || j < ni) {
-        const Index o0 = outer[(so + i) % no], o1 = outer[(so + i + 1) % no];
-        const Index i0 = inner[(si + j) % ni], i1 = inner[(si + j + 1) % ni];
-        const double ao = i < no ? angle_of(o1) + (i + 1 == no ? 2 * PI : 0) : HUGE_VAL;
-        const double ai = (j < ni && ni > 1) ? angle_of(i1) + (j + 1 == ni ? 2 * PI : 0) : HUGE_VAL;
+      while (i < no || (ni > 1 && j < ni)) {
         geometry::Triangle t;
-        if (ao <= ai) {
-          t = {o0, o1, i0};
+        const bool outer_step = i < no && (ni == 1 || j >= ni || next_angle(outer, i) <= next_angle(inner, j));
+        if (outer_step) {
+          t = {outer[i], outer[(i + 1) % no], inner[j % ni]};
           ++i;
         } else {
-          t = {o0, i1, i0};
+          t = {outer[i % no], inner[(j + 1) % ni], inner[j]};
           ++j;
         }
-        if (ni == 1 && i >= no) break;
         if (cap == 0) std::swap(t[1], t[2]);  // the base cap faces -axis
         m.triangles.push_back(t);
         m.patch.push_back(1 + cap);

@@ -142,9 +142,17 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
     const double mean_edge = (geometry::distance(a, b) + geometry::distance(b, c) + geometry::distance(c, a)) / 3.0;
     ratios.push_back(mean_edge / leaf_edge);
   }
-  // Step b: no cell larger than the largest boundary cell.
+  // Step b: no cell larger than the largest boundary cell (cells outside the boundary's
+  // bounding box hold no element and stay as they are).
+  auto meets_box = [&](const Cell& cell) {
+    const double s = m.edge(cell.level);
+    const double unit = m.root_edge / static_cast<double>(SPAN);
+    const Vec3 lo = m.origin + unit * Vec3{double(cell.ix), double(cell.iy), double(cell.iz)};
+    return lo.x <= box.max.x && lo.y <= box.max.y && lo.z <= box.max.z && lo.x + s >= box.min.x &&
+           lo.y + s >= box.min.y && lo.z + s >= box.min.z;
+  };
   for (std::size_t c = 0; c < m.cells.size(); ++c)
-    if (m.cells[c].child < 0 && m.edge(m.cells[c].level) > largest_boundary_edge * (1 + 1e-12))
+    if (m.cells[c].child < 0 && m.edge(m.cells[c].level) > largest_boundary_edge * (1 + 1e-12) && meets_box(m.cells[c]))
       m.split(static_cast<std::int32_t>(c));
   // Step c.
   m.balance();

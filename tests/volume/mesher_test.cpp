@@ -1,0 +1,229 @@
+// The advancing-front mesher on the inputs of the Volume mesher issue (small sizes):
+// every mesh passes validate (exact boundary conformity, orientation, face pairing,
+// volume), regions are counted, runs are deterministic, bad boundaries are refused.
+#include "crackmesh/volume/mesher.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/io.h"
+#include <filesystem>
+#include <unistd.h>
+#include "crackmesh/volume/size_field.h"
+#include "crackmesh/volume/validate.h"
+#include "surfaces.h"
+
+using namespace crackmesh;
+using geometry::SurfaceMesh;
+
+namespace {
+
+struct Case {
+  const char* name;
+  SurfaceMesh (*make)();
+  int regions;
+};
+
+SurfaceMesh cube_void() {
+  SurfaceMesh s = samples::box_surface({1, 1, 1}, 6, 6, 6);
+  SurfaceMesh c = samples::cylinder_surface({0.3, 0.25, 0.3}, {0.4, 0.5, 0.4}, 0.12, 0.55, 18);
+  samples::flip(c);
+  samples::append(s, c, 6);
+  return s;
+}
+SurfaceMesh hollow_sphere() {
+  SurfaceMesh s = samples::sphere_surface({0, 0, 0}, 1.0, 3);
+  SurfaceMesh inner = samples::sphere_surface({0, 0, 0}, 0.5, 2);
+  samples::flip(inner);
+  samples::append(s, inner, 1);
+  return s;
+}
+SurfaceMesh two_bodies() {
+  SurfaceMesh s = samples::box_surface({1, 1, 1}, 4, 4, 4);
+  SurfaceMesh b = samples::sphere_surface({2.5, 0.5, 0.5}, 0.6, 2);
+  samples::append(s, b, 6);
+  return s;
+}
+
+const Case CASES[] = {
+    {"sphere", [] { return samples::sphere_surface({0, 0, 0}, 1.0, 3); }, 1},
+    {"torus", [] { return samples::torus_surface(1.0, 0.35, 32, 14); }, 1},
+    {"cube_with_inclined_cylindrical_void", cube_void, 1},
+    {"hollow_sphere", hollow_sphere, 1},
+    {"two_disjoint_bodies", two_bodies, 2},
+    {"thin_plate_20_to_1", [] { return samples::box_surface({20, 20, 1}, 40, 40, 2); }, 1},
+    {"box_graded_100_to_1", [] { return samples::box_surface({1, 1, 1}, 10, 10, 10, 100.0); }, 1},
+    {"coarse_cube", [] { return samples::box_surface({1, 1, 1}, 3, 3, 3); }, 1},
+};
+
+class MeshEveryInput : public ::testing::TestWithParam<Case> {};
+
+}  // namespace
+
+TEST_P(MeshEveryInput, MeshesAndValidates) {
+  const Case& c = GetParam();
+  const SurfaceMesh s = c.make();
+  ASSERT_EQ(volume::check_boundary(s), "");
+  volume::MesherStats stats;
+  const geometry::TetMesh mesh = volume::generate(s, {}, &stats);
+  const volume::ValidationReport r = volume::validate(mesh, s);
+  EXPECT_TRUE(r.ok()) << r.describe();
+  EXPECT_LE(r.relative_volume_error, 1e-9);
+  EXPECT_EQ(stats.tets, mesh.nb_tets());
+  EXPECT_GT(mesh.nb_tets(), s.nb_triangles() / 2);
+  EXPECT_EQ(*std::max_element(mesh.region.begin(), mesh.region.end()) + 1, c.regions);
+  EXPECT_EQ(mesh.boundary, s.triangles);
+  EXPECT_EQ(mesh.boundary_patch, s.patch);
+  EXPECT_EQ(stats.geometry_tets + stats.topology_tets + stats.backtracking_tets - stats.deleted_tets, stats.tets);
+}
+
+INSTANTIATE_TEST_SUITE_P(Inputs, MeshEveryInput, ::testing::ValuesIn(CASES),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Mesher, SameInputSameMeshBitForBit) {
+  const SurfaceMesh s = cube_void();
+  const geometry::TetMesh a = volume::generate(s);
+  const geometry::TetMesh b = volume::generate(s);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(geometry::Vec3)), 0);
+  EXPECT_EQ(a.tets, b.tets);
+  EXPECT_EQ(a.region, b.region);
+}
+
+TEST(Mesher, MaxSizeGivesMoreTets) {
+  const SurfaceMesh s = samples::box_surface({1, 1, 1}, 4, 4, 4);
+  volume::MesherParams p;
+  const auto coarse = volume::generate(s, p);
+  p.max_size = 0.12;
+  const auto fine = volume::generate(s, p);
+  EXPECT_TRUE(volume::validate(fine, s).ok());
+  EXPECT_GT(fine.nb_tets(), 3 * coarse.nb_tets());
+}
+
+namespace {
+std::string refusal(const SurfaceMesh& s) {
+  try {
+    volume::generate(s);
+  } catch (const geometry::Error& e) {
+    EXPECT_EQ(e.code(), geometry::ErrorCode::InvalidMesh);
+    return e.what();
+  }
+  return "";
+}
+SurfaceMesh cube() { return samples::box_surface({1, 1, 1}, 3, 3, 3); }
+}  // namespace
+
+TEST(MesherBadInput, OpenSurface) {
+  SurfaceMesh s = cube();
+  s.triangles.erase(s.triangles.begin() + 4);
+  s.patch.pop_back();
+  EXPECT_NE(refusal(s).find("open edge ("), std::string::npos);
+}
+
+TEST(MesherBadInput, NonManifoldEdge) {
+  SurfaceMesh s = cube();
+  const auto f = s.triangles[0];
+  s.points.push_back({0.5, 0.5, 0.5});
+  s.triangles.push_back({f[1], f[0], s.nb_points() - 1});
+  s.patch.push_back(0);
+  EXPECT_NE(refusal(s).find("non-manifold edge ("), std::string::npos);
+}
+
+TEST(MesherBadInput, InconsistentOrientation) {
+  SurfaceMesh s = cube();
+  std::swap(s.triangles[9][0], s.triangles[9][1]);
+  const std::string m = refusal(s);
+  EXPECT_NE(m.find("inconsistent orientation ("), std::string::npos) << m;
+  EXPECT_NE(m.find("triangle 9"), std::string::npos) << m;
+}
+
+TEST(MesherBadInput, InwardOrientation) {
+  SurfaceMesh s = cube();
+  samples::flip(s);
+  EXPECT_NE(refusal(s).find("inward orientation"), std::string::npos);
+}
+
+TEST(MesherBadInput, SelfIntersection) {
+  SurfaceMesh s = cube();
+  SurfaceMesh t = cube();
+  for (auto& p : t.points) p = p + geometry::Vec3{0.5, 0.25, 0.3};
+  samples::append(s, t);
+  const std::string m = refusal(s);
+  EXPECT_NE(m.find("self-intersection: triangle "), std::string::npos) << m;
+}
+
+TEST(MesherBadInput, DegenerateAndDuplicateTriangles) {
+  SurfaceMesh s = cube();
+  s.triangles.push_back(s.triangles[5]);
+  s.patch.push_back(0);
+  EXPECT_NE(refusal(s).find("duplicate triangle: triangle 108 repeats triangle 5"), std::string::npos);
+  s = cube();
+  s.points[s.triangles[2][2]] = (s.points[s.triangles[2][0]] + s.points[s.triangles[2][1]]) / 2.0;
+  EXPECT_NE(refusal(s).find("degenerate triangle: triangle 2"), std::string::npos);
+}
+
+TEST(MesherBadInput, UnusedPoint) {
+  SurfaceMesh s = cube();
+  s.points.push_back({0.5, 0.5, 0.5});
+  EXPECT_NE(refusal(s).find("point " + std::to_string(s.nb_points() - 1) + " is used by no triangle"),
+            std::string::npos);
+}
+
+TEST(SizeField, FollowsTheBoundaryAndTheUserLimits) {
+  const SurfaceMesh s = samples::box_surface({1, 1, 1}, 8, 8, 8);  // edges 0.125 and 0.177
+  volume::SizeField field(s);
+  const double at_face = field.size({0.5, 0.5, 0.0});
+  EXPECT_GT(at_face, 0.07);
+  EXPECT_LT(at_face, 0.3);
+  EXPECT_LE(field.size({0.5, 0.5, 0.5}), 2.0 * field.size({0.5, 0.5, 0.01}) + 1e-12);  // step b: no larger inside
+  volume::SizeFieldParams p;
+  p.max_size = 0.05;
+  EXPECT_DOUBLE_EQ(volume::SizeField(s, p).size({0.5, 0.5, 0.5}), 0.05);
+  p = {};
+  p.size_function = [](const geometry::Vec3& x) { return x.x < 0.5 ? 0.01 : 1.0; };
+  volume::SizeField user(s, p);
+  EXPECT_DOUBLE_EQ(user.size({0.25, 0.5, 0.5}), 0.01);
+  EXPECT_DOUBLE_EQ(user.size({0.75, 0.5, 0.5}), field.size({0.75, 0.5, 0.5}));
+}
+
+TEST(SizeField, GradedBoundaryRefinesTheOctreeLocally) {
+  const SurfaceMesh uniform = samples::box_surface({1, 1, 1}, 10, 10, 10);
+  const SurfaceMesh graded = samples::box_surface({1, 1, 1}, 10, 10, 10, 100.0);
+  volume::SizeField u(uniform), g(graded);
+  EXPECT_GT(g.max_level(), u.max_level() + 3);
+  // At the centroid of the smallest triangle (at the graded edge) the size is far smaller.
+  std::size_t smallest = 0;
+  double area = HUGE_VAL;
+  for (std::size_t t = 0; t < graded.triangles.size(); ++t) {
+    const auto& f = graded.triangles[t];
+    const auto& P = graded.points;
+    const double a = geometry::norm(geometry::cross(P[f[1]] - P[f[0]], P[f[2]] - P[f[0]]));
+    if (a < area) area = a, smallest = t;
+  }
+  const auto& f = graded.triangles[smallest];
+  const geometry::Vec3 c = (graded.points[f[0]] + graded.points[f[1]] + graded.points[f[2]]) / 3.0;
+  EXPECT_LT(g.size(c), u.size(c) / 8);
+}
+
+// The benchmark surfaces of shared/tools/make_corpus.py (made with gmsh's OpenCASCADE
+// kernel), at their small size: sphere, torus, cube with inclined void, L-bracket with a
+// fillet and three holes, 20:1 plate, box graded 100:1 toward an edge.
+TEST(Mesher, BenchmarkCorpusSmall) {
+  const std::string tool = std::string(CRACKMESH_SHARED_DIR) + "/tools/make_corpus.py";
+  if (!std::filesystem::exists(tool)) GTEST_SKIP() << "no " << tool;
+  const auto dir = std::filesystem::temp_directory_path() / ("crackmesh_corpus_" + std::to_string(::getpid()));
+  const std::string cmd = "/usr/bin/python3 " + tool + " " + dir.string() + " --res s > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "make_corpus.py did not run (gmsh's python module missing?)";
+  for (const char* name : {"sphere", "torus", "cube_void", "bracket", "plate", "graded"}) {
+    const auto path = dir / (std::string(name) + "_s.off");
+    const SurfaceMesh s = geometry::read_surface(path);
+    const geometry::TetMesh mesh = volume::generate(s);
+    const auto r = volume::validate(mesh, s);
+    EXPECT_TRUE(r.ok()) << name << ": " << r.describe();
+    EXPECT_GT(mesh.nb_tets(), 5000) << name;
+  }
+  std::filesystem::remove_all(dir);
+}
