@@ -72,6 +72,8 @@ void add_volume(CLI::App& app, Command& run) {
                     static_cast<long long>(stats.geometry_tets), static_cast<long long>(stats.topology_tets),
                     static_cast<long long>(stats.backtracking_tets), static_cast<long long>(stats.backtracks),
                     static_cast<long long>(stats.deleted_tets));
+        std::printf("  candidate tets tested: %lld (%.1f per tet)\n", static_cast<long long>(stats.candidate_tests),
+                    static_cast<double>(stats.candidate_tests) / std::max<double>(1, stats.tets));
         std::printf("  quality: alpha mean %.4f min %.4f, %.3f%% below 0.1, %.3f%% below 0.2, dihedral %.2f-%.2f deg\n",
                     q.alpha_mean, q.alpha_min, 100.0 * q.alpha_below_01 / std::max<double>(1, q.tets),
                     100.0 * q.alpha_below_02 / std::max<double>(1, q.tets), q.dihedral_min, q.dihedral_max);

@@ -137,8 +137,16 @@ bool segment_crosses_triangle(std::span<const Vec3> points, Index p, Index q, co
 }
 
 bool triangles_cross(std::span<const Vec3> points, const Triangle& t1, const Triangle& t2) {
-  const int shared = count_shared(t1, t2);
   const auto& P = points;
+  // Disjoint bounding boxes (exact comparisons of the coordinates): no contact at all.
+  for (int axis = 0; axis < 3; ++axis) {
+    const double lo1 = std::min({P[t1[0]][axis], P[t1[1]][axis], P[t1[2]][axis]});
+    const double hi1 = std::max({P[t1[0]][axis], P[t1[1]][axis], P[t1[2]][axis]});
+    const double lo2 = std::min({P[t2[0]][axis], P[t2[1]][axis], P[t2[2]][axis]});
+    const double hi2 = std::max({P[t2[0]][axis], P[t2[1]][axis], P[t2[2]][axis]});
+    if (hi1 < lo2 || hi2 < lo1) return false;
+  }
+  const int shared = count_shared(t1, t2);
   if (shared == 3) return true;
   if (shared == 0)
     return triangle_triangle_intersect(P[t1[0]], P[t1[1]], P[t1[2]], P[t2[0]], P[t2[1]], P[t2[2]]);

@@ -1,5 +1,7 @@
 #include "aabb_tree.h"
 
+#include <cmath>
+
 namespace crackmesh::volume::detail {
 
 std::int32_t AabbTree::allocate() {
@@ -15,7 +17,55 @@ std::int32_t AabbTree::allocate() {
 
 void AabbTree::release(std::int32_t n) { free_.push_back(n); }
 
+std::int32_t AabbTree::build(std::int32_t* leaves, std::int32_t count) {
+  if (count == 1) return leaves[0];
+  Aabb centres{{HUGE_VAL, HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
+  auto centre = [&](std::int32_t n) { return (nodes_[n].box.lo + nodes_[n].box.hi) * 0.5; };
+  for (std::int32_t k = 0; k < count; ++k) centres.extend(centre(leaves[k]));
+  const Vec3 e = centres.hi - centres.lo;
+  const int axis = (e.x >= e.y && e.x >= e.z) ? 0 : (e.y >= e.z ? 1 : 2);
+  const std::int32_t half = count / 2;
+  std::nth_element(leaves, leaves + half, leaves + count, [&](std::int32_t a, std::int32_t b) {
+    const double ca = centre(a)[axis], cb = centre(b)[axis];
+    return ca != cb ? ca < cb : a < b;
+  });
+  const std::int32_t left = build(leaves, half);
+  const std::int32_t right = build(leaves + half, count - half);
+  const std::int32_t n = allocate();
+  nodes_[n].child[0] = left;
+  nodes_[n].child[1] = right;
+  nodes_[n].box = Aabb::merge(nodes_[left].box, nodes_[right].box);
+  nodes_[n].height = 1 + std::max(nodes_[left].height, nodes_[right].height);
+  nodes_[left].parent = n;
+  nodes_[right].parent = n;
+  return n;
+}
+
+void AabbTree::rebuild() {
+  inserts_since_rebuild_ = 0;
+  if (root_ == NONE) return;
+  std::vector<std::int32_t> leaves;
+  leaves.reserve(leaves_);
+  stack_.clear();
+  stack_.push_back(root_);
+  while (!stack_.empty()) {
+    const std::int32_t n = stack_.back();
+    stack_.pop_back();
+    if (nodes_[n].child[0] == NONE) {
+      leaves.push_back(n);
+    } else {
+      stack_.push_back(nodes_[n].child[0]);
+      stack_.push_back(nodes_[n].child[1]);
+      release(n);
+    }
+  }
+  std::sort(leaves.begin(), leaves.end());  // deterministic, whatever the old shape
+  root_ = build(leaves.data(), static_cast<std::int32_t>(leaves.size()));
+  nodes_[root_].parent = NONE;
+}
+
 std::int32_t AabbTree::insert(std::int32_t id, const Aabb& box) {
+  if (++inserts_since_rebuild_ > std::max<std::size_t>(leaves_, 1024)) rebuild();
   const std::int32_t leaf = allocate();
   nodes_[leaf].box = box;
   nodes_[leaf].object = id;

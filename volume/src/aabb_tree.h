@@ -7,11 +7,15 @@
 // costs O(log n) whatever the size distribution of the objects (a uniform grid would not
 // cope with the 100:1 gradings of crack meshes).
 //
-// Nodes live in one array with a free list; a leaf stores its object id.
+// Nodes live in one array with a free list; a leaf stores its object id. Incremental
+// insertion slowly degrades the hierarchy while the front sweeps through space, so the
+// internal nodes are rebuilt top-down (median splits) whenever as many objects have been
+// inserted as the tree holds; leaf handles stay valid across rebuilds.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "crackmesh/geometry/vec3.h"
@@ -51,7 +55,8 @@ class AabbTree {
   std::size_t size() const { return leaves_; }
 
   // Calls visit(id) for every object whose box overlaps `box`, until visit returns
-  // false. `visit` may not modify the tree. Returns false when stopped early.
+  // false; visit may take (id) or (id, object box). It may not modify the tree.
+  // Returns false when stopped early.
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
     if (root_ == NONE) return true;
@@ -63,7 +68,11 @@ class AabbTree {
       const Node& node = nodes_[n];
       if (!node.box.overlaps(box)) continue;
       if (node.child[0] == NONE) {
-        if (!visit(node.object)) return false;
+        if constexpr (std::is_invocable_v<Visit, std::int32_t, const Aabb&>) {
+          if (!visit(node.object, node.box)) return false;
+        } else {
+          if (!visit(node.object)) return false;
+        }
       } else {
         stack_.push_back(node.child[0]);
         stack_.push_back(node.child[1]);
@@ -82,6 +91,8 @@ class AabbTree {
   };
 
   std::int32_t allocate();
+  std::int32_t build(std::int32_t* leaves, std::int32_t count);
+  void rebuild();
   void release(std::int32_t n);
   std::int32_t balance(std::int32_t a);
   void refit_upward(std::int32_t n);
@@ -90,6 +101,7 @@ class AabbTree {
   std::vector<std::int32_t> free_;
   std::int32_t root_ = NONE;
   std::size_t leaves_ = 0;
+  std::size_t inserts_since_rebuild_ = 0;
   mutable std::vector<std::int32_t> stack_;
 };
 

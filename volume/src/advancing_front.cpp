@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/predicates.h"
@@ -57,6 +58,7 @@ bool FrontMesher::try_candidates(Index f, std::span<const std::pair<double, Inde
     if (tries++ >= max_tries) break;
     if (is_valid_tet(f, p)) {
       make_tet(f, p);
+      wake_gathered();
       return true;
     }
   }
@@ -75,18 +77,24 @@ bool FrontMesher::try_geometry(Index f) {
   const double radius = params_.search_radius * height;
   const double keep_away = params_.min_new_distance * height;
 
+  // The neighbourhood every candidate tet lies in: the base face and the search sphere.
+  const double reach = std::max(radius, keep_away);
+  Aabb region = box_around(ideal, reach);
+  for (const Vec3& v : {a, b, c}) region.extend(v);
+  gather(region);
+
   // Candidate region: a sphere around the ideal point, above the lower bound height.
   ranked_.clear();
   bool crowded = false;  // an existing point is too close to the ideal one to add it
-  point_tree_.query(box_around(ideal, std::max(radius, keep_away)), [&](std::int32_t q) {
+  for (const Nearby& n : near_points_) {
+    const Index q = n.id;
     const Vec3& pq = points_[q];
     const double d2 = squared_distance(pq, ideal);
     if (d2 < keep_away * keep_away) crowded = true;
-    if (q == face.v[0] || q == face.v[1] || q == face.v[2] || d2 > radius * radius) return true;
-    if (dot(pq - centroid, normal) < params_.min_height * height) return true;
+    if (q == face.v[0] || q == face.v[1] || q == face.v[2] || d2 > radius * radius) continue;
+    if (dot(pq - centroid, normal) < params_.min_height * height) continue;
     ranked_.push_back({geometry::radius_ratio(a, b, c, pq), q});
-    return true;
-  });
+  }
   std::sort(ranked_.begin(), ranked_.end(),
             [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
 
@@ -94,15 +102,15 @@ bool FrontMesher::try_geometry(Index f) {
   bool may_insert = !crowded;
   if (may_insert) {
     const double clear2 = 0.25 * height * height;
-    face_tree_.query(box_around(ideal, 0.5 * height), [&](std::int32_t g) {
-      if (g == f) return true;
-      const FrontFace& o = faces_[g];
+    const Aabb clear_box = box_around(ideal, 0.5 * height);
+    for (const Nearby& n : near_faces_) {
+      if (n.id == f || !n.box.overlaps(clear_box)) continue;
+      const FrontFace& o = faces_[n.id];
       if (point_triangle_distance2(ideal, points_[o.v[0]], points_[o.v[1]], points_[o.v[2]]) < clear2) {
         may_insert = false;
-        return false;
+        break;
       }
-      return true;
-    });
+    }
   }
   const double ideal_quality = geometry::radius_ratio(a, b, c, ideal);
   // Existing points first when they are nearly as good as a new one.
@@ -118,6 +126,7 @@ bool FrontMesher::try_geometry(Index f) {
     front_count_[p] = 0;
     if (is_valid_tet(f, p)) {
       make_tet(f, p);
+      wake_gathered();
       ++stats_.geometry_tets;
       return true;
     }
@@ -141,13 +150,16 @@ bool FrontMesher::try_topology(Index f) {
   const double longest = std::max({distance(a, b), distance(b, c), distance(c, a)});
   const double h = std::max(size_.size(centroid), longest);
   ranked_.clear();
-  point_tree_.query(box_around(centroid, 2.0 * h), [&](std::int32_t q) {
-    if (q == face.v[0] || q == face.v[1] || q == face.v[2]) return true;
+  Aabb region = box_around(centroid, 2.0 * h);
+  for (const Vec3& v : {a, b, c}) region.extend(v);
+  gather(region);
+  for (const Nearby& n : near_points_) {
+    const Index q = n.id;
+    if (q == face.v[0] || q == face.v[1] || q == face.v[2]) continue;
     const Vec3& pq = points_[q];
-    if (geometry::orient3d(a, b, c, pq) <= 0) return true;
+    if (geometry::orient3d(a, b, c, pq) <= 0) continue;
     ranked_.push_back({geometry::radius_ratio(a, b, c, pq), q});
-    return true;
-  });
+  }
   std::sort(ranked_.begin(), ranked_.end(),
             [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
   if (try_candidates(f, ranked_, 40)) {
@@ -158,18 +170,16 @@ bool FrontMesher::try_topology(Index f) {
 }
 
 void FrontMesher::run() {
-  std::vector<Index> waiting;
   std::int64_t last_report = 0;
+  std::vector<Index> waiting;
   for (;;) {
-    bool progress = false;
     while (!heap_.empty()) {
       const HeapEntry e = heap_.top();
       heap_.pop();
       FrontFace& face = faces_[e.face];
-      if (!face.alive || face.stamp != e.stamp) continue;
+      if (!face.alive || face.stamp != e.stamp || face.waiting) continue;
       const bool made = face.phase == GEOMETRY ? try_geometry(e.face) : try_topology(e.face);
       if (made) {
-        progress = true;
         if (params_.progress && stats_.tets - last_report >= 20000) {
           last_report = stats_.tets;
           params_.progress(stats_.tets, nb_alive_faces_);
@@ -180,35 +190,41 @@ void FrontMesher::run() {
       if (++failed.fails >= 2 && failed.phase == GEOMETRY) {
         failed.phase = TOPOLOGY;
         failed.fails = 0;
+        failed.stamp += 1;
+        push(e.face);  // straight on to the topology phase
+        continue;
       }
+      failed.waiting = true;
+      ++nb_waiting_;
       waiting.push_back(e.face);
     }
     if (nb_alive_faces_ == 0) break;
-    // Everything left is waiting. Retry after progress; else back-track the smallest.
+    // The heap is empty: every live face waits, and nothing changed near it since it
+    // failed. Geometry faces go on to the topology phase; when none is left, the smallest
+    // stuck face is back-tracked (which wakes the faces around it).
     std::vector<Index> alive;
     for (Index f : waiting)
-      if (faces_[f].alive) alive.push_back(f);
+      if (faces_[f].alive && faces_[f].waiting) alive.push_back(f);
     std::sort(alive.begin(), alive.end());
     alive.erase(std::unique(alive.begin(), alive.end()), alive.end());
-    waiting.clear();
+    waiting = alive;
     if (alive.empty()) fail(NO_INDEX, "the front has faces left but none is waiting");
-    if (!progress) {
-      bool escalated = false;
-      for (Index f : alive)
-        if (faces_[f].phase == GEOMETRY) {
-          faces_[f].phase = TOPOLOGY;
-          faces_[f].fails = 0;
-          escalated = true;
-        }
-      if (!escalated) {
-        Index smallest = alive.front();
-        for (Index f : alive)
-          if (faces_[f].area < faces_[smallest].area) smallest = f;
-        backtrack(smallest);
-      }
-    }
+    bool escalated = false;
     for (Index f : alive)
-      if (faces_[f].alive) push(f);
+      if (faces_[f].phase == GEOMETRY) {
+        faces_[f].phase = TOPOLOGY;
+        faces_[f].fails = 0;
+        faces_[f].waiting = false;
+        --nb_waiting_;
+        faces_[f].stamp += 1;
+        push(f);
+        escalated = true;
+      }
+    if (escalated) continue;
+    Index smallest = alive.front();
+    for (Index f : alive)
+      if (faces_[f].area < faces_[smallest].area) smallest = f;
+    backtrack(smallest);
   }
 }
 

@@ -109,9 +109,17 @@ void FrontMesher::backtrack(Index f) {
   // Otherwise the opened cavity goes back to the front, the stuck place first so that it
   // gets the room the deletion made before its neighbours take it again.
   face_tree_.query({centre - Vec3{radius, radius, radius}, centre + Vec3{radius, radius, radius}}, [&](std::int32_t g) {
+    if (faces_[g].waiting) --nb_waiting_;
+    faces_[g].waiting = false;
     heap_.push({-1, faces_[g].area, g, faces_[g].stamp});
     return true;
   });
+  // The seed itself first of all, if it survived.
+  if (faces_[f].alive) {
+    if (faces_[f].waiting) --nb_waiting_;
+    faces_[f].waiting = false;
+    heap_.push({-2, faces_[f].area, f, faces_[f].stamp});
+  }
 }
 
 bool FrontMesher::closed_component(const Vec3& centre, double reach, std::vector<Index>& component) {
@@ -193,6 +201,9 @@ bool FrontMesher::fill_star(const std::vector<Index>& component, std::vector<Ind
     if (geometry::orient3d(points_[f.v[0]], points_[f.v[1]], points_[f.v[2]], best) <= 0) hiding.push_back(g);
   }
   if (!hiding.empty()) return false;
+  Aabb region = Aabb::of(best);
+  for (Index v : verts) region.extend(points_[v]);
+  gather(region);
   const Index p = add_point(best);
   for (Index g : component) {
     if (!faces_[g].alive) continue;

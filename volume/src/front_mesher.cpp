@@ -53,6 +53,7 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
   face.phase = GEOMETRY;
   face.fails = 0;
   face.alive = true;
+  face.waiting = false;
   face.stamp += 1;
   face.area = 0.5 * geometry::norm(geometry::cross(points_[b] - points_[a], points_[c] - points_[a]));
   face.leaf = face_tree_.insert(f, face_box(f));
@@ -65,6 +66,8 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
 
 void FrontMesher::remove_face(Index f) {
   FrontFace& face = faces_[f];
+  if (face.waiting) --nb_waiting_;
+  face.waiting = false;
   face.alive = false;
   face.stamp += 1;
   face_tree_.remove(face.leaf);
@@ -73,6 +76,19 @@ void FrontMesher::remove_face(Index f) {
   for (Index v : face.v) point_loses_face(v);
   free_faces_.push_back(f);
   --nb_alive_faces_;
+}
+
+// Waiting faces among the gathered ones go back to the heap: the front near them changed.
+void FrontMesher::wake_gathered() {
+  if (nb_waiting_ == 0) return;
+  for (const Nearby& n : near_faces_) {
+    FrontFace& g = faces_[n.id];
+    if (g.alive && g.waiting) {
+      g.waiting = false;
+      --nb_waiting_;
+      push(n.id);
+    }
+  }
 }
 
 Index FrontMesher::find_face(Index a, Index b, Index c) const {
@@ -158,6 +174,19 @@ void FrontMesher::delete_tet(Index t) {
 
 // ---- Validity -------------------------------------------------------------------------
 
+void FrontMesher::gather(const Aabb& box) {
+  near_faces_.clear();
+  near_points_.clear();
+  face_tree_.query(box, [&](std::int32_t g, const Aabb& b) {
+    near_faces_.push_back({g, b});
+    return true;
+  });
+  point_tree_.query(box, [&](std::int32_t q, const Aabb& b) {
+    near_points_.push_back({q, b});
+    return true;
+  });
+}
+
 bool FrontMesher::is_valid_tet(Index base, Index p) const {
   const FrontFace& bf = faces_[base];
   const Index a = bf.v[0], b = bf.v[1], c = bf.v[2];
@@ -173,26 +202,28 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   box.extend(P[c]);
   box.extend(P[p]);
 
-  bool ok = face_tree_.query(box, [&](std::int32_t fid) {
-    if (fid == base) return true;
-    const FrontFace& f = faces_[fid];
+  for (const Nearby& n : near_faces_) {
+    if (n.id == base || !n.box.overlaps(box)) continue;
+    const FrontFace& f = faces_[n.id];
     const FaceKey k = key_of(f.v[0], f.v[1], f.v[2]);
+    int closing = -1;
     for (int i = 0; i < 3; ++i)
-      if (k == fresh_key[i]) {
-        // A face the tet would close: the tet must lie on its open side.
-        return geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[opposite[i]]) > 0;
-      }
+      if (k == fresh_key[i]) closing = i;
+    if (closing >= 0) {
+      // A face the tet would close: the tet must lie on its open side.
+      if (geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[opposite[closing]]) <= 0) return false;
+      continue;
+    }
     const Triangle other{f.v[0], f.v[1], f.v[2]};
     for (const Triangle& t : fresh)
       if (geometry::triangles_cross(P, t, other)) return false;
-    return true;
-  });
-  if (!ok) return false;
-  ok = point_tree_.query(box, [&](std::int32_t q) {
-    if (q == a || q == b || q == c || q == p) return true;
-    return geometry::locate_in_tet(P[q], P[a], P[b], P[c], P[p]) == geometry::TetLocation::Outside;
-  });
-  return ok;
+  }
+  for (const Nearby& n : near_points_) {
+    const Index q = n.id;
+    if (q == a || q == b || q == c || q == p || !n.box.overlaps(box)) continue;
+    if (geometry::locate_in_tet(P[q], P[a], P[b], P[c], P[p]) != geometry::TetLocation::Outside) return false;
+  }
+  return true;
 }
 
 // ---- Result ---------------------------------------------------------------------------

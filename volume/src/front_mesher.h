@@ -46,6 +46,7 @@ struct FrontFace {
   std::int8_t phase = GEOMETRY;
   std::int8_t fails = 0;
   bool alive = false;
+  bool waiting = false;  // failed, and not retried until the front near it changes
   std::uint32_t stamp = 0;
   std::int32_t leaf = AabbTree::NONE;
   double area = 0.0;
@@ -104,7 +105,12 @@ class FrontMesher {
   Aabb face_box(Index f) const;
 
   // ---- Validity of a candidate tet on a base face (front_mesher.cpp) ----
+  // gather() collects the live front faces and points whose boxes meet `box` (with
+  // their boxes); is_valid_tet then tests a candidate against them alone, so `box` must
+  // contain every candidate tet tried before the next gather().
+  void gather(const Aabb& box);
   bool is_valid_tet(Index base, Index p) const;
+  void wake_gathered();
 
   // ---- Phases (advancing_front.cpp) ----
   bool try_geometry(Index f);
@@ -131,6 +137,7 @@ class FrontMesher {
   std::unordered_map<FaceKey, Index, FaceKeyHash> face_index_;
   std::priority_queue<HeapEntry> heap_;
   Index nb_alive_faces_ = 0;
+  Index nb_waiting_ = 0;  // live faces with the waiting flag
 
   std::vector<Tet> tets_;
   std::vector<std::array<Index, 4>> neighbours_;
@@ -139,7 +146,11 @@ class FrontMesher {
   AabbTree face_tree_, point_tree_;
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
   std::int8_t current_phase_ = GEOMETRY;                     // of the face being tried
-  mutable std::vector<Index> scratch_;
+  struct Nearby {
+    Index id;
+    Aabb box;
+  };
+  std::vector<Nearby> near_faces_, near_points_;
   std::vector<std::pair<double, Index>> ranked_;
 };
 

@@ -17,10 +17,16 @@ namespace {
 constexpr int DEPTH = 30;
 constexpr std::int64_t SPAN = std::int64_t{1} << DEPTH;
 
+// 8 bytes a cell: its coordinates follow from the path to it.
 struct Cell {
   std::int32_t child = -1;  // first of eight consecutive children, -1 for a leaf
   std::int32_t level = 0;
-  std::int64_t ix = 0, iy = 0, iz = 0;  // integer corner
+};
+
+// A cell with its integer corner.
+struct Located {
+  std::int32_t cell;
+  std::int64_t ix, iy, iz;
 };
 }  // namespace
 
@@ -42,60 +48,71 @@ struct SizeField::Impl {
     return static_cast<std::int64_t>(t);
   }
 
-  std::int32_t locate(std::int64_t x, std::int64_t y, std::int64_t z) const {
-    std::int32_t c = 0;
-    while (cells[c].child >= 0) {
-      const std::int64_t half = std::int64_t{1} << (DEPTH - cells[c].level - 1);
-      const int k = (x >= cells[c].ix + half ? 1 : 0) | (y >= cells[c].iy + half ? 2 : 0) |
-                    (z >= cells[c].iz + half ? 4 : 0);
-      c = cells[c].child + k;
+  Located locate(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    Located at{0, 0, 0, 0};
+    while (cells[at.cell].child >= 0) {
+      const std::int64_t half = std::int64_t{1} << (DEPTH - cells[at.cell].level - 1);
+      const bool bx = x >= at.ix + half, by = y >= at.iy + half, bz = z >= at.iz + half;
+      at.ix += bx ? half : 0;
+      at.iy += by ? half : 0;
+      at.iz += bz ? half : 0;
+      at.cell = cells[at.cell].child + (bx ? 1 : 0) + (by ? 2 : 0) + (bz ? 4 : 0);
     }
-    return c;
+    return at;
   }
   std::int32_t locate(const Vec3& p) const {
-    return locate(to_int(p.x, origin.x), to_int(p.y, origin.y), to_int(p.z, origin.z));
+    return locate(to_int(p.x, origin.x), to_int(p.y, origin.y), to_int(p.z, origin.z)).cell;
   }
 
   void split(std::int32_t c) {
     const std::int32_t first = static_cast<std::int32_t>(cells.size());
-    const Cell parent = cells[c];
-    const std::int64_t half = std::int64_t{1} << (DEPTH - parent.level - 1);
-    for (int k = 0; k < 8; ++k) {
-      Cell ch;
-      ch.level = parent.level + 1;
-      ch.ix = parent.ix + ((k & 1) ? half : 0);
-      ch.iy = parent.iy + ((k & 2) ? half : 0);
-      ch.iz = parent.iz + ((k & 4) ? half : 0);
-      cells.push_back(ch);
-    }
+    const std::int32_t level = cells[c].level + 1;
+    cells.resize(cells.size() + 8, Cell{-1, level});
     cells[c].child = first;
     leaves += 7;
-    max_level = std::max(max_level, parent.level + 1);
+    max_level = std::max(max_level, level);
+  }
+
+  // Children of a split cell with their corners.
+  static void push_children(const std::vector<Cell>& cells, const Located& at, std::vector<Located>& out) {
+    const std::int64_t half = std::int64_t{1} << (DEPTH - cells[at.cell].level - 1);
+    for (int k = 0; k < 8; ++k)
+      out.push_back({cells[at.cell].child + k, at.ix + ((k & 1) ? half : 0), at.iy + ((k & 2) ? half : 0),
+                     at.iz + ((k & 4) ? half : 0)});
+  }
+
+  // All leaves with their corners.
+  std::vector<Located> all_leaves() const {
+    std::vector<Located> out, stack{{0, 0, 0, 0}};
+    while (!stack.empty()) {
+      const Located at = stack.back();
+      stack.pop_back();
+      if (cells[at.cell].child < 0) out.push_back(at);
+      else push_children(cells, at, stack);
+    }
+    return out;
   }
 
   // Step c: split face neighbours more than one level coarser, rippling outward.
   void balance() {
-    std::vector<std::int32_t> work;
-    for (std::int32_t c = 0; c < static_cast<std::int32_t>(cells.size()); ++c)
-      if (cells[c].child < 0) work.push_back(c);
+    std::vector<Located> work = all_leaves();
     while (!work.empty()) {
-      const std::int32_t c = work.back();
+      const Located at = work.back();
       work.pop_back();
-      if (cells[c].child >= 0) continue;
-      const Cell cell = cells[c];
-      const std::int64_t s = std::int64_t{1} << (DEPTH - cell.level);
-      const std::int64_t h = s / 2 > 0 ? s / 2 : 0;
-      const std::int64_t probes[6][3] = {{cell.ix - 1, cell.iy + h, cell.iz + h}, {cell.ix + s, cell.iy + h, cell.iz + h},
-                                         {cell.ix + h, cell.iy - 1, cell.iz + h}, {cell.ix + h, cell.iy + s, cell.iz + h},
-                                         {cell.ix + h, cell.iy + h, cell.iz - 1}, {cell.ix + h, cell.iy + h, cell.iz + s}};
+      if (cells[at.cell].child >= 0) continue;
+      const int level = cells[at.cell].level;
+      const std::int64_t s = std::int64_t{1} << (DEPTH - level);
+      const std::int64_t h = s / 2;
+      const std::int64_t probes[6][3] = {{at.ix - 1, at.iy + h, at.iz + h}, {at.ix + s, at.iy + h, at.iz + h},
+                                         {at.ix + h, at.iy - 1, at.iz + h}, {at.ix + h, at.iy + s, at.iz + h},
+                                         {at.ix + h, at.iy + h, at.iz - 1}, {at.ix + h, at.iy + h, at.iz + s}};
       for (const auto& q : probes) {
         if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= SPAN || q[1] >= SPAN || q[2] >= SPAN) continue;
-        const std::int32_t n = locate(q[0], q[1], q[2]);
-        if (cells[n].level < cell.level - 1) {
-          split(n);
-          const std::int32_t first = cells[n].child;
-          for (int k = 0; k < 8; ++k) work.push_back(first + k);
-          work.push_back(c);  // re-check: the neighbour may still be too coarse
+        const Located n = locate(q[0], q[1], q[2]);
+        if (cells[n.cell].level < level - 1) {
+          split(n.cell);
+          push_children(cells, n, work);
+          work.push_back(at);  // re-check: the neighbour may still be too coarse
         }
       }
     }
@@ -144,16 +161,21 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   }
   // Step b: no cell larger than the largest boundary cell (cells outside the boundary's
   // bounding box hold no element and stay as they are).
-  auto meets_box = [&](const Cell& cell) {
-    const double s = m.edge(cell.level);
+  auto meets_box = [&](const Located& at) {
+    const double s = m.edge(m.cells[at.cell].level);
     const double unit = m.root_edge / static_cast<double>(SPAN);
-    const Vec3 lo = m.origin + unit * Vec3{double(cell.ix), double(cell.iy), double(cell.iz)};
+    const Vec3 lo = m.origin + unit * Vec3{double(at.ix), double(at.iy), double(at.iz)};
     return lo.x <= box.max.x && lo.y <= box.max.y && lo.z <= box.max.z && lo.x + s >= box.min.x &&
            lo.y + s >= box.min.y && lo.z + s >= box.min.z;
   };
-  for (std::size_t c = 0; c < m.cells.size(); ++c)
-    if (m.cells[c].child < 0 && m.edge(m.cells[c].level) > largest_boundary_edge * (1 + 1e-12) && meets_box(m.cells[c]))
-      m.split(static_cast<std::int32_t>(c));
+  for (std::vector<Located> work = m.all_leaves(); !work.empty();) {
+    const Located at = work.back();
+    work.pop_back();
+    if (m.edge(m.cells[at.cell].level) > largest_boundary_edge * (1 + 1e-12) && meets_box(at)) {
+      m.split(at.cell);
+      Impl::push_children(m.cells, at, work);
+    }
+  }
   // Step c.
   m.balance();
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
