@@ -17,62 +17,69 @@ std::int32_t AabbTree::allocate() {
 
 void AabbTree::release(std::int32_t n) { free_.push_back(n); }
 
-std::int32_t AabbTree::build(std::int32_t* leaves, std::int32_t count) {
-  if (count == 1) return leaves[0];
+// Builds the subtree of `objects` into `out` in depth-first order; returns its root.
+std::int32_t AabbTree::build(std::vector<Node>& out, std::int32_t* objects, std::int32_t count, std::int32_t parent) {
+  const std::int32_t n = static_cast<std::int32_t>(out.size());
+  out.emplace_back();
+  out[n].parent = parent;
+  if (count == 1) {
+    out[n].object = objects[0];
+    out[n].box = object_box_[objects[0]];
+    leaf_of_[objects[0]] = n;
+    return n;
+  }
+  auto centre = [&](std::int32_t o, int axis) { return object_box_[o].lo[axis] + object_box_[o].hi[axis]; };
   Aabb centres{{HUGE_VAL, HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
-  auto centre = [&](std::int32_t n) { return (nodes_[n].box.lo + nodes_[n].box.hi) * 0.5; };
-  for (std::int32_t k = 0; k < count; ++k) centres.extend(centre(leaves[k]));
+  for (std::int32_t k = 0; k < count; ++k)
+    centres.extend((object_box_[objects[k]].lo + object_box_[objects[k]].hi) * 0.5);
   const Vec3 e = centres.hi - centres.lo;
   const int axis = (e.x >= e.y && e.x >= e.z) ? 0 : (e.y >= e.z ? 1 : 2);
   const std::int32_t half = count / 2;
-  std::nth_element(leaves, leaves + half, leaves + count, [&](std::int32_t a, std::int32_t b) {
-    const double ca = centre(a)[axis], cb = centre(b)[axis];
+  std::nth_element(objects, objects + half, objects + count, [&](std::int32_t a, std::int32_t b) {
+    const double ca = centre(a, axis), cb = centre(b, axis);
     return ca != cb ? ca < cb : a < b;
   });
-  const std::int32_t left = build(leaves, half);
-  const std::int32_t right = build(leaves + half, count - half);
-  const std::int32_t n = allocate();
-  nodes_[n].child[0] = left;
-  nodes_[n].child[1] = right;
-  nodes_[n].box = Aabb::merge(nodes_[left].box, nodes_[right].box);
-  nodes_[n].height = 1 + std::max(nodes_[left].height, nodes_[right].height);
-  nodes_[left].parent = n;
-  nodes_[right].parent = n;
+  const std::int32_t left = build(out, objects, half, n);
+  const std::int32_t right = build(out, objects + half, count - half, n);
+  out[n].child[0] = left;
+  out[n].child[1] = right;
+  out[n].box = Aabb::merge(out[left].box, out[right].box);
+  out[n].height = 1 + std::max(out[left].height, out[right].height);
   return n;
 }
 
 void AabbTree::rebuild() {
   inserts_since_rebuild_ = 0;
   if (root_ == NONE) return;
-  std::vector<std::int32_t> leaves;
-  leaves.reserve(leaves_);
-  stack_.clear();
-  stack_.push_back(root_);
-  while (!stack_.empty()) {
-    const std::int32_t n = stack_.back();
-    stack_.pop_back();
-    if (nodes_[n].child[0] == NONE) {
-      leaves.push_back(n);
-    } else {
-      stack_.push_back(nodes_[n].child[0]);
-      stack_.push_back(nodes_[n].child[1]);
-      release(n);
-    }
-  }
-  std::sort(leaves.begin(), leaves.end());  // deterministic, whatever the old shape
-  root_ = build(leaves.data(), static_cast<std::int32_t>(leaves.size()));
-  nodes_[root_].parent = NONE;
+  std::vector<std::int32_t> objects;
+  objects.reserve(leaves_);
+  for (std::int32_t id = 0; id < static_cast<std::int32_t>(leaf_of_.size()); ++id)
+    if (leaf_of_[id] != NONE) objects.push_back(id);
+  std::vector<Node> fresh;
+  fresh.reserve(2 * objects.size());
+  root_ = build(fresh, objects.data(), static_cast<std::int32_t>(objects.size()), NONE);
+  nodes_ = std::move(fresh);
+  free_.clear();
 }
 
-std::int32_t AabbTree::insert(std::int32_t id, const Aabb& box) {
-  if (++inserts_since_rebuild_ > std::max<std::size_t>(leaves_, 1024)) rebuild();
+void AabbTree::insert(std::int32_t id, const Aabb& box) {
+  if (id >= static_cast<std::int32_t>(leaf_of_.size())) {
+    leaf_of_.resize(std::max<std::size_t>(id + 1, leaf_of_.size() * 3 / 2), NONE);
+    object_box_.resize(leaf_of_.size());
+  }
+  object_box_[id] = box;
+  if (++inserts_since_rebuild_ > std::max<std::size_t>(leaves_, 1024)) {
+    leaf_of_[id] = NONE;
+    rebuild();
+  }
   const std::int32_t leaf = allocate();
   nodes_[leaf].box = box;
   nodes_[leaf].object = id;
+  leaf_of_[id] = leaf;
   ++leaves_;
   if (root_ == NONE) {
     root_ = leaf;
-    return leaf;
+    return;
   }
   // Descend toward the sibling whose merge costs the least surface area.
   std::int32_t s = root_;
@@ -108,10 +115,11 @@ std::int32_t AabbTree::insert(std::int32_t id, const Aabb& box) {
     op.child[op.child[0] == s ? 0 : 1] = parent;
   }
   refit_upward(parent);
-  return leaf;
 }
 
-void AabbTree::remove(std::int32_t leaf) {
+void AabbTree::remove(std::int32_t id) {
+  const std::int32_t leaf = leaf_of_[id];
+  leaf_of_[id] = NONE;
   --leaves_;
   if (leaf == root_) {
     root_ = NONE;
@@ -151,38 +159,35 @@ void AabbTree::refit_upward(std::int32_t n) {
 std::int32_t AabbTree::balance(std::int32_t a) {
   Node& A = nodes_[a];
   if (A.child[0] == NONE || A.height < 2) return a;
-  const std::int32_t b = A.child[0], c = A.child[1];
-  const std::int32_t diff = nodes_[c].height - nodes_[b].height;
-  if (diff > 1 || diff < -1) {
-    // Rotate the taller child `up` above a.
-    const int tall_side = diff > 1 ? 1 : 0;
-    const std::int32_t up = A.child[tall_side];
-    const std::int32_t keep = A.child[1 - tall_side];
-    Node& U = nodes_[up];
-    const std::int32_t f = U.child[0], g = U.child[1];
-    U.child[0] = a;
-    U.parent = A.parent;
-    A.parent = up;
-    if (U.parent == NONE) {
-      root_ = up;
-    } else {
-      Node& p = nodes_[U.parent];
-      p.child[p.child[0] == a ? 0 : 1] = up;
-    }
-    // The taller grandchild stays under `up`, the shorter one moves to a.
-    const bool f_taller = nodes_[f].height > nodes_[g].height;
-    const std::int32_t stay = f_taller ? f : g, move = f_taller ? g : f;
-    U.child[1] = stay;
-    A.child[tall_side] = move;
-    A.child[1 - tall_side] = keep;
-    nodes_[move].parent = a;
-    A.box = Aabb::merge(nodes_[keep].box, nodes_[move].box);
-    A.height = 1 + std::max(nodes_[keep].height, nodes_[move].height);
-    U.box = Aabb::merge(A.box, nodes_[stay].box);
-    U.height = 1 + std::max(A.height, nodes_[stay].height);
-    return up;
+  const std::int32_t diff = nodes_[A.child[1]].height - nodes_[A.child[0]].height;
+  if (diff <= 1 && diff >= -1) return a;
+  // Rotate the taller child `up` above a.
+  const int tall_side = diff > 1 ? 1 : 0;
+  const std::int32_t up = A.child[tall_side];
+  const std::int32_t keep = A.child[1 - tall_side];
+  Node& U = nodes_[up];
+  const std::int32_t f = U.child[0], g = U.child[1];
+  U.child[0] = a;
+  U.parent = A.parent;
+  A.parent = up;
+  if (U.parent == NONE) {
+    root_ = up;
+  } else {
+    Node& p = nodes_[U.parent];
+    p.child[p.child[0] == a ? 0 : 1] = up;
   }
-  return a;
+  // The taller grandchild stays under `up`, the shorter one moves to a.
+  const bool f_taller = nodes_[f].height > nodes_[g].height;
+  const std::int32_t stay = f_taller ? f : g, move = f_taller ? g : f;
+  U.child[1] = stay;
+  A.child[tall_side] = move;
+  A.child[1 - tall_side] = keep;
+  nodes_[move].parent = a;
+  A.box = Aabb::merge(nodes_[keep].box, nodes_[move].box);
+  A.height = 1 + std::max(nodes_[keep].height, nodes_[move].height);
+  U.box = Aabb::merge(A.box, nodes_[stay].box);
+  U.height = 1 + std::max(A.height, nodes_[stay].height);
+  return up;
 }
 
 }  // namespace crackmesh::volume::detail

@@ -1,16 +1,16 @@
 // Private: a dynamic bounding-volume hierarchy of axis-aligned boxes, for the live front.
 //
-// Objects (front faces or front points, by id) are inserted and removed as the front
-// moves; a box query reports every object whose box touches the query box (inclusive
-// bounds, so touching counts). Insertion picks the sibling that least increases the
-// surface area, and the tree is kept balanced with AVL rotations, so every operation
-// costs O(log n) whatever the size distribution of the objects (a uniform grid would not
-// cope with the 100:1 gradings of crack meshes).
+// Objects (front faces or front points, by dense id) are inserted and removed as the
+// front moves; a box query reports every object whose box touches the query box
+// (inclusive bounds, so touching counts). Insertion picks the sibling that least
+// increases the surface area, and the tree is kept balanced with AVL rotations, so each
+// operation costs O(log n) whatever the size distribution of the objects (a uniform grid
+// would not cope with the 100:1 gradings of crack meshes).
 //
-// Nodes live in one array with a free list; a leaf stores its object id. Incremental
-// insertion slowly degrades the hierarchy while the front sweeps through space, so the
-// internal nodes are rebuilt top-down (median splits) whenever as many objects have been
-// inserted as the tree holds; leaf handles stay valid across rebuilds.
+// Incremental insertion slowly degrades the hierarchy while the front sweeps through
+// space, and scatters nodes in memory; so once as many objects have been inserted as the
+// tree holds, it is rebuilt top-down (median splits) with its nodes laid out in
+// depth-first order, which keeps a query's nodes close together in memory.
 #pragma once
 
 #include <algorithm>
@@ -49,23 +49,22 @@ class AabbTree {
  public:
   static constexpr std::int32_t NONE = -1;
 
-  // Inserts object `id` with box `box`; returns the leaf handle to remove it with.
-  std::int32_t insert(std::int32_t id, const Aabb& box);
-  void remove(std::int32_t leaf);
+  // Inserts object `id` (>= 0, not in the tree) with box `box`.
+  void insert(std::int32_t id, const Aabb& box);
+  // Removes object `id` (in the tree).
+  void remove(std::int32_t id);
   std::size_t size() const { return leaves_; }
 
-  // Calls visit(id) for every object whose box overlaps `box`, until visit returns
-  // false; visit may take (id) or (id, object box). It may not modify the tree.
-  // Returns false when stopped early.
+  // Calls visit(id) or visit(id, box) for every object whose box overlaps `box`, until
+  // visit returns false. `visit` may not modify the tree. Returns false when stopped.
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
     if (root_ == NONE) return true;
-    stack_.clear();
-    stack_.push_back(root_);
-    while (!stack_.empty()) {
-      const std::int32_t n = stack_.back();
-      stack_.pop_back();
-      const Node& node = nodes_[n];
+    std::int32_t stack[128];
+    int top = 0;
+    stack[top++] = root_;
+    while (top > 0) {
+      const Node& node = nodes_[stack[--top]];
       if (!node.box.overlaps(box)) continue;
       if (node.child[0] == NONE) {
         if constexpr (std::is_invocable_v<Visit, std::int32_t, const Aabb&>) {
@@ -74,8 +73,8 @@ class AabbTree {
           if (!visit(node.object)) return false;
         }
       } else {
-        stack_.push_back(node.child[0]);
-        stack_.push_back(node.child[1]);
+        stack[top++] = node.child[1];
+        stack[top++] = node.child[0];
       }
     }
     return true;
@@ -91,18 +90,19 @@ class AabbTree {
   };
 
   std::int32_t allocate();
-  std::int32_t build(std::int32_t* leaves, std::int32_t count);
-  void rebuild();
   void release(std::int32_t n);
   std::int32_t balance(std::int32_t a);
   void refit_upward(std::int32_t n);
+  void rebuild();
+  std::int32_t build(std::vector<Node>& out, std::int32_t* objects, std::int32_t count, std::int32_t parent);
 
   std::vector<Node> nodes_;
   std::vector<std::int32_t> free_;
+  std::vector<std::int32_t> leaf_of_;  // object id -> leaf node, NONE when absent
+  std::vector<Aabb> object_box_;       // object id -> box (valid while present)
   std::int32_t root_ = NONE;
   std::size_t leaves_ = 0;
   std::size_t inserts_since_rebuild_ = 0;
-  mutable std::vector<std::int32_t> stack_;
 };
 
 }  // namespace crackmesh::volume::detail

@@ -133,7 +133,6 @@ bool FrontMesher::try_geometry(Index f) {
     // Not taken: forget the point (it is the last one and nothing refers to it).
     points_.pop_back();
     front_count_.pop_back();
-    point_leaf_.pop_back();
     --stats_.inserted_points;
   }
   if (try_candidates(f, all.subspan(good), 8)) {

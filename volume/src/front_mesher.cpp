@@ -14,7 +14,6 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const SizeField&
     : size_(size), params_(params), stats_(stats), nb_input_points_(boundary.nb_points()) {
   points_ = boundary.points;
   front_count_.assign(points_.size(), 0);
-  point_leaf_.assign(points_.size(), AabbTree::NONE);
   faces_.reserve(boundary.triangles.size() * 2);
   face_index_.reserve(boundary.triangles.size() * 2);
   for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
@@ -56,7 +55,7 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
   face.waiting = false;
   face.stamp += 1;
   face.area = 0.5 * geometry::norm(geometry::cross(points_[b] - points_[a], points_[c] - points_[a]));
-  face.leaf = face_tree_.insert(f, face_box(f));
+  face_tree_.insert(f, face_box(f));
   face_index_[key_of(a, b, c)] = f;
   for (Index v : face.v) point_gains_face(v);
   ++nb_alive_faces_;
@@ -70,8 +69,7 @@ void FrontMesher::remove_face(Index f) {
   face.waiting = false;
   face.alive = false;
   face.stamp += 1;
-  face_tree_.remove(face.leaf);
-  face.leaf = AabbTree::NONE;
+  face_tree_.remove(f);
   face_index_.erase(key_of(face.v[0], face.v[1], face.v[2]));
   for (Index v : face.v) point_loses_face(v);
   free_faces_.push_back(f);
@@ -100,21 +98,13 @@ Index FrontMesher::add_point(const Vec3& p) {
   const Index v = static_cast<Index>(points_.size());
   points_.push_back(p);
   front_count_.push_back(0);
-  point_leaf_.push_back(AabbTree::NONE);
   ++stats_.inserted_points;
   return v;
 }
 
-void FrontMesher::point_gains_face(Index v) {
-  if (front_count_[v]++ == 0) point_leaf_[v] = point_tree_.insert(v, Aabb::of(points_[v]));
-}
+void FrontMesher::point_gains_face(Index v) { ++front_count_[v]; }
 
-void FrontMesher::point_loses_face(Index v) {
-  if (--front_count_[v] == 0) {
-    point_tree_.remove(point_leaf_[v]);
-    point_leaf_[v] = AabbTree::NONE;
-  }
-}
+void FrontMesher::point_loses_face(Index v) { --front_count_[v]; }
 
 // The tet (a, b, c, p) on base face (a, b, c): face 3 is the base, faces 0..2 are new.
 Index FrontMesher::make_tet(Index base, Index p) {
@@ -181,10 +171,22 @@ void FrontMesher::gather(const Aabb& box) {
     near_faces_.push_back({g, b});
     return true;
   });
-  point_tree_.query(box, [&](std::int32_t q, const Aabb& b) {
-    near_points_.push_back({q, b});
-    return true;
-  });
+  // Every front point is a vertex of a front face, and a face holding a point in `box`
+  // overlaps `box`: the points in `box` are among the gathered faces' vertices.
+  if (point_mark_.size() < points_.size()) point_mark_.resize(points_.size() + points_.size() / 2 + 16, 0);
+  if (++gather_stamp_ == 0) {
+    std::fill(point_mark_.begin(), point_mark_.end(), 0);
+    gather_stamp_ = 1;
+  }
+  for (const Nearby& n : near_faces_)
+    for (Index v : faces_[n.id].v) {
+      if (point_mark_[v] == gather_stamp_) continue;
+      point_mark_[v] = gather_stamp_;
+      const Vec3& p = points_[v];
+      if (box.lo.x <= p.x && p.x <= box.hi.x && box.lo.y <= p.y && p.y <= box.hi.y && box.lo.z <= p.z &&
+          p.z <= box.hi.z)
+        near_points_.push_back({v, Aabb::of(p)});
+    }
 }
 
 bool FrontMesher::is_valid_tet(Index base, Index p) const {
@@ -202,6 +204,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   box.extend(P[c]);
   box.extend(P[p]);
 
+  const Index tv[4] = {a, b, c, p};
   for (const Nearby& n : near_faces_) {
     if (n.id == base || !n.box.overlaps(box)) continue;
     const FrontFace& f = faces_[n.id];
@@ -214,6 +217,27 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       if (geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[opposite[closing]]) <= 0) return false;
       continue;
     }
+    // Quick accept: a plane of the tet with every vertex of f that is not a tet vertex
+    // strictly outside, and no vertex of f at the tet vertex opposite the plane; then f
+    // meets the tet only in the vertices it shares with it.
+    bool separated = false;
+    for (int i = 0; i < 4 && !separated; ++i) {
+      const auto& lf = geometry::TET_FACES[i];
+      const Vec3 &q0 = P[tv[lf[0]]], &q1 = P[tv[lf[1]]], &q2 = P[tv[lf[2]]];
+      separated = true;
+      for (Index v : f.v) {
+        if (v == tv[i]) {
+          separated = false;
+          break;
+        }
+        if (v == tv[lf[0]] || v == tv[lf[1]] || v == tv[lf[2]]) continue;
+        if (geometry::orient3d(q0, q1, q2, P[v]) <= 0) {
+          separated = false;
+          break;
+        }
+      }
+    }
+    if (separated) continue;
     const Triangle other{f.v[0], f.v[1], f.v[2]};
     for (const Triangle& t : fresh)
       if (geometry::triangles_cross(P, t, other)) return false;

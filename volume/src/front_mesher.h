@@ -8,13 +8,14 @@
 // Records (DESIGN.md, "The advancing front in practice"):
 //   FrontFace   three ids, area, the tet behind it (NO_INDEX for an original boundary
 //               face) and its local face there, phase and failure count, alive flag,
-//               a stamp for lazy heap deletion, its leaf in the face tree;
+//               a stamp for lazy heap deletion;
 //   points      coordinates, the number of live front faces using each (a point with
-//               none left is never a candidate again), its leaf in the point tree;
+//               none left is never a candidate again);
 //   tets        four ids, four neighbours across faces 0..3 (face i opposite vertex i,
 //               NO_INDEX for none), alive flag (back-tracking deletes tets).
 // The heap holds (phase, area, face) with lazy deletion; a hash of the sorted id triple
-// finds the face a new tet closes; AABB trees find the faces and points near a candidate.
+// finds the face a new tet closes; an AABB tree finds the faces near a candidate, and the
+// front points near it are the vertices of those faces.
 #pragma once
 
 #include <cstdint>
@@ -48,7 +49,6 @@ struct FrontFace {
   bool alive = false;
   bool waiting = false;  // failed, and not retried until the front near it changes
   std::uint32_t stamp = 0;
-  std::int32_t leaf = AabbTree::NONE;
   double area = 0.0;
 };
 
@@ -130,7 +130,6 @@ class FrontMesher {
 
   std::vector<Vec3> points_;
   std::vector<std::int32_t> front_count_;
-  std::vector<std::int32_t> point_leaf_;
 
   std::vector<FrontFace> faces_;
   std::vector<Index> free_faces_;
@@ -143,7 +142,9 @@ class FrontMesher {
   std::vector<std::array<Index, 4>> neighbours_;
   std::vector<char> tet_alive_;
 
-  AabbTree face_tree_, point_tree_;
+  AabbTree face_tree_;
+  std::vector<std::uint32_t> point_mark_;  // gather(): stamp of the last gather that saw the point
+  std::uint32_t gather_stamp_ = 0;
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
   std::int8_t current_phase_ = GEOMETRY;                     // of the face being tried
   struct Nearby {
