@@ -93,26 +93,44 @@ struct SizeField::Impl {
     return out;
   }
 
-  // Step c: split face neighbours more than one level coarser, rippling outward.
+  // Descends from `at` toward (x, y, z) down to a leaf or to `level`, whichever first.
+  Located descend(Located at, std::int64_t x, std::int64_t y, std::int64_t z, int level) const {
+    while (cells[at.cell].child >= 0 && cells[at.cell].level < level) {
+      const std::int64_t half = std::int64_t{1} << (DEPTH - cells[at.cell].level - 1);
+      const bool bx = x >= at.ix + half, by = y >= at.iy + half, bz = z >= at.iz + half;
+      at.ix += bx ? half : 0;
+      at.iy += by ? half : 0;
+      at.iz += bz ? half : 0;
+      at.cell = cells[at.cell].child + (bx ? 1 : 0) + (by ? 2 : 0) + (bz ? 4 : 0);
+    }
+    return at;
+  }
+
+  // Step c: neighbours across a face differ by at most one level. One sweep from the
+  // finest level down: a leaf of level L splits every face neighbour coarser than L - 1
+  // down to L - 1; the cells this creates are coarser than L, so the sweep reaches them.
   void balance() {
-    std::vector<Located> work = all_leaves();
-    while (!work.empty()) {
-      const Located at = work.back();
-      work.pop_back();
-      if (cells[at.cell].child >= 0) continue;
-      const int level = cells[at.cell].level;
-      const std::int64_t s = std::int64_t{1} << (DEPTH - level);
-      const std::int64_t h = s / 2;
-      const std::int64_t probes[6][3] = {{at.ix - 1, at.iy + h, at.iz + h}, {at.ix + s, at.iy + h, at.iz + h},
-                                         {at.ix + h, at.iy - 1, at.iz + h}, {at.ix + h, at.iy + s, at.iz + h},
-                                         {at.ix + h, at.iy + h, at.iz - 1}, {at.ix + h, at.iy + h, at.iz + s}};
-      for (const auto& q : probes) {
-        if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= SPAN || q[1] >= SPAN || q[2] >= SPAN) continue;
-        const Located n = locate(q[0], q[1], q[2]);
-        if (cells[n.cell].level < level - 1) {
-          split(n.cell);
-          push_children(cells, n, work);
-          work.push_back(at);  // re-check: the neighbour may still be too coarse
+    std::vector<std::vector<Located>> by_level(DEPTH + 1);
+    for (const Located& at : all_leaves()) by_level[cells[at.cell].level].push_back(at);
+    std::vector<Located> children;
+    for (int level = max_level; level >= 2; --level) {
+      for (std::size_t k = 0; k < by_level[level].size(); ++k) {
+        const Located at = by_level[level][k];
+        const std::int64_t s = std::int64_t{1} << (DEPTH - level);
+        const std::int64_t h = s / 2;
+        const std::int64_t probes[6][3] = {{at.ix - 1, at.iy + h, at.iz + h}, {at.ix + s, at.iy + h, at.iz + h},
+                                           {at.ix + h, at.iy - 1, at.iz + h}, {at.ix + h, at.iy + s, at.iz + h},
+                                           {at.ix + h, at.iy + h, at.iz - 1}, {at.ix + h, at.iy + h, at.iz + s}};
+        for (const auto& q : probes) {
+          if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= SPAN || q[1] >= SPAN || q[2] >= SPAN) continue;
+          Located n = descend({0, 0, 0, 0}, q[0], q[1], q[2], level - 1);
+          while (cells[n.cell].level < level - 1) {
+            split(n.cell);
+            children.clear();
+            push_children(cells, n, children);
+            for (const Located& c : children) by_level[cells[c.cell].level].push_back(c);
+            n = descend(n, q[0], q[1], q[2], level - 1);
+          }
         }
       }
     }
@@ -148,11 +166,14 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
     const Vec3 a = P[t[0]], b = P[t[1]], c = P[t[2]];
     const double area = 0.5 * geometry::norm(geometry::cross(b - a, c - a));
     const Vec3 g = (a + b + c) / 3.0;
-    std::int32_t cell = m.locate(g);
-    while (m.cells[cell].level < DEPTH - 1 && std::pow(m.edge(m.cells[cell].level), 2) >= params.boundary_factor * area) {
-      m.split(cell);
-      cell = m.locate(g);
+    const std::int64_t gx = m.to_int(g.x, m.origin.x), gy = m.to_int(g.y, m.origin.y), gz = m.to_int(g.z, m.origin.z);
+    Located at = m.locate(gx, gy, gz);
+    while (m.cells[at.cell].level < DEPTH - 1 &&
+           std::pow(m.edge(m.cells[at.cell].level), 2) >= params.boundary_factor * area) {
+      m.split(at.cell);
+      at = m.descend(at, gx, gy, gz, m.cells[at.cell].level + 1);
     }
+    const std::int32_t cell = at.cell;
     const double leaf_edge = m.edge(m.cells[cell].level);
     largest_boundary_edge = std::max(largest_boundary_edge, leaf_edge);
     deepest_touched = std::max(deepest_touched, m.cells[cell].level);
