@@ -10,10 +10,18 @@
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/volume/improve.h"
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/validate.h"
 
 namespace crackmesh::app {
+
+void print_quality_row(const char* label, const geometry::QualityStats& q) {
+  std::printf("  %-10s %9lld tets  alpha avg %.4f min %.4f max %.4f  <0.1 %.3f%%  <0.2 %.3f%%  dihedral %.2f-%.2f deg\n",
+              label, static_cast<long long>(q.tets), q.alpha_mean, q.alpha_min, q.alpha_max,
+              100.0 * q.alpha_below_01 / std::max<double>(1, q.tets), 100.0 * q.alpha_below_02 / std::max<double>(1, q.tets),
+              q.dihedral_min, q.dihedral_max);
+}
 
 void add_volume(CLI::App& app, Command& run) {
   auto* cmd = app.add_subcommand("volume", "Fill a closed surface mesh with tetrahedra (advancing front)");
@@ -21,6 +29,7 @@ void add_volume(CLI::App& app, Command& run) {
     std::string input, output;
     double size = 0.0, max_size = 0.0;
     bool quiet = false;
+    bool improve = true;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("SURFACE", opt->input, "Closed surface (.stl .obj .off .mesh), normals out of the solid")->required();
@@ -30,6 +39,7 @@ void add_volume(CLI::App& app, Command& run) {
   cmd->add_option("--max-size", opt->max_size, "Largest edge length inside the volume (model units)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress and no summary");
+  cmd->add_flag("--improve,!--no-improve", opt->improve, "Smooth, flip and remesh bad tets after generation (default on)");
   cmd->callback([&run, opt] {
     run = [opt] {
       if (!geometry::is_volume_format(opt->output))
@@ -54,6 +64,9 @@ void add_volume(CLI::App& app, Command& run) {
         throw geometry::Error(e.code(), opt->input + ": " + e.what());
       }
       if (tty) std::fprintf(stderr, "\r%70s\r", "");
+      const geometry::QualityStats before = geometry::quality_stats(mesh);
+      volume::ImproveStats istats;
+      if (opt->improve) volume::improve(mesh, {}, &istats);
       const volume::ValidationReport report = volume::validate(mesh, surface);
       if (!report.ok())
         throw geometry::Error(geometry::ErrorCode::MeshingFailed,
@@ -74,9 +87,15 @@ void add_volume(CLI::App& app, Command& run) {
                     static_cast<long long>(stats.deleted_tets));
         std::printf("  candidate tets tested: %lld (%.1f per tet)\n", static_cast<long long>(stats.candidate_tests),
                     static_cast<double>(stats.candidate_tests) / std::max<double>(1, stats.tets));
-        std::printf("  quality: alpha mean %.4f min %.4f, %.3f%% below 0.1, %.3f%% below 0.2, dihedral %.2f-%.2f deg\n",
-                    q.alpha_mean, q.alpha_min, 100.0 * q.alpha_below_01 / std::max<double>(1, q.tets),
-                    100.0 * q.alpha_below_02 / std::max<double>(1, q.tets), q.dihedral_min, q.dihedral_max);
+        print_quality_row("generated", before);
+        if (opt->improve) {
+          print_quality_row("improved", q);
+          std::printf("  improvement %.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, "
+                      "%lld face flips, %lld cavities refilled\n",
+                      istats.seconds, static_cast<long long>(istats.smoothing_moves),
+                      static_cast<long long>(istats.optimisation_moves), static_cast<long long>(istats.edge_removals),
+                      static_cast<long long>(istats.face_flips), static_cast<long long>(istats.cavity_refills));
+        }
         std::printf("  validated: exact boundary conformity, positive orientation, volume error %.2e\n",
                     report.relative_volume_error);
         const auto ps = geometry::predicate_stats();

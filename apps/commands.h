@@ -14,5 +14,6 @@ void add_quality(CLI::App& app, Command& run);
 void add_convert(CLI::App& app, Command& run);
 void add_validate(CLI::App& app, Command& run);
 void add_volume(CLI::App& app, Command& run);
+void add_improve(CLI::App& app, Command& run);
 
 }  // namespace crackmesh::app

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   crackmesh::app::add_convert(app, run);
   crackmesh::app::add_validate(app, run);
   crackmesh::app::add_volume(app, run);
+  crackmesh::app::add_improve(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -6,6 +6,10 @@ add_library(volume
   src/front_mesher.cpp
   src/advancing_front.cpp
   src/backtracking.cpp
+  src/improver.cpp
+  src/smoothing.cpp
+  src/edge_removal.cpp
+  src/cavity_refill.cpp
 )
 add_library(crackmesh::volume ALIAS volume)
 target_include_directories(volume

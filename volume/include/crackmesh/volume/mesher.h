@@ -53,7 +53,7 @@ struct MesherStats {
 
 // Fills the closed surface `boundary` with tetrahedra. Several shells are allowed (voids,
 // disjoint solids); each connected set of tets becomes a region (0, 1, ... in the order
-// of their first boundary triangle), and the boundary keeps its patch ids.
+// in which their first tet was made), and the boundary keeps its patch ids.
 // Throws geometry::Error:
 //   InvalidMesh    the boundary is not closed, manifold and outward oriented, has
 //                  degenerate, duplicate or self-intersecting triangles, or points no

@@ -1,0 +1,97 @@
+// Mesh improvement: quality regressions per input (Mesh improvement issue), with the
+// invariants of validate after improvement and the boundary untouched.
+#include "crackmesh/volume/improve.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <unistd.h>
+
+#include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/quality.h"
+#include "crackmesh/volume/mesher.h"
+#include "crackmesh/volume/validate.h"
+#include "surfaces.h"
+
+using namespace crackmesh;
+using geometry::SurfaceMesh;
+
+namespace {
+
+struct Expect {
+  double alpha_mean, alpha_min, dihedral_min;
+};
+
+void improve_and_check(const char* name, const SurfaceMesh& s, const Expect& e) {
+  geometry::TetMesh mesh = volume::generate(s);
+  const auto before = geometry::quality_stats(mesh);
+  volume::ImproveStats stats;
+  volume::improve(mesh, {}, &stats);
+  const auto r = volume::validate(mesh, s);
+  EXPECT_TRUE(r.ok()) << name << ": " << r.describe();
+  EXPECT_EQ(mesh.boundary, s.triangles) << name;
+  const auto q = geometry::quality_stats(mesh);
+  EXPECT_EQ(q.alpha_below_01, 0) << name;
+  EXPECT_GE(q.alpha_mean, e.alpha_mean) << name;
+  EXPECT_GE(q.alpha_min, e.alpha_min) << name;
+  EXPECT_GE(q.dihedral_min, e.dihedral_min) << name;
+  EXPECT_GT(q.alpha_mean, before.alpha_mean) << name;
+  EXPECT_GT(stats.smoothing_moves + stats.edge_removals, 0) << name;
+}
+
+}  // namespace
+
+TEST(Improve, ProceduralInputs) {
+  improve_and_check("sphere", samples::sphere_surface({0, 0, 0}, 1.0, 3), {0.80, 0.3, 12.0});
+  improve_and_check("torus", samples::torus_surface(1.0, 0.35, 32, 14), {0.75, 0.2, 10.0});
+  SurfaceMesh cube_void = samples::box_surface({1, 1, 1}, 6, 6, 6);
+  SurfaceMesh c = samples::cylinder_surface({0.3, 0.25, 0.3}, {0.4, 0.5, 0.4}, 0.12, 0.55, 18);
+  samples::flip(c);
+  samples::append(cube_void, c, 6);
+  improve_and_check("cube_void", cube_void, {0.75, 0.15, 8.0});
+  improve_and_check("plate", samples::box_surface({20, 20, 1}, 40, 40, 2), {0.70, 0.15, 8.0});
+}
+
+TEST(Improve, KeepsRegionsAndNeverMixesThem) {
+  SurfaceMesh s = samples::box_surface({1, 1, 1}, 4, 4, 4);
+  samples::append(s, samples::sphere_surface({2.5, 0.5, 0.5}, 0.6, 2), 6);
+  geometry::TetMesh mesh = volume::generate(s);
+  volume::improve(mesh);
+  EXPECT_TRUE(volume::validate(mesh, s).ok());
+  geometry::Index box_region = -1, sphere_region = -1;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const bool in_box = mesh.points[mesh.tets[t][0]].x < 1.25;
+    geometry::Index& expected = in_box ? box_region : sphere_region;
+    if (expected < 0) expected = mesh.region[t];
+    EXPECT_EQ(mesh.region[t], expected);
+  }
+  EXPECT_NE(box_region, sphere_region);
+}
+
+TEST(Improve, Deterministic) {
+  const SurfaceMesh s = samples::sphere_surface({0, 0, 0}, 1.0, 2);
+  geometry::TetMesh a = volume::generate(s), b = volume::generate(s);
+  volume::improve(a);
+  volume::improve(b);
+  EXPECT_EQ(a.tets, b.tets);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(geometry::Vec3)), 0);
+}
+
+// The targets of the Mesh improvement issue on the benchmark surfaces (small size):
+// no tet below alpha 0.1, alpha mean >= 0.80 and min dihedral >= 12 degrees, except the
+// box graded 100:1, whose boundary triangles limit it (checked at 0.79 / 12).
+TEST(Improve, BenchmarkCorpusSmall) {
+  const std::string tool = std::string(CRACKMESH_SHARED_DIR) + "/tools/make_corpus.py";
+  if (!std::filesystem::exists(tool)) GTEST_SKIP() << "no " << tool;
+  const auto dir = std::filesystem::temp_directory_path() / ("crackmesh_icorpus_" + std::to_string(::getpid()));
+  const std::string cmd = "/usr/bin/python3 " + tool + " " + dir.string() + " --res s > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "make_corpus.py did not run";
+  for (const char* name : {"sphere", "torus", "cube_void", "bracket", "plate", "graded"}) {
+    const SurfaceMesh s = geometry::read_surface(dir / (std::string(name) + "_s.off"));
+    const bool graded = std::string(name) == "graded";
+    improve_and_check(name, s, {graded ? 0.79 : 0.80, 0.3, 12.0});
+  }
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,48 @@
+// crackmesh::volume — a-posteriori improvement of a tet mesh (paper 2.3, and beyond).
+//
+// Without moving a boundary point or changing a boundary face (crack faces included):
+//   * weighted Laplacian smoothing of interior points (paper eq. 2, phi = 0.5), a move
+//     kept only when no incident tet inverts (exact orient3d) or falls below a floor;
+//   * optimisation-based smoothing: an interior point of a bad tet moves to the position
+//     that maximises the worst radius ratio of its ball (pattern search);
+//   * topological improvement: edge removal (3-2 flips and their generalisation to rings
+//     of up to 7 tets, best triangulation by dynamic programming) and 2-3 face flips;
+//   * quality-driven local back-tracking (paper 2.3.2): a bad tet and its neighbours are
+//     deleted and the cavity refilled from a point of its kernel, when that is better;
+// interleaved `rounds` times (paper: five). "Bad" is a gamma outside [gamma_low,
+// gamma_high] (paper: 5.0 and 8.5 x 30) or a radius ratio below `alpha_target`.
+#pragma once
+
+#include <cstdint>
+
+#include "crackmesh/geometry/mesh.h"
+
+namespace crackmesh::volume {
+
+struct ImproveParams {
+  int rounds = 5;               // smoothing / back-tracking interleavings (paper: 5)
+  int smoothing_passes = 5;     // Laplacian passes per round (paper: 5)
+  double phi = 0.5;             // relaxation of eq. 2 (paper: 0.5)
+  double floor_alpha = 0.2;     // a smoothing move may not leave an incident tet below this (or below its old worst)
+  double gamma_low = 5.0;       // paper's bad range for gamma = S_rms^3 / V
+  double gamma_high = 8.48528137423857 * 30.0;
+  double alpha_target = 0.5;    // tets below this radius ratio are bad too (beyond the paper)
+};
+
+struct ImproveStats {
+  std::int64_t smoothing_moves = 0;
+  std::int64_t optimisation_moves = 0;
+  std::int64_t edge_removals = 0;
+  std::int64_t face_flips = 0;
+  std::int64_t cavity_refills = 0;
+  std::int64_t inserted_points = 0;
+  double seconds = 0.0;
+};
+
+// Improves `mesh` in place; its boundary triangles (mesh.boundary) and their points stay
+// exactly as they are, and every tet stays positively oriented. Regions are kept (an
+// operation never mixes tets of two regions). Points that end up unused are removed
+// (inserted points only; ids of points used by the boundary never change).
+void improve(geometry::TetMesh& mesh, const ImproveParams& params = {}, ImproveStats* stats = nullptr);
+
+}  // namespace crackmesh::volume

@@ -1,0 +1,71 @@
+// Quality-driven local back-tracking with element deletion (paper 2.3.2): a bad tet and
+// the tets across its faces are deleted and the cavity they leave is refilled by joining
+// its faces to a point of its kernel, when that raises the worst quality there.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "crackmesh/geometry/predicates.h"
+#include "crackmesh/geometry/quality.h"
+#include "improver.h"
+
+namespace crackmesh::volume::detail {
+
+bool Improver::refill_cavity(Index t) {
+  const Index region = mesh_.region[t];
+  std::vector<Index> cavity{t};
+  const Tet k = mesh_.tets[t];
+  for (const auto& lf : geometry::TET_FACES) {
+    const Index a = k[lf[0]], b = k[lf[1]], c = k[lf[2]];
+    if (is_boundary_face(a, b, c)) continue;
+    for (Index u : tets_with(a, b)) {
+      if (u == t || mesh_.region[u] != region) continue;
+      const Tet& w = mesh_.tets[u];
+      if (w[0] == c || w[1] == c || w[2] == c || w[3] == c) cavity.push_back(u);
+    }
+  }
+  // The cavity's boundary: tet faces not shared inside it, wound toward the inside.
+  std::map<std::array<Index, 3>, std::pair<int, Triangle>> faces;
+  double old_worst = HUGE_VAL;
+  for (Index u : cavity) {
+    const Tet& w = mesh_.tets[u];
+    old_worst = std::min(old_worst, quality(w));
+    for (const auto& lf : geometry::TET_FACES) {
+      const Triangle f{w[lf[0]], w[lf[2]], w[lf[1]]};  // outward reversed: the inside is positive
+      std::array<Index, 3> key = f;
+      std::sort(key.begin(), key.end());
+      auto& e = faces[key];
+      e.first += 1;
+      e.second = f;
+    }
+  }
+  std::vector<Triangle> hull;
+  for (const auto& [key, e] : faces)
+    if (e.first == 1) hull.push_back(e.second);
+  // Every point of the cavity must stay on its boundary (none may be left inside).
+  std::vector<Index> on_hull;
+  for (const Triangle& f : hull) on_hull.insert(on_hull.end(), f.begin(), f.end());
+  std::sort(on_hull.begin(), on_hull.end());
+  for (Index u : cavity)
+    for (Index v : mesh_.tets[u])
+      if (!std::binary_search(on_hull.begin(), on_hull.end(), v)) return false;
+  const std::optional<Vec3> p = find_kernel_point(mesh_.points, hull);
+  if (!p) return false;
+  double new_worst = HUGE_VAL;
+  for (const Triangle& f : hull) {
+    const auto& P = mesh_.points;
+    new_worst = std::min(new_worst, geometry::radius_ratio(P[f[0]], P[f[1]], P[f[2]], *p));
+  }
+  if (!(new_worst > old_worst + 1e-9)) return false;
+  const Index v = mesh_.nb_points();
+  mesh_.points.push_back(*p);
+  point_tets_.emplace_back();
+  fixed_.push_back(0);
+  for (Index u : cavity) kill_tet(u);
+  for (const Triangle& f : hull) add_tet({f[0], f[1], f[2], v}, region);
+  ++stats_.cavity_refills;
+  ++stats_.inserted_points;
+  return true;
+}
+
+}  // namespace crackmesh::volume::detail

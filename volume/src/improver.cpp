@@ -1,0 +1,193 @@
+// Mesh improvement: the driver and the records (see improver.h).
+#include "improver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "crackmesh/geometry/predicates.h"
+#include "crackmesh/geometry/quality.h"
+
+namespace crackmesh::volume {
+namespace detail {
+
+namespace {
+std::array<Index, 3> sorted3(Index a, Index b, Index c) {
+  std::array<Index, 3> k{a, b, c};
+  std::sort(k.begin(), k.end());
+  return k;
+}
+}  // namespace
+
+std::optional<Vec3> find_kernel_point(const std::vector<Vec3>& points, const std::vector<Triangle>& faces) {
+  struct Plane {
+    Vec3 n;
+    double d;
+  };
+  std::vector<Plane> planes;
+  Vec3 x{};
+  double scale = 0.0;
+  std::vector<Index> verts;
+  for (const Triangle& f : faces) {
+    const Vec3 a = points[f[0]], b = points[f[1]], c = points[f[2]];
+    const Vec3 n = geometry::normalized(cross(b - a, c - a));
+    planes.push_back({n, dot(n, a)});
+    scale = std::max(scale, std::max({distance(a, b), distance(b, c), distance(c, a)}));
+    verts.insert(verts.end(), f.begin(), f.end());
+  }
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  for (Index v : verts) x += points[v];
+  x = x / static_cast<double>(verts.size());
+  double step = 0.2 * scale;
+  Vec3 best = x;
+  double best_margin = -HUGE_VAL;
+  for (int it = 0; it < 300 && step > 1e-6 * scale; ++it) {
+    std::size_t worst = 0;
+    double margin = HUGE_VAL;
+    for (std::size_t k = 0; k < planes.size(); ++k) {
+      const double m = dot(planes[k].n, x) - planes[k].d;
+      if (m < margin) margin = m, worst = k;
+    }
+    if (margin > best_margin) {
+      best_margin = margin;
+      best = x;
+    } else {
+      step *= 0.7;
+    }
+    x = best + step * planes[worst].n;
+  }
+  for (const Triangle& f : faces)
+    if (geometry::orient3d(points[f[0]], points[f[1]], points[f[2]], best) <= 0) return std::nullopt;
+  return best;
+}
+
+Improver::Improver(geometry::TetMesh& mesh, const ImproveParams& params, ImproveStats& stats)
+    : mesh_(mesh), params_(params), stats_(stats), nb_original_points_(mesh.nb_points()) {
+  alive_.assign(mesh.tets.size(), 1);
+  point_tets_.resize(mesh.points.size());
+  for (Index t = 0; t < mesh.nb_tets(); ++t)
+    for (Index v : mesh.tets[t]) point_tets_[v].push_back(t);
+  fixed_.assign(mesh.points.size(), 0);
+  for (const Triangle& f : mesh.boundary) {
+    for (Index v : f) fixed_[v] = 1;
+    boundary_faces_.insert(sorted3(f[0], f[1], f[2]));
+  }
+}
+
+double Improver::quality(const Tet& t) const {
+  const auto& P = mesh_.points;
+  return geometry::radius_ratio(P[t[0]], P[t[1]], P[t[2]], P[t[3]]);
+}
+
+bool Improver::is_bad(Index t) const {
+  const auto& P = mesh_.points;
+  const Tet& k = mesh_.tets[t];
+  if (quality(k) < params_.alpha_target) return true;
+  const double g = geometry::gamma_measure(P[k[0]], P[k[1]], P[k[2]], P[k[3]]);
+  return g < params_.gamma_low || g > params_.gamma_high;
+}
+
+bool Improver::positive(const Tet& t) const {
+  const auto& P = mesh_.points;
+  return geometry::orient3d(P[t[0]], P[t[1]], P[t[2]], P[t[3]]) > 0;
+}
+
+Index Improver::add_tet(const Tet& t, Index region) {
+  const Index id = mesh_.nb_tets();
+  mesh_.tets.push_back(t);
+  mesh_.region.push_back(region);
+  alive_.push_back(1);
+  for (Index v : t) point_tets_[v].push_back(id);
+  return id;
+}
+
+void Improver::kill_tet(Index t) {
+  alive_[t] = 0;
+  for (Index v : mesh_.tets[t]) {
+    auto& list = point_tets_[v];
+    list.erase(std::find(list.begin(), list.end(), t));
+  }
+}
+
+std::vector<Index> Improver::tets_with(Index a, Index b) const {
+  std::vector<Index> out;
+  for (Index t : point_tets_[a]) {
+    const Tet& k = mesh_.tets[t];
+    if (k[0] == b || k[1] == b || k[2] == b || k[3] == b) out.push_back(t);
+  }
+  return out;
+}
+
+bool Improver::is_boundary_face(Index a, Index b, Index c) const {
+  return boundary_faces_.count(sorted3(a, b, c)) > 0;
+}
+
+void Improver::run() {
+  for (int round = 0; round < params_.rounds; ++round) {
+    // Smoothing with validity checks (paper 2.3.1).
+    for (int pass = 0; pass < params_.smoothing_passes; ++pass) {
+      std::int64_t moved = 0;
+      for (Index v = 0; v < mesh_.nb_points(); ++v)
+        if (!fixed_[v] && !point_tets_[v].empty() && smooth_laplacian(v)) ++moved;
+      stats_.smoothing_moves += moved;
+      if (moved == 0) break;
+    }
+    // Quality evaluation and local improvement of the bad tets, worst first (2.3.2).
+    std::vector<std::pair<double, Index>> bad;
+    for (Index t = 0; t < mesh_.nb_tets(); ++t)
+      if (alive_[t] && is_bad(t)) bad.push_back({quality(mesh_.tets[t]), t});
+    std::sort(bad.begin(), bad.end());
+    if (bad.empty()) break;
+    for (const auto& [q, t] : bad) {
+      if (!alive_[t] || !is_bad(t)) continue;
+      const Tet k = mesh_.tets[t];
+      bool done = false;
+      for (const auto& e : geometry::TET_EDGES)
+        if (!done && alive_[t]) done = remove_edge(k[e[0]], k[e[1]]);
+      for (int f = 0; f < 4 && !done && alive_[t]; ++f) done = flip_face(t, f);
+      for (int i = 0; i < 4 && !done && alive_[t]; ++i)
+        if (!fixed_[k[i]]) done = smooth_optimise(k[i]) && !is_bad(t);
+      if (!done && alive_[t]) refill_cavity(t);
+    }
+  }
+  // Compact: drop dead tets and inserted points nothing uses any more.
+  std::vector<Index> used(mesh_.points.size(), 0);
+  std::vector<Tet> tets;
+  std::vector<Index> region;
+  for (Index t = 0; t < mesh_.nb_tets(); ++t)
+    if (alive_[t]) {
+      tets.push_back(mesh_.tets[t]);
+      region.push_back(mesh_.region[t]);
+      for (Index v : mesh_.tets[t]) used[v] = 1;
+    }
+  for (const Triangle& f : mesh_.boundary)
+    for (Index v : f) used[v] = 1;
+  std::vector<Index> new_id(mesh_.points.size(), geometry::NO_INDEX);
+  std::vector<Vec3> points;
+  for (Index v = 0; v < mesh_.nb_points(); ++v)
+    if (used[v] || v < nb_original_points_) {
+      new_id[v] = static_cast<Index>(points.size());
+      points.push_back(mesh_.points[v]);
+    }
+  for (Tet& k : tets)
+    for (Index& v : k) v = new_id[v];
+  for (Triangle& f : mesh_.boundary)
+    for (Index& v : f) v = new_id[v];
+  mesh_.points = std::move(points);
+  mesh_.tets = std::move(tets);
+  mesh_.region = std::move(region);
+}
+
+}  // namespace detail
+
+void improve(geometry::TetMesh& mesh, const ImproveParams& params, ImproveStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ImproveStats local;
+  ImproveStats& s = stats ? *stats : local;
+  s = ImproveStats{};
+  detail::Improver(mesh, params, s).run();
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace crackmesh::volume

@@ -1,0 +1,70 @@
+// Private: the mutable state of mesh improvement (improve.h) and its local operations.
+//
+// Tets keep their slot ids with an alive flag (tombstones, compacted at the end); each
+// point lists its alive tets, which is all the adjacency the operations need: the tets
+// around an edge are those in both endpoints' lists, the two tets of a face those in all
+// three. Boundary points (the points of the boundary triangles) never move, boundary
+// faces are never removed; an operation never mixes regions.
+#pragma once
+
+#include <optional>
+#include <unordered_set>
+#include <vector>
+
+#include "crackmesh/geometry/mesh.h"
+#include "crackmesh/volume/improve.h"
+
+namespace crackmesh::volume::detail {
+
+using geometry::Index;
+using geometry::Tet;
+using geometry::Triangle;
+using geometry::Vec3;
+
+// A point from which every face of a closed polyhedron is seen from its inner side:
+// orient3d(f0, f1, f2, p) > 0 for each face (f0, f1, f2) (faces wound toward the
+// inside). Searched from the vertex centroid by steps toward the worst face.
+std::optional<Vec3> find_kernel_point(const std::vector<Vec3>& points, const std::vector<Triangle>& faces);
+
+class Improver {
+ public:
+  Improver(geometry::TetMesh& mesh, const ImproveParams& params, ImproveStats& stats);
+  void run();
+
+ private:
+  // ---- Records (improver.cpp) ----
+  double quality(const Tet& t) const;
+  bool is_bad(Index t) const;
+  bool positive(const Tet& t) const;
+  Index add_tet(const Tet& t, Index region);
+  void kill_tet(Index t);
+  std::vector<Index> tets_with(Index a, Index b) const;
+  bool is_boundary_face(Index a, Index b, Index c) const;
+
+  // ---- Operations (one file each) ----
+  bool smooth_laplacian(Index v);        // smoothing.cpp
+  bool smooth_optimise(Index v);         // smoothing.cpp
+  bool remove_edge(Index a, Index b);    // edge_removal.cpp
+  bool flip_face(Index t, int local);    // edge_removal.cpp
+  bool refill_cavity(Index t);           // cavity_refill.cpp
+  double ball_min_quality(Index v, const Vec3& at, bool& valid) const;
+
+  geometry::TetMesh& mesh_;
+  const ImproveParams& params_;
+  ImproveStats& stats_;
+  Index nb_original_points_;  // points kept whatever happens (inserted ones may go)
+  std::vector<char> alive_;
+  std::vector<std::vector<Index>> point_tets_;
+  std::vector<char> fixed_;
+  struct TripleHash {
+    std::size_t operator()(const std::array<Index, 3>& k) const {
+      std::uint64_t h = static_cast<std::uint64_t>(k[0]) * 0x9E3779B97F4A7C15ull;
+      h ^= (static_cast<std::uint64_t>(k[1]) + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full;
+      h ^= (static_cast<std::uint64_t>(k[2]) + 0x85EBCA77C2B2AE63ull) * 0x165667B19E3779F9ull;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  std::unordered_set<std::array<Index, 3>, TripleHash> boundary_faces_;  // sorted triples
+};
+
+}  // namespace crackmesh::volume::detail

@@ -1,0 +1,88 @@
+// Smoothing of interior points: Laplacian with validity checks (paper 2.3.1, eq. 2) and
+// optimisation of a point's worst incident tet.
+#include <algorithm>
+#include <cmath>
+
+#include "crackmesh/geometry/predicates.h"
+#include "crackmesh/geometry/quality.h"
+#include "improver.h"
+
+namespace crackmesh::volume::detail {
+
+// The worst radius ratio of v's tets with v moved to `at`; valid is false when one of
+// them would not be positively oriented (exact test).
+double Improver::ball_min_quality(Index v, const Vec3& at, bool& valid) const {
+  const auto& P = mesh_.points;
+  double worst = HUGE_VAL;
+  valid = true;
+  for (Index t : point_tets_[v]) {
+    Vec3 q[4];
+    for (int i = 0; i < 4; ++i) q[i] = mesh_.tets[t][i] == v ? at : P[mesh_.tets[t][i]];
+    if (geometry::orient3d(q[0], q[1], q[2], q[3]) <= 0) {
+      valid = false;
+      return 0.0;
+    }
+    worst = std::min(worst, geometry::radius_ratio(q[0], q[1], q[2], q[3]));
+  }
+  return worst;
+}
+
+bool Improver::smooth_laplacian(Index v) {
+  // Eq. 2 with unit weights over the points connected to v.
+  const auto& P = mesh_.points;
+  Vec3 sum{};
+  int count = 0;
+  for (Index t : point_tets_[v])
+    for (Index u : mesh_.tets[t])
+      if (u != v) {
+        sum += P[u];
+        ++count;
+      }
+  if (count == 0) return false;
+  const Vec3 target = P[v] + params_.phi * (sum / static_cast<double>(count) - P[v]);
+  bool valid;
+  const double before = ball_min_quality(v, P[v], valid);
+  const double after = ball_min_quality(v, target, valid);
+  if (!valid || after < std::min(before, params_.floor_alpha)) return false;
+  mesh_.points[v] = target;
+  return true;
+}
+
+bool Improver::smooth_optimise(Index v) {
+  // Pattern search on the worst radius ratio of the ball.
+  const auto& P = mesh_.points;
+  double length = 0.0;
+  int count = 0;
+  for (Index t : point_tets_[v])
+    for (Index u : mesh_.tets[t])
+      if (u != v) {
+        length += distance(P[u], P[v]);
+        ++count;
+      }
+  if (count == 0) return false;
+  double step = 0.1 * length / count;
+  bool valid;
+  Vec3 best = P[v];
+  double best_q = ball_min_quality(v, best, valid);
+  const double start_q = best_q;
+  static const Vec3 dirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int it = 0; it < 40 && step > 1e-4 * length / count; ++it) {
+    bool improved = false;
+    for (const Vec3& d : dirs) {
+      const Vec3 trial = best + step * d;
+      const double q = ball_min_quality(v, trial, valid);
+      if (valid && q > best_q) {
+        best_q = q;
+        best = trial;
+        improved = true;
+      }
+    }
+    if (!improved) step *= 0.5;
+  }
+  if (best_q <= start_q) return false;
+  mesh_.points[v] = best;
+  ++stats_.optimisation_moves;
+  return true;
+}
+
+}  // namespace crackmesh::volume::detail
