@@ -10,7 +10,9 @@ tets, meshing seconds as each tool reports them, tets/s, peak resident memory of
 process (bytes per tet) and quality from shared/tools/meshcheck.py (alpha mean / min,
 % alpha < 0.1, min dihedral), plus whether the boundary was kept exactly. Then, per tool
 and case over the resolutions, the exponent p of time = C N^p log N (least squares), as
-section 4 of the paper does. Run by hand; the figures go in the closing notes.
+section 4 of the paper does. For crackmesh, "seconds" and tets/s are generation alone
+(octree + front) and "+improve" adds the improvement stage; the peers' times include their
+own optimisation. Run by hand; the figures go in the closing notes.
 """
 import argparse
 import json
@@ -58,7 +60,9 @@ def run_tool(tool, case, res, corpus, work, build, info):
         out, rc, kb, wall = sh([os.path.join(build, "apps/crackmesh"), "volume", base + ".off", "-o", out_mesh])
         m1 = re.search(r"octree ([\d.]+) s", out)
         m2 = re.search(r"front ([\d.]+) s", out)
+        m3 = re.search(r"improvement ([\d.]+) s", out)
         seconds = float(m1.group(1)) + float(m2.group(1)) if m1 and m2 else float("nan")
+        improve_seconds = float(m3.group(1)) if m3 else 0.0
     elif tool == "tetgen":
         src = os.path.join(work, "%s_%s.smesh" % (case, res))
         subprocess.run(["cp", base + ".smesh", src], check=True)
@@ -80,7 +84,10 @@ def run_tool(tool, case, res, corpus, work, build, info):
         seconds = float(m.group(1)) if m else float("nan")
     else:
         raise SystemExit("unknown tool " + tool)
-    row = {"tool": tool, "case": case, "res": res, "ok": rc == 0, "seconds": seconds, "wall": wall, "peak_kb": kb}
+    if tool != "crackmesh":
+        improve_seconds = 0.0  # the peers' times include their own optimisation
+    row = {"tool": tool, "case": case, "res": res, "ok": rc == 0, "seconds": seconds, "wall": wall, "peak_kb": kb,
+           "improve_seconds": improve_seconds}
     if rc != 0:
         row["error"] = out.strip().splitlines()[-1] if out.strip() else "exit %d" % rc
         return row
@@ -91,6 +98,8 @@ def run_tool(tool, case, res, corpus, work, build, info):
         row.update(tets=d["tets"], alpha_mean=d["alpha_mean"], alpha_min=d["alpha_min"],
                    below01=d["alpha_lt_0.1"], dihedral_min=d["dihedral_min_deg"], conforming=d.get("conforming"))
         row["tets_per_s"] = d["tets"] / seconds if seconds > 0 else float("nan")
+        total = seconds + improve_seconds
+        row["tets_per_s_with_improvement"] = d["tets"] / total if total > 0 else float("nan")
         row["bytes_per_tet"] = kb * 1024.0 / d["tets"]
     return row
 
@@ -127,8 +136,9 @@ def main():
     work = os.path.join(a.corpus, "out")
     os.makedirs(work, exist_ok=True)
     rows = []
-    hdr = "%-9s %-9s %-3s %9s %8s %9s %8s %7s %7s %7s %6s %6s" % (
-        "case", "tool", "res", "tets", "seconds", "tets/s", "B/tet", "a_mean", "a_min", "%a<.1", "dmin", "conf")
+    hdr = "%-9s %-9s %-3s %9s %8s %9s %9s %8s %7s %7s %7s %6s %6s" % (
+        "case", "tool", "res", "tets", "seconds", "tets/s", "+improve", "B/tet", "a_mean", "a_min", "%a<.1", "dmin",
+        "conf")
     print(hdr)
     for case in cases:
         for r in res:
@@ -138,8 +148,9 @@ def main():
                 if not row["ok"] or "tets" not in row:
                     print("%-9s %-9s %-3s FAILED %s" % (case, tool, r, row.get("error", "")))
                     continue
-                print("%-9s %-9s %-3s %9d %8.3f %9.0f %8.0f %7.3f %7.3f %7.3f %6.1f %6s" % (
-                    case, tool, r, row["tets"], row["seconds"], row["tets_per_s"], row["bytes_per_tet"],
+                print("%-9s %-9s %-3s %9d %8.3f %9.0f %9.0f %8.0f %7.3f %7.3f %7.3f %6.1f %6s" % (
+                    case, tool, r, row["tets"], row["seconds"], row["tets_per_s"], row["tets_per_s_with_improvement"],
+                    row["bytes_per_tet"],
                     row["alpha_mean"], row["alpha_min"], 100 * row["below01"], row["dihedral_min"],
                     "yes" if row["conforming"] else "NO"))
                 sys.stdout.flush()

@@ -21,7 +21,7 @@ namespace crackmesh::volume {
 namespace detail {
 namespace {
 
-constexpr double IDEAL_HEIGHT = 0.816496580927726;  // height of the regular tet of unit edge
+constexpr double IDEAL_HEIGHT = 1.0;  // paper 2.2.1: the ideal point lies one octree size above the centroid
 
 double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   // Closest point on a triangle by regions (floating point; a sizing decision only).

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
 #include <vector>
 
 #include "crackmesh/geometry/error.h"
@@ -34,7 +35,8 @@ struct SizeField::Impl {
   std::vector<Cell> cells;
   Vec3 origin;
   double root_edge = 1.0;
-  double scale = 1.0;  // target size = scale x leaf edge
+  double scale = 1.0;  // target size = scale x leaf edge, for leaves no triangle refined
+  std::vector<float> leaf_size;  // per cell: the target size of a leaf (model units)
   SizeFieldParams params;
   std::size_t leaves = 1;
   int max_level = 0;
@@ -162,6 +164,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   double largest_boundary_edge = 0.0;
   std::vector<double> ratios;
   ratios.reserve(boundary.triangles.size());
+  std::vector<std::pair<std::int32_t, double>> leaf_of_face;
   for (const auto& t : boundary.triangles) {
     const Vec3 a = P[t[0]], b = P[t[1]], c = P[t[2]];
     const double area = 0.5 * geometry::norm(geometry::cross(b - a, c - a));
@@ -169,7 +172,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
     const std::int64_t gx = m.to_int(g.x, m.origin.x), gy = m.to_int(g.y, m.origin.y), gz = m.to_int(g.z, m.origin.z);
     Located at = m.locate(gx, gy, gz);
     while (m.cells[at.cell].level < DEPTH - 1 &&
-           std::pow(m.edge(m.cells[at.cell].level), 2) >= params.boundary_factor * area) {
+           std::pow(m.edge(m.cells[at.cell].level), 2) * params.boundary_factor >= area) {
       m.split(at.cell);
       at = m.descend(at, gx, gy, gz, m.cells[at.cell].level + 1);
     }
@@ -179,6 +182,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
     deepest_touched = std::max(deepest_touched, m.cells[cell].level);
     const double mean_edge = (geometry::distance(a, b) + geometry::distance(b, c) + geometry::distance(c, a)) / 3.0;
     ratios.push_back(mean_edge / leaf_edge);
+    leaf_of_face.push_back({cell, mean_edge});
   }
   // Step b: no cell larger than the largest boundary cell (cells outside the boundary's
   // bounding box hold no element and stay as they are).
@@ -201,6 +205,64 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   m.balance();
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
   m.scale = ratios[ratios.size() / 2];
+  // Sizes per leaf. Leaves holding triangle centroids take the triangles' mean edge, so
+  // the size at the boundary is the boundary's own rather than a power of two; from them
+  // the size grows by at most `grading` per unit distance (Dijkstra over face-adjacent
+  // leaves), up to the paper's interior limit: the calibrated size of the largest
+  // boundary cell (step b).
+  const double cap = m.scale * largest_boundary_edge;
+  std::vector<double> size(m.cells.size(), HUGE_VAL);
+  std::vector<double> sum(m.cells.size(), 0.0);
+  std::vector<int> count(m.cells.size(), 0);
+  for (const auto& [cell, edge] : leaf_of_face) {
+    sum[cell] += edge;
+    count[cell] += 1;
+  }
+  std::vector<Located> leaves = m.all_leaves();
+  std::vector<std::int32_t> slot(m.cells.size(), -1);  // cell -> index in leaves
+  for (std::size_t k = 0; k < leaves.size(); ++k) slot[leaves[k].cell] = static_cast<std::int32_t>(k);
+  using Entry = std::pair<double, std::int32_t>;  // (size, leaf index)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  for (std::size_t k = 0; k < leaves.size(); ++k) {
+    const std::int32_t c = leaves[k].cell;
+    if (count[c] > 0) {
+      size[c] = std::min(cap, sum[c] / count[c]);
+      queue.push({size[c], static_cast<std::int32_t>(k)});
+    }
+  }
+  const double unit = m.root_edge / static_cast<double>(SPAN);
+  auto cell_centre = [&](const Located& at) {
+    const double half = 0.5 * m.edge(m.cells[at.cell].level);
+    return m.origin + unit * Vec3{double(at.ix), double(at.iy), double(at.iz)} + Vec3{half, half, half};
+  };
+  while (!queue.empty()) {
+    const auto [h, k] = queue.top();
+    queue.pop();
+    const Located at = leaves[k];
+    if (h > size[at.cell]) continue;
+    const std::int64_t s = std::int64_t{1} << (DEPTH - m.cells[at.cell].level);
+    const std::int64_t q1 = s / 4, q3 = 3 * s / 4;
+    const Vec3 c0 = cell_centre(at);
+    // Probe the four quadrants of each face: neighbours may be one level finer.
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side)
+        for (int quad = 0; quad < 4; ++quad) {
+          std::int64_t q[3] = {at.ix, at.iy, at.iz};
+          q[axis] += side ? s : -1;
+          q[(axis + 1) % 3] += (quad & 1) ? q3 : q1;
+          q[(axis + 2) % 3] += (quad & 2) ? q3 : q1;
+          if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= SPAN || q[1] >= SPAN || q[2] >= SPAN) continue;
+          const Located n = m.locate(q[0], q[1], q[2]);
+          const double candidate = std::min(cap, h + params.grading * distance(c0, cell_centre(n)));
+          if (candidate < size[n.cell]) {
+            size[n.cell] = candidate;
+            queue.push({candidate, slot[n.cell]});
+          }
+        }
+  }
+  m.leaf_size.assign(m.cells.size(), 0.0f);
+  for (const Located& at : leaves)
+    m.leaf_size[at.cell] = static_cast<float>(size[at.cell] == HUGE_VAL ? cap : size[at.cell]);
 }
 
 SizeField::~SizeField() = default;
@@ -209,7 +271,7 @@ SizeField& SizeField::operator=(SizeField&&) noexcept = default;
 
 double SizeField::size(const Vec3& p) const {
   const Impl& m = *impl_;
-  double h = m.scale * m.edge(m.cells[m.locate(p)].level);
+  double h = m.leaf_size[m.locate(p)];
   if (m.params.size_function) h = std::min(h, m.params.size_function(p));
   if (m.params.max_size > 0.0) h = std::min(h, m.params.max_size);
   if (m.params.min_size > 0.0) h = std::max(h, m.params.min_size);

@@ -2,14 +2,21 @@
 //
 // Built from the boundary triangles in the paper's three steps:
 //   a. the root cube spans the largest coordinate range of the boundary; the cell holding
-//      each boundary face's centroid is split until its face area is below
-//      `boundary_factor` (0.4) times the triangle's area;
+//      each boundary face's centroid is split while its face area is at least the
+//      triangle's area divided by `boundary_factor` (0.4). The paper gives the factor "to
+//      avoid excessive refinement" and uses the cell size as the height of the ideal
+//      point, which this reading makes about the height of a regular tet on the triangle
+//      (cell edge 0.5 to 1.0 times the triangle's edge); the other reading (stop below
+//      0.4 times the area) would give cells of a third of the triangle's edge and
+//      sixteen octree cells per tet;
 //   b. every cell larger than the largest cell touched in step a is split, so no interior
 //      cell is bigger than the largest boundary cell;
 //   c. neighbouring cells (sharing a face) are balanced to differ by at most one level.
-// size(p) is the target edge length at p: the edge of the leaf holding p times a factor
-// calibrated so that, at the boundary, it equals the boundary triangles' edge length
-// (median over the triangles), then limited by the user's maximum / minimum size and
+// size(p) is the target edge length at p, constant over each leaf: in a leaf holding
+// triangle centroids, the mean edge length of those triangles; elsewhere it grows from
+// those leaves by at most `grading` per unit distance, up to the paper's interior limit
+// (the size of the largest boundary cell, cell edges mapped to sizes by the median ratio
+// of triangle edge to cell edge); then limited by the user's maximum / minimum size and
 // size function.
 #pragma once
 
@@ -21,7 +28,8 @@
 namespace crackmesh::volume {
 
 struct SizeFieldParams {
-  double boundary_factor = 0.4;  // step a: stop when cell face area < factor x triangle area
+  double boundary_factor = 0.4;  // step a: split while cell face area >= triangle area / factor
+  double grading = 0.3;          // largest growth of the size per unit distance (dimensionless)
   double max_size = 0.0;         // model units; 0: no maximum
   double min_size = 0.0;         // model units; 0: no minimum
   // Optional user size (model units) at a point; the field takes the smaller value.
