@@ -13,7 +13,8 @@ function(crackmesh_test name)
   target_compile_definitions(${name} PRIVATE
     CRACKMESH_SHARED_DIR="${CRACKMESH_SHARED_DIR}"
     CRACKMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CRACKMESH_BIN="$<TARGET_FILE:crackmesh>")
+    CRACKMESH_BIN="$<TARGET_FILE:crackmesh>"
+    CRACKMESH_MAKE_SURFACE="$<TARGET_FILE:make_surface>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -32,4 +33,4 @@ crackmesh_test(surface_tests surface/surface_test.cpp)
 crackmesh_test(cracks_tests cracks/crack_spec_test.cpp)
 crackmesh_test(app_tests apps/cli_test.cpp apps/interop_test.cpp)
 target_link_libraries(app_tests PRIVATE nlohmann_json::nlohmann_json)
-add_dependencies(app_tests crackmesh)
+add_dependencies(app_tests crackmesh make_surface)

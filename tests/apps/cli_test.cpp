@@ -143,3 +143,31 @@ TEST(Cli, ConvertAndValidate) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(geometry::read_surface(d / "s.stl").nb_triangles(), 6 * 4 * 4 * 2);
 }
+
+TEST(Cli, VolumeMeshesValidatesAndWrites) {
+  TempDir d;
+  const std::string surf = (d / "box.off").string(), out = (d / "box.msh").string();
+  ASSERT_EQ(run_command(std::string(CRACKMESH_MAKE_SURFACE) + " box " + surf + " 4").exit_code, 0);
+  const auto r = run_command(BIN + " volume " + surf + " -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("validated: exact boundary conformity"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("improved"), std::string::npos) << r.output;
+  const auto mesh = geometry::read_volume(out);
+  EXPECT_EQ(geometry::quality_stats(mesh).alpha_below_01, 0);
+  EXPECT_EQ(run_command(BIN + " validate " + out + " --surface " + surf).exit_code, 0);
+  // improve on an existing mesh keeps it valid
+  const auto i = run_command(BIN + " improve " + out + " -o " + (d / "again.vtu").string());
+  EXPECT_EQ(i.exit_code, 0) << i.output;
+}
+
+TEST(Cli, VolumeRefusesABadSurfaceAndWritesNothing) {
+  TempDir d;
+  test::write_text(d / "open.off", "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n");
+  auto r = run_command(BIN + " volume " + (d / "open.off").string() + " -o " + (d / "x.msh").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("open.off: the boundary cannot be meshed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("open edge ("), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(d / "x.msh"));
+  EXPECT_EQ(run_command(BIN + " volume " + (d / "open.off").string() + " -o x.stl").exit_code, 1);
+  EXPECT_EQ(run_command(BIN + " volume " + (d / "open.off").string() + " -o x.msh --size -1").exit_code, 2);
+}
