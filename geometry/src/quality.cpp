@@ -29,7 +29,7 @@ TetFrame frame(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return f;
 }
 
-bool is_zero(const TetFrame& f) { return std::fabs(f.det / 6.0) <= 1e-12 * std::pow(f.s2_mean, 1.5); }
+bool is_zero(const TetFrame& f) { return std::fabs(f.det / 6.0) <= 1e-12 * (f.s2_mean * std::sqrt(f.s2_mean)); }
 
 double alpha_of(const TetFrame& f, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   if (is_zero(f)) return 0.0;
@@ -59,7 +59,7 @@ double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) 
 double gamma_measure(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const TetFrame f = frame(a, b, c, d);
   if (is_zero(f)) return std::numeric_limits<double>::infinity();
-  return std::pow(f.s2_mean, 1.5) / (std::fabs(f.det) / 6.0);
+  return (f.s2_mean * std::sqrt(f.s2_mean)) / (std::fabs(f.det) / 6.0);
 }
 
 TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -69,7 +69,7 @@ TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
   q.is_zero_volume = is_zero(f);
   q.alpha = alpha_of(f, a, b, c, d);
   q.gamma = q.is_zero_volume ? std::numeric_limits<double>::infinity()
-                             : std::pow(f.s2_mean, 1.5) / std::fabs(q.volume);
+                             : (f.s2_mean * std::sqrt(f.s2_mean)) / std::fabs(q.volume);
   // Outward normals of the four faces (for det > 0), face i opposite vertex i.
   const Vec3 n[4] = {cross(c - b, d - b), cross(f.e3, f.e2), cross(f.e1, f.e3), cross(f.e2, f.e1)};
   const double len[4] = {norm(n[0]), norm(n[1]), norm(n[2]), norm(n[3])};

@@ -65,6 +65,8 @@ std::optional<Vec3> find_kernel_point(const std::vector<Vec3>& points, const std
 Improver::Improver(geometry::TetMesh& mesh, const ImproveParams& params, ImproveStats& stats)
     : mesh_(mesh), params_(params), stats_(stats), nb_original_points_(mesh.nb_points()) {
   alive_.assign(mesh.tets.size(), 1);
+  tet_quality_.resize(mesh.tets.size());
+  for (Index t = 0; t < mesh.nb_tets(); ++t) tet_quality_[t] = static_cast<float>(quality(mesh.tets[t]));
   point_tets_.resize(mesh.points.size());
   for (Index t = 0; t < mesh.nb_tets(); ++t)
     for (Index v : mesh.tets[t]) point_tets_[v].push_back(t);
@@ -83,7 +85,7 @@ double Improver::quality(const Tet& t) const {
 bool Improver::is_bad(Index t) const {
   const auto& P = mesh_.points;
   const Tet& k = mesh_.tets[t];
-  if (quality(k) < params_.alpha_target) return true;
+  if (tet_quality_[t] < params_.alpha_target) return true;
   const double g = geometry::gamma_measure(P[k[0]], P[k[1]], P[k[2]], P[k[3]]);
   return g < params_.gamma_low || g > params_.gamma_high;
 }
@@ -98,6 +100,7 @@ Index Improver::add_tet(const Tet& t, Index region) {
   mesh_.tets.push_back(t);
   mesh_.region.push_back(region);
   alive_.push_back(1);
+  tet_quality_.push_back(static_cast<float>(quality(t)));
   for (Index v : t) point_tets_[v].push_back(id);
   return id;
 }
@@ -136,7 +139,7 @@ void Improver::run() {
     // Quality evaluation and local improvement of the bad tets, worst first (2.3.2).
     std::vector<std::pair<double, Index>> bad;
     for (Index t = 0; t < mesh_.nb_tets(); ++t)
-      if (alive_[t] && is_bad(t)) bad.push_back({quality(mesh_.tets[t]), t});
+      if (alive_[t] && is_bad(t)) bad.push_back({tet_quality_[t], t});
     std::sort(bad.begin(), bad.end());
     if (bad.empty()) break;
     for (const auto& [q, t] : bad) {

@@ -48,12 +48,15 @@ class Improver {
   bool flip_face(Index t, int local);    // edge_removal.cpp
   bool refill_cavity(Index t);           // cavity_refill.cpp
   double ball_min_quality(Index v, const Vec3& at, bool& valid) const;
+  double ball_min_cached(Index v) const;
+  void move_point(Index v, const Vec3& to);
 
   geometry::TetMesh& mesh_;
   const ImproveParams& params_;
   ImproveStats& stats_;
   Index nb_original_points_;  // points kept whatever happens (inserted ones may go)
   std::vector<char> alive_;
+  std::vector<float> tet_quality_;  // radius ratio of each tet, kept current
   std::vector<std::vector<Index>> point_tets_;
   std::vector<char> fixed_;
   struct TripleHash {

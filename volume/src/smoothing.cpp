@@ -27,8 +27,22 @@ double Improver::ball_min_quality(Index v, const Vec3& at, bool& valid) const {
   return worst;
 }
 
+double Improver::ball_min_cached(Index v) const {
+  double worst = HUGE_VAL;
+  for (Index t : point_tets_[v]) worst = std::min(worst, static_cast<double>(tet_quality_[t]));
+  return worst;
+}
+
+void Improver::move_point(Index v, const Vec3& to) {
+  mesh_.points[v] = to;
+  for (Index t : point_tets_[v]) tet_quality_[t] = static_cast<float>(quality(mesh_.tets[t]));
+}
+
 bool Improver::smooth_laplacian(Index v) {
-  // Eq. 2 with unit weights over the points connected to v.
+  // Eq. 2 with unit weights over the points connected to v; balls already good enough
+  // are left alone.
+  const double before = ball_min_cached(v);
+  if (before >= params_.smooth_below) return false;
   const auto& P = mesh_.points;
   Vec3 sum{};
   int count = 0;
@@ -41,10 +55,9 @@ bool Improver::smooth_laplacian(Index v) {
   if (count == 0) return false;
   const Vec3 target = P[v] + params_.phi * (sum / static_cast<double>(count) - P[v]);
   bool valid;
-  const double before = ball_min_quality(v, P[v], valid);
   const double after = ball_min_quality(v, target, valid);
   if (!valid || after < std::min(before, params_.floor_alpha)) return false;
-  mesh_.points[v] = target;
+  move_point(v, target);
   return true;
 }
 
@@ -80,7 +93,7 @@ bool Improver::smooth_optimise(Index v) {
     if (!improved) step *= 0.5;
   }
   if (best_q <= start_q) return false;
-  mesh_.points[v] = best;
+  move_point(v, best);
   ++stats_.optimisation_moves;
   return true;
 }
