@@ -85,8 +85,10 @@ void add_volume(CLI::App& app, Command& run) {
                     static_cast<long long>(stats.geometry_tets), static_cast<long long>(stats.topology_tets),
                     static_cast<long long>(stats.backtracking_tets), static_cast<long long>(stats.backtracks),
                     static_cast<long long>(stats.deleted_tets));
-        std::printf("  candidate tets tested: %lld (%.1f per tet)\n", static_cast<long long>(stats.candidate_tests),
-                    static_cast<double>(stats.candidate_tests) / std::max<double>(1, stats.tets));
+        std::printf("  candidate tets tested: %lld (%.1f per tet); base faces tried: %lld geometry, %lld topology\n",
+                    static_cast<long long>(stats.candidate_tests),
+                    static_cast<double>(stats.candidate_tests) / std::max<double>(1, stats.tets),
+                    static_cast<long long>(stats.geometry_attempts), static_cast<long long>(stats.topology_attempts));
         print_quality_row("generated", before);
         if (opt->improve) {
           print_quality_row("improved", q);

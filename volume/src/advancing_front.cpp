@@ -178,6 +178,7 @@ void FrontMesher::run() {
       FrontFace& face = faces_[e.face];
       if (!face.alive || face.stamp != e.stamp || face.waiting) continue;
       const bool made = face.phase == GEOMETRY ? try_geometry(e.face) : try_topology(e.face);
+      ++(face.phase == GEOMETRY ? stats_.geometry_attempts : stats_.topology_attempts);
       if (made) {
         if (params_.progress && stats_.tets - last_report >= 20000) {
           last_report = stats_.tets;

@@ -76,12 +76,18 @@ void FrontMesher::remove_face(Index f) {
   --nb_alive_faces_;
 }
 
-// Waiting faces among the gathered ones go back to the heap: the front near them changed.
+// Waiting faces near the tet just made go back to the heap: the front there changed.
 void FrontMesher::wake_gathered() {
   if (nb_waiting_ == 0) return;
+  const Tet& k = tets_.back();
+  Aabb box = Aabb::of(points_[k[0]]);
+  for (int i = 1; i < 4; ++i) box.extend(points_[k[i]]);
+  const Vec3 margin = 0.25 * (box.hi - box.lo);
+  box.lo -= margin;
+  box.hi += margin;
   for (const Nearby& n : near_faces_) {
     FrontFace& g = faces_[n.id];
-    if (g.alive && g.waiting) {
+    if (g.alive && g.waiting && n.box.overlaps(box)) {
       g.waiting = false;
       --nb_waiting_;
       push(n.id);

@@ -210,7 +210,11 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   // the size grows by at most `grading` per unit distance (Dijkstra over face-adjacent
   // leaves), up to the paper's interior limit: the calibrated size of the largest
   // boundary cell (step b).
-  const double cap = m.scale * largest_boundary_edge;
+  // The paper's interior limit is the largest boundary cell; a cell's edge is a power of
+  // two, so the limit is taken as the size of the largest triangle rather than the
+  // calibrated size of its (up to twice too large) cell.
+  double cap = 0.0;
+  for (const auto& entry : leaf_of_face) cap = std::max(cap, entry.second);
   std::vector<double> size(m.cells.size(), HUGE_VAL);
   std::vector<double> sum(m.cells.size(), 0.0);
   std::vector<int> count(m.cells.size(), 0);

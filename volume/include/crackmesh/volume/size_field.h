@@ -15,9 +15,9 @@
 // size(p) is the target edge length at p, constant over each leaf: in a leaf holding
 // triangle centroids, the mean edge length of those triangles; elsewhere it grows from
 // those leaves by at most `grading` per unit distance, up to the paper's interior limit
-// (the size of the largest boundary cell, cell edges mapped to sizes by the median ratio
-// of triangle edge to cell edge); then limited by the user's maximum / minimum size and
-// size function.
+// (no interior cell larger than the largest boundary cell, taken as the size of the
+// largest boundary triangle); then limited by the user's maximum / minimum size and size
+// function.
 #pragma once
 
 #include <functional>
