@@ -8,23 +8,27 @@ std::int32_t AabbTree::allocate() {
   if (!free_.empty()) {
     const std::int32_t n = free_.back();
     free_.pop_back();
-    nodes_[n] = Node{};
+    hot_[n] = Hot{};
+    cold_[n] = Cold{};
     return n;
   }
-  nodes_.emplace_back();
-  return static_cast<std::int32_t>(nodes_.size() - 1);
+  hot_.emplace_back();
+  cold_.emplace_back();
+  return static_cast<std::int32_t>(hot_.size() - 1);
 }
 
 void AabbTree::release(std::int32_t n) { free_.push_back(n); }
 
-// Builds the subtree of `objects` into `out` in depth-first order; returns its root.
-std::int32_t AabbTree::build(std::vector<Node>& out, std::int32_t* objects, std::int32_t count, std::int32_t parent) {
-  const std::int32_t n = static_cast<std::int32_t>(out.size());
-  out.emplace_back();
-  out[n].parent = parent;
+// Builds the subtree of `objects` in depth-first order (appending to the node arrays);
+// returns its root.
+std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, std::int32_t parent) {
+  const std::int32_t n = static_cast<std::int32_t>(hot_.size());
+  hot_.emplace_back();
+  cold_.emplace_back();
+  cold_[n].parent = parent;
   if (count == 1) {
-    out[n].object = objects[0];
-    out[n].box = object_box_[objects[0]];
+    hot_[n].child1 = objects[0];
+    hot_[n].box = BoxF::outward(object_box_[objects[0]]);
     leaf_of_[objects[0]] = n;
     return n;
   }
@@ -39,12 +43,12 @@ std::int32_t AabbTree::build(std::vector<Node>& out, std::int32_t* objects, std:
     const double ca = centre(a, axis), cb = centre(b, axis);
     return ca != cb ? ca < cb : a < b;
   });
-  const std::int32_t left = build(out, objects, half, n);
-  const std::int32_t right = build(out, objects + half, count - half, n);
-  out[n].child[0] = left;
-  out[n].child[1] = right;
-  out[n].box = Aabb::merge(out[left].box, out[right].box);
-  out[n].height = 1 + std::max(out[left].height, out[right].height);
+  const std::int32_t left = build(objects, half, n);
+  const std::int32_t right = build(objects + half, count - half, n);
+  hot_[n].child0 = left;
+  hot_[n].child1 = right;
+  hot_[n].box = BoxF::merge(hot_[left].box, hot_[right].box);
+  cold_[n].height = 1 + std::max(cold_[left].height, cold_[right].height);
   return n;
 }
 
@@ -55,11 +59,12 @@ void AabbTree::rebuild() {
   objects.reserve(leaves_);
   for (std::int32_t id = 0; id < static_cast<std::int32_t>(leaf_of_.size()); ++id)
     if (leaf_of_[id] != NONE) objects.push_back(id);
-  std::vector<Node> fresh;
-  fresh.reserve(2 * objects.size());
-  root_ = build(fresh, objects.data(), static_cast<std::int32_t>(objects.size()), NONE);
-  nodes_ = std::move(fresh);
+  hot_.clear();
+  cold_.clear();
   free_.clear();
+  hot_.reserve(2 * objects.size());
+  cold_.reserve(2 * objects.size());
+  root_ = build(objects.data(), static_cast<std::int32_t>(objects.size()), NONE);
 }
 
 void AabbTree::insert(std::int32_t id, const Aabb& box) {
@@ -68,13 +73,11 @@ void AabbTree::insert(std::int32_t id, const Aabb& box) {
     object_box_.resize(leaf_of_.size());
   }
   object_box_[id] = box;
-  if (++inserts_since_rebuild_ > std::max<std::size_t>(leaves_, 1024)) {
-    leaf_of_[id] = NONE;
-    rebuild();
-  }
+  if (++inserts_since_rebuild_ > std::max<std::size_t>(leaves_, 1024)) rebuild();
   const std::int32_t leaf = allocate();
-  nodes_[leaf].box = box;
-  nodes_[leaf].object = id;
+  const BoxF fbox = BoxF::outward(box);
+  hot_[leaf].box = fbox;
+  hot_[leaf].child1 = id;
   leaf_of_[id] = leaf;
   ++leaves_;
   if (root_ == NONE) {
@@ -83,36 +86,37 @@ void AabbTree::insert(std::int32_t id, const Aabb& box) {
   }
   // Descend toward the sibling whose merge costs the least surface area.
   std::int32_t s = root_;
-  while (nodes_[s].child[0] != NONE) {
-    const Node& n = nodes_[s];
+  while (!is_leaf(s)) {
+    const Hot& n = hot_[s];
     const double area = n.box.half_area();
-    const double merged = Aabb::merge(n.box, box).half_area();
+    const double merged = BoxF::merge(n.box, fbox).half_area();
     const double cost_here = 2.0 * merged;
     const double inherit = 2.0 * (merged - area);
     double cost[2];
+    const std::int32_t children[2] = {n.child0, n.child1};
     for (int k = 0; k < 2; ++k) {
-      const Node& c = nodes_[n.child[k]];
-      const double m = Aabb::merge(c.box, box).half_area();
-      cost[k] = (c.child[0] == NONE ? m : m - c.box.half_area()) + inherit;
+      const Hot& c = hot_[children[k]];
+      const double m = BoxF::merge(c.box, fbox).half_area();
+      cost[k] = (is_leaf(children[k]) ? m : m - c.box.half_area()) + inherit;
     }
     if (cost_here < cost[0] && cost_here < cost[1]) break;
-    s = cost[0] <= cost[1] ? n.child[0] : n.child[1];
+    s = cost[0] <= cost[1] ? children[0] : children[1];
   }
   // New parent for the sibling and the leaf.
-  const std::int32_t old_parent = nodes_[s].parent;
+  const std::int32_t old_parent = cold_[s].parent;
   const std::int32_t parent = allocate();
-  nodes_[parent].parent = old_parent;
-  nodes_[parent].box = Aabb::merge(nodes_[s].box, box);
-  nodes_[parent].height = nodes_[s].height + 1;
-  nodes_[parent].child[0] = s;
-  nodes_[parent].child[1] = leaf;
-  nodes_[s].parent = parent;
-  nodes_[leaf].parent = parent;
+  cold_[parent].parent = old_parent;
+  hot_[parent].box = BoxF::merge(hot_[s].box, fbox);
+  cold_[parent].height = cold_[s].height + 1;
+  hot_[parent].child0 = s;
+  hot_[parent].child1 = leaf;
+  cold_[s].parent = parent;
+  cold_[leaf].parent = parent;
   if (old_parent == NONE) {
     root_ = parent;
   } else {
-    Node& op = nodes_[old_parent];
-    op.child[op.child[0] == s ? 0 : 1] = parent;
+    Hot& op = hot_[old_parent];
+    (op.child0 == s ? op.child0 : op.child1) = parent;
   }
   refit_upward(parent);
 }
@@ -126,16 +130,16 @@ void AabbTree::remove(std::int32_t id) {
     release(leaf);
     return;
   }
-  const std::int32_t parent = nodes_[leaf].parent;
-  const std::int32_t grand = nodes_[parent].parent;
-  const std::int32_t sibling = nodes_[parent].child[0] == leaf ? nodes_[parent].child[1] : nodes_[parent].child[0];
+  const std::int32_t parent = cold_[leaf].parent;
+  const std::int32_t grand = cold_[parent].parent;
+  const std::int32_t sibling = hot_[parent].child0 == leaf ? hot_[parent].child1 : hot_[parent].child0;
   if (grand == NONE) {
     root_ = sibling;
-    nodes_[sibling].parent = NONE;
+    cold_[sibling].parent = NONE;
   } else {
-    Node& g = nodes_[grand];
-    g.child[g.child[0] == parent ? 0 : 1] = sibling;
-    nodes_[sibling].parent = grand;
+    Hot& g = hot_[grand];
+    (g.child0 == parent ? g.child0 : g.child1) = sibling;
+    cold_[sibling].parent = grand;
     refit_upward(grand);
   }
   release(parent);
@@ -145,48 +149,45 @@ void AabbTree::remove(std::int32_t id) {
 void AabbTree::refit_upward(std::int32_t n) {
   while (n != NONE) {
     n = balance(n);
-    Node& node = nodes_[n];
-    const Node& a = nodes_[node.child[0]];
-    const Node& b = nodes_[node.child[1]];
-    node.height = 1 + std::max(a.height, b.height);
-    node.box = Aabb::merge(a.box, b.box);
-    n = node.parent;
+    Hot& node = hot_[n];
+    node.box = BoxF::merge(hot_[node.child0].box, hot_[node.child1].box);
+    cold_[n].height = 1 + std::max(cold_[node.child0].height, cold_[node.child1].height);
+    n = cold_[n].parent;
   }
 }
 
 // One AVL rotation at `a` when its subtrees' heights differ by more than one; returns the
 // node now at a's place.
 std::int32_t AabbTree::balance(std::int32_t a) {
-  Node& A = nodes_[a];
-  if (A.child[0] == NONE || A.height < 2) return a;
-  const std::int32_t diff = nodes_[A.child[1]].height - nodes_[A.child[0]].height;
+  if (is_leaf(a) || cold_[a].height < 2) return a;
+  std::int32_t* child_a[2] = {&hot_[a].child0, &hot_[a].child1};
+  const std::int32_t diff = cold_[*child_a[1]].height - cold_[*child_a[0]].height;
   if (diff <= 1 && diff >= -1) return a;
   // Rotate the taller child `up` above a.
   const int tall_side = diff > 1 ? 1 : 0;
-  const std::int32_t up = A.child[tall_side];
-  const std::int32_t keep = A.child[1 - tall_side];
-  Node& U = nodes_[up];
-  const std::int32_t f = U.child[0], g = U.child[1];
-  U.child[0] = a;
-  U.parent = A.parent;
-  A.parent = up;
-  if (U.parent == NONE) {
+  const std::int32_t up = *child_a[tall_side];
+  const std::int32_t keep = *child_a[1 - tall_side];
+  const std::int32_t f = hot_[up].child0, g = hot_[up].child1;
+  hot_[up].child0 = a;
+  cold_[up].parent = cold_[a].parent;
+  cold_[a].parent = up;
+  if (cold_[up].parent == NONE) {
     root_ = up;
   } else {
-    Node& p = nodes_[U.parent];
-    p.child[p.child[0] == a ? 0 : 1] = up;
+    Hot& p = hot_[cold_[up].parent];
+    (p.child0 == a ? p.child0 : p.child1) = up;
   }
   // The taller grandchild stays under `up`, the shorter one moves to a.
-  const bool f_taller = nodes_[f].height > nodes_[g].height;
+  const bool f_taller = cold_[f].height > cold_[g].height;
   const std::int32_t stay = f_taller ? f : g, move = f_taller ? g : f;
-  U.child[1] = stay;
-  A.child[tall_side] = move;
-  A.child[1 - tall_side] = keep;
-  nodes_[move].parent = a;
-  A.box = Aabb::merge(nodes_[keep].box, nodes_[move].box);
-  A.height = 1 + std::max(nodes_[keep].height, nodes_[move].height);
-  U.box = Aabb::merge(A.box, nodes_[stay].box);
-  U.height = 1 + std::max(A.height, nodes_[stay].height);
+  hot_[up].child1 = stay;
+  *child_a[tall_side] = move;
+  *child_a[1 - tall_side] = keep;
+  cold_[move].parent = a;
+  hot_[a].box = BoxF::merge(hot_[keep].box, hot_[move].box);
+  cold_[a].height = 1 + std::max(cold_[keep].height, cold_[move].height);
+  hot_[up].box = BoxF::merge(hot_[a].box, hot_[stay].box);
+  cold_[up].height = 1 + std::max(cold_[a].height, cold_[stay].height);
   return up;
 }
 

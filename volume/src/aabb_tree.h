@@ -14,6 +14,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -45,6 +46,39 @@ struct Aabb {
   }
 };
 
+// A box in single precision, rounded outward: it always contains the double box it was
+// made from, so pruning with it never loses an object (the exact tests come after).
+struct BoxF {
+  float lo[3], hi[3];
+
+  static BoxF outward(const Aabb& b) {
+    BoxF f;
+    for (int k = 0; k < 3; ++k) {
+      f.lo[k] = static_cast<float>(b.lo[k]);
+      if (static_cast<double>(f.lo[k]) > b.lo[k]) f.lo[k] = std::nextafter(f.lo[k], -HUGE_VALF);
+      f.hi[k] = static_cast<float>(b.hi[k]);
+      if (static_cast<double>(f.hi[k]) < b.hi[k]) f.hi[k] = std::nextafter(f.hi[k], HUGE_VALF);
+    }
+    return f;
+  }
+  static BoxF merge(const BoxF& a, const BoxF& b) {
+    BoxF f;
+    for (int k = 0; k < 3; ++k) {
+      f.lo[k] = std::min(a.lo[k], b.lo[k]);
+      f.hi[k] = std::max(a.hi[k], b.hi[k]);
+    }
+    return f;
+  }
+  bool overlaps(const BoxF& o) const {
+    return lo[0] <= o.hi[0] && o.lo[0] <= hi[0] && lo[1] <= o.hi[1] && o.lo[1] <= hi[1] && lo[2] <= o.hi[2] &&
+           o.lo[2] <= hi[2];
+  }
+  double half_area() const {
+    const double x = double(hi[0]) - lo[0], y = double(hi[1]) - lo[1], z = double(hi[2]) - lo[2];
+    return x * y + y * z + z * x;
+  }
+};
+
 class AabbTree {
  public:
   static constexpr std::int32_t NONE = -1;
@@ -57,49 +91,57 @@ class AabbTree {
 
   // Calls visit(id) or visit(id, box) for every object whose box overlaps `box`, until
   // visit returns false. `visit` may not modify the tree. Returns false when stopped.
+  // (Pruning is conservative in single precision: an object whose box only nearly
+  // touches may be reported too.)
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
     if (root_ == NONE) return true;
+    const BoxF q = BoxF::outward(box);
     std::int32_t stack[128];
     int top = 0;
     stack[top++] = root_;
     while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
-      if (!node.box.overlaps(box)) continue;
-      if (node.child[0] == NONE) {
+      const Hot& node = hot_[stack[--top]];
+      if (!node.box.overlaps(q)) continue;
+      if (node.child0 == NONE) {
         if constexpr (std::is_invocable_v<Visit, std::int32_t, const Aabb&>) {
-          if (!visit(node.object, node.box)) return false;
+          if (!visit(node.child1, object_box_[node.child1])) return false;
         } else {
-          if (!visit(node.object)) return false;
+          if (!visit(node.child1)) return false;
         }
       } else {
-        stack[top++] = node.child[1];
-        stack[top++] = node.child[0];
+        stack[top++] = node.child1;
+        stack[top++] = node.child0;
       }
     }
     return true;
   }
 
  private:
-  struct Node {
-    Aabb box;
+  // What a query reads, 32 bytes a node; a leaf has child0 == NONE and its object in child1.
+  struct Hot {
+    BoxF box;
+    std::int32_t child0 = NONE;
+    std::int32_t child1 = NONE;
+  };
+  struct Cold {
     std::int32_t parent = NONE;
-    std::int32_t child[2] = {NONE, NONE};
     std::int32_t height = 0;  // 0 for a leaf
-    std::int32_t object = NONE;
   };
 
+  bool is_leaf(std::int32_t n) const { return hot_[n].child0 == NONE; }
   std::int32_t allocate();
   void release(std::int32_t n);
   std::int32_t balance(std::int32_t a);
   void refit_upward(std::int32_t n);
   void rebuild();
-  std::int32_t build(std::vector<Node>& out, std::int32_t* objects, std::int32_t count, std::int32_t parent);
+  std::int32_t build(std::int32_t* objects, std::int32_t count, std::int32_t parent);
 
-  std::vector<Node> nodes_;
+  std::vector<Hot> hot_;
+  std::vector<Cold> cold_;
   std::vector<std::int32_t> free_;
   std::vector<std::int32_t> leaf_of_;  // object id -> leaf node, NONE when absent
-  std::vector<Aabb> object_box_;       // object id -> box (valid while present)
+  std::vector<Aabb> object_box_;       // object id -> exact box (valid while present)
   std::int32_t root_ = NONE;
   std::size_t leaves_ = 0;
   std::size_t inserts_since_rebuild_ = 0;

@@ -111,14 +111,14 @@ void FrontMesher::backtrack(Index f) {
   face_tree_.query({centre - Vec3{radius, radius, radius}, centre + Vec3{radius, radius, radius}}, [&](std::int32_t g) {
     if (faces_[g].waiting) --nb_waiting_;
     faces_[g].waiting = false;
-    heap_.push({-1, faces_[g].area, g, faces_[g].stamp});
+    push(g, -1);
     return true;
   });
   // The seed itself first of all, if it survived.
   if (faces_[f].alive) {
     if (faces_[f].waiting) --nb_waiting_;
     faces_[f].waiting = false;
-    heap_.push({-2, faces_[f].area, f, faces_[f].stamp});
+    push(f, -2);
   }
 }
 

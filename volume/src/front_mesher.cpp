@@ -2,6 +2,9 @@
 #include "front_mesher.h"
 
 #include <algorithm>
+#include <climits>
+#include <cmath>
+#include <limits>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/intersect.h"
@@ -13,6 +16,10 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const SizeField&
                          MesherStats& stats)
     : size_(size), params_(params), stats_(stats), nb_input_points_(boundary.nb_points()) {
   points_ = boundary.points;
+  const geometry::Box3 box = geometry::bounding_box(points_);
+  const Vec3 e = box.extent();
+  morton_origin_ = box.min;
+  morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
   front_count_.assign(points_.size(), 0);
   faces_.reserve(boundary.triangles.size() * 2);
   face_index_.reserve(boundary.triangles.size() * 2);
@@ -29,9 +36,31 @@ Aabb FrontMesher::face_box(Index f) const {
   return b;
 }
 
-void FrontMesher::push(Index f) {
+std::uint64_t FrontMesher::morton_of(const Vec3& p) const {
+  auto spread = [](std::uint64_t x) {  // 21 bits -> every third bit
+    x &= 0x1FFFFF;
+    x = (x | x << 32) & 0x1F00000000FFFFull;
+    x = (x | x << 16) & 0x1F0000FF0000FFull;
+    x = (x | x << 8) & 0x100F00F00F00F00Full;
+    x = (x | x << 4) & 0x10C30C30C30C30C3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
+  };
+  auto cell = [&](double v, double o) {
+    const double t = (v - o) * morton_scale_;
+    return static_cast<std::uint64_t>(std::clamp(t, 0.0, 2097151.0));
+  };
+  return spread(cell(p.x, morton_origin_.x)) | spread(cell(p.y, morton_origin_.y)) << 1 |
+         spread(cell(p.z, morton_origin_.z)) << 2;
+}
+
+void FrontMesher::push(Index f) { push(f, faces_[f].phase); }
+
+void FrontMesher::push(Index f, std::int8_t priority) {
   const FrontFace& face = faces_[f];
-  heap_.push({face.phase, face.area, f, face.stamp});
+  const Vec3 c = (points_[face.v[0]] + points_[face.v[1]] + points_[face.v[2]]) / 3.0;
+  const std::int16_t area_class = face.area > 0.0 ? static_cast<std::int16_t>(std::ilogb(face.area)) : INT16_MIN;
+  heap_.push({priority, area_class, morton_of(c), f, face.stamp});
 }
 
 Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int behind_local) {

@@ -71,15 +71,20 @@ inline FaceKey key_of(Index a, Index b, Index c) {
   return {a, b, c};
 }
 
+// Heap order: phase, then area (smallest first, paper 2.2.1) by factors of two, then a
+// Morton code of the centroid, so that faces of one size class are taken in a spatially
+// coherent sweep (what the front touches next is what it touched last: warm caches).
 struct HeapEntry {
   std::int8_t phase;
-  double area;
+  std::int16_t area_class;  // binary exponent of the area
+  std::uint64_t morton;
   Index face;
   std::uint32_t stamp;
   // std::priority_queue is a max-heap: "less" means "later".
   bool operator<(const HeapEntry& o) const {
     if (phase != o.phase) return phase > o.phase;
-    if (area != o.area) return area > o.area;
+    if (area_class != o.area_class) return area_class > o.area_class;
+    if (morton != o.morton) return morton > o.morton;
     return face > o.face;
   }
 };
@@ -97,6 +102,8 @@ class FrontMesher {
   void remove_face(Index f);
   Index find_face(Index a, Index b, Index c) const;
   void push(Index f);
+  void push(Index f, std::int8_t priority);  // with an explicit phase key (back-tracking: < 0)
+  std::uint64_t morton_of(const Vec3& p) const;
   Index add_point(const Vec3& p);
   void point_gains_face(Index v);
   void point_loses_face(Index v);
@@ -147,6 +154,8 @@ class FrontMesher {
   std::uint32_t gather_stamp_ = 0;
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
   std::int8_t current_phase_ = GEOMETRY;                     // of the face being tried
+  Vec3 morton_origin_;
+  double morton_scale_ = 1.0;
   struct Nearby {
     Index id;
     Aabb box;
