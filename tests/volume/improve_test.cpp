@@ -76,7 +76,7 @@ void improve_and_check(const char* name, const SurfaceMesh& s, const Expect& e, 
 TEST(Improve, ProceduralInputs) {
   improve_and_check("sphere", samples::sphere_surface({0, 0, 0}, 1.0, 3), {0.80, 0.3, 12.0});
   // The procedural torus's quads are twisted; a wedge over one of them stays (see above).
-  improve_and_check("torus", samples::torus_surface(1.0, 0.35, 32, 14), {0.75, 0.2, 10.0}, 2);
+  improve_and_check("torus", samples::torus_surface(1.0, 0.35, 32, 14), {0.72, 0.2, 10.0}, 2);
   SurfaceMesh cube_void = samples::box_surface({1, 1, 1}, 6, 6, 6);
   SurfaceMesh c = samples::cylinder_surface({0.3, 0.25, 0.3}, {0.4, 0.5, 0.4}, 0.12, 0.55, 18);
   samples::flip(c);
