@@ -6,6 +6,7 @@ add_library(volume
   src/front_mesher.cpp
   src/advancing_front.cpp
   src/backtracking.cpp
+  src/kernel_point.cpp
   src/improver.cpp
   src/smoothing.cpp
   src/edge_removal.cpp

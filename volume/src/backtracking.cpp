@@ -17,6 +17,7 @@
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/predicates.h"
 #include "front_mesher.h"
+#include "kernel_point.h"
 
 namespace crackmesh::volume::detail {
 namespace {
@@ -156,55 +157,26 @@ bool FrontMesher::closed_component(const Vec3& centre, double reach, std::vector
 }
 
 bool FrontMesher::fill_star(const std::vector<Index>& component, std::vector<Index>& hiding) {
-  // The kernel is where every face sees the point from its open side. Look for the
-  // point that maximises the smallest distance to the faces' planes, by steps from the
-  // vertex centroid toward the currently worst face.
-  std::vector<Index> verts;
-  for (Index g : component)
-    for (Index v : faces_[g].v) verts.push_back(v);
-  std::sort(verts.begin(), verts.end());
-  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
-  Vec3 x{};
-  for (Index v : verts) x += points_[v];
-  x = x / static_cast<double>(verts.size());
-  struct Plane {
-    Vec3 n;
-    double d;
-  };
-  std::vector<Plane> planes;
-  double scale = 0.0;
-  for (Index g : component) {
-    const FrontFace& f = faces_[g];
-    const Vec3 a = points_[f.v[0]], b = points_[f.v[1]], c = points_[f.v[2]];
-    const Vec3 n = geometry::normalized(cross(b - a, c - a));
-    planes.push_back({n, dot(n, a)});
-    scale = std::max(scale, std::max({distance(a, b), distance(b, c), distance(c, a)}));
-  }
-  double step = 0.2 * scale;
-  Vec3 best = x;
-  double best_margin = -HUGE_VAL;
-  for (int it = 0; it < 300; ++it) {
-    std::size_t worst = 0;
-    double margin = HUGE_VAL;
-    for (std::size_t k = 0; k < planes.size(); ++k) {
-      const double m = dot(planes[k].n, x) - planes[k].d;
-      if (m < margin) margin = m, worst = k;
-    }
-    if (margin > best_margin) best_margin = margin, best = x;
-    else step *= 0.7;
-    x = best + step * planes[worst].n;
-    if (step < 1e-6 * scale) break;
-  }
+  std::vector<Triangle> faces;
+  for (Index g : component) faces.push_back({faces_[g].v[0], faces_[g].v[1], faces_[g].v[2]});
+  const std::optional<Vec3> kernel = find_kernel_point(points_, faces);
   hiding.clear();
-  for (Index g : component) {
-    const FrontFace& f = faces_[g];
-    if (geometry::orient3d(points_[f.v[0]], points_[f.v[1]], points_[f.v[2]], best) <= 0) hiding.push_back(g);
+  if (!kernel) {
+    // The faces that hide the vertex centroid lose the tet behind them (paper 2.2.3).
+    Vec3 centre{};
+    for (const Triangle& f : faces) centre += (points_[f[0]] + points_[f[1]] + points_[f[2]]) / 3.0;
+    centre = centre / static_cast<double>(faces.size());
+    for (Index g : component) {
+      const FrontFace& f = faces_[g];
+      if (geometry::orient3d(points_[f.v[0]], points_[f.v[1]], points_[f.v[2]], centre) <= 0) hiding.push_back(g);
+    }
+    return false;
   }
-  if (!hiding.empty()) return false;
-  Aabb region = Aabb::of(best);
-  for (Index v : verts) region.extend(points_[v]);
+  Aabb region = Aabb::of(*kernel);
+  for (const Triangle& f : faces)
+    for (Index v : f) region.extend(points_[v]);
   gather(region);
-  const Index p = add_point(best);
+  const Index p = add_point(*kernel);
   for (Index g : component) {
     if (!faces_[g].alive) continue;
     if (!is_valid_tet(g, p)) return true;  // the rest goes back to the front; what was made is valid

@@ -20,7 +20,7 @@ bool Improver::remove_edge(Index a, Index b) {
   if (m < 3 || m > MAX_RING) return false;
   const Index region = mesh_.region[ring_tets[0]];
   // Each tet (a, b, u, v) positively oriented contributes the ring edge u -> v.
-  Index next[MAX_RING * 2], from[MAX_RING * 2];
+  Index next[MAX_RING] = {}, from[MAX_RING] = {};
   double old_worst = HUGE_VAL;
   for (int k = 0; k < m; ++k) {
     const Tet& t = mesh_.tets[ring_tets[k]];

@@ -13,6 +13,7 @@
 
 #include "crackmesh/geometry/mesh.h"
 #include "crackmesh/volume/improve.h"
+#include "kernel_point.h"
 
 namespace crackmesh::volume::detail {
 
@@ -20,11 +21,6 @@ using geometry::Index;
 using geometry::Tet;
 using geometry::Triangle;
 using geometry::Vec3;
-
-// A point from which every face of a closed polyhedron is seen from its inner side:
-// orient3d(f0, f1, f2, p) > 0 for each face (f0, f1, f2) (faces wound toward the
-// inside). Searched from the vertex centroid by steps toward the worst face.
-std::optional<Vec3> find_kernel_point(const std::vector<Vec3>& points, const std::vector<Triangle>& faces);
 
 class Improver {
  public:

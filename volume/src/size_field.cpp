@@ -50,9 +50,9 @@ struct SizeField::Impl {
     return static_cast<std::int64_t>(t);
   }
 
-  Located locate(std::int64_t x, std::int64_t y, std::int64_t z) const {
-    Located at{0, 0, 0, 0};
-    while (cells[at.cell].child >= 0) {
+  // Descends from `at` toward (x, y, z) down to a leaf or to `level`, whichever first.
+  Located descend(Located at, std::int64_t x, std::int64_t y, std::int64_t z, int level) const {
+    while (cells[at.cell].child >= 0 && cells[at.cell].level < level) {
       const std::int64_t half = std::int64_t{1} << (DEPTH - cells[at.cell].level - 1);
       const bool bx = x >= at.ix + half, by = y >= at.iy + half, bz = z >= at.iz + half;
       at.ix += bx ? half : 0;
@@ -62,6 +62,8 @@ struct SizeField::Impl {
     }
     return at;
   }
+
+  Located locate(std::int64_t x, std::int64_t y, std::int64_t z) const { return descend({0, 0, 0, 0}, x, y, z, DEPTH); }
   std::int32_t locate(const Vec3& p) const {
     return locate(to_int(p.x, origin.x), to_int(p.y, origin.y), to_int(p.z, origin.z)).cell;
   }
@@ -93,19 +95,6 @@ struct SizeField::Impl {
       else push_children(cells, at, stack);
     }
     return out;
-  }
-
-  // Descends from `at` toward (x, y, z) down to a leaf or to `level`, whichever first.
-  Located descend(Located at, std::int64_t x, std::int64_t y, std::int64_t z, int level) const {
-    while (cells[at.cell].child >= 0 && cells[at.cell].level < level) {
-      const std::int64_t half = std::int64_t{1} << (DEPTH - cells[at.cell].level - 1);
-      const bool bx = x >= at.ix + half, by = y >= at.iy + half, bz = z >= at.iz + half;
-      at.ix += bx ? half : 0;
-      at.iy += by ? half : 0;
-      at.iz += bz ? half : 0;
-      at.cell = cells[at.cell].child + (bx ? 1 : 0) + (by ? 2 : 0) + (bz ? 4 : 0);
-    }
-    return at;
   }
 
   // Step c: neighbours across a face differ by at most one level. One sweep from the
