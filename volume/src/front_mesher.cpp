@@ -22,7 +22,7 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const SizeField&
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
   front_count_.assign(points_.size(), 0);
   faces_.reserve(boundary.triangles.size() * 2);
-  face_index_.reserve(boundary.triangles.size() * 2);
+  face_index_ = FaceTable(boundary.triangles.size());
   for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
 }
 
@@ -85,7 +85,7 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
   face.stamp += 1;
   face.area = 0.5 * geometry::norm(geometry::cross(points_[b] - points_[a], points_[c] - points_[a]));
   face_tree_.insert(f, face_box(f));
-  face_index_[key_of(a, b, c)] = f;
+  face_index_.insert(key_of(a, b, c), f);
   for (Index v : face.v) point_gains_face(v);
   ++nb_alive_faces_;
   push(f);
@@ -125,8 +125,7 @@ void FrontMesher::wake_gathered() {
 }
 
 Index FrontMesher::find_face(Index a, Index b, Index c) const {
-  const auto it = face_index_.find(key_of(a, b, c));
-  return it == face_index_.end() ? NO_INDEX : it->second;
+  return face_index_.find(key_of(a, b, c));
 }
 
 Index FrontMesher::add_point(const Vec3& p) {

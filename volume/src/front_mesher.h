@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "aabb_tree.h"
+#include "face_table.h"
 #include "crackmesh/geometry/mesh.h"
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/size_field.h"
@@ -51,25 +52,6 @@ struct FrontFace {
   std::uint32_t stamp = 0;
   double area = 0.0;
 };
-
-struct FaceKey {
-  Index a, b, c;  // sorted
-  bool operator==(const FaceKey&) const = default;
-};
-struct FaceKeyHash {
-  std::size_t operator()(const FaceKey& k) const {
-    std::uint64_t h = static_cast<std::uint64_t>(k.a) * 0x9E3779B97F4A7C15ull;
-    h ^= (static_cast<std::uint64_t>(k.b) + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full;
-    h ^= (static_cast<std::uint64_t>(k.c) + 0x85EBCA77C2B2AE63ull) * 0x165667B19E3779F9ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
-inline FaceKey key_of(Index a, Index b, Index c) {
-  if (a > b) std::swap(a, b);
-  if (b > c) std::swap(b, c);
-  if (a > b) std::swap(a, b);
-  return {a, b, c};
-}
 
 // Heap order: phase, then area (smallest first, paper 2.2.1) by factors of two, then a
 // Morton code of the centroid, so that faces of one size class are taken in a spatially
@@ -140,7 +122,7 @@ class FrontMesher {
 
   std::vector<FrontFace> faces_;
   std::vector<Index> free_faces_;
-  std::unordered_map<FaceKey, Index, FaceKeyHash> face_index_;
+  FaceTable face_index_;
   std::priority_queue<HeapEntry> heap_;
   Index nb_alive_faces_ = 0;
   Index nb_waiting_ = 0;  // live faces with the waiting flag

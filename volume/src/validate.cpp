@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <climits>
 
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
@@ -20,15 +20,6 @@ struct FaceKey {
   Index a, b, c;
   bool operator==(const FaceKey&) const = default;
 };
-struct FaceKeyHash {
-  std::size_t operator()(const FaceKey& k) const {
-    std::uint64_t h = static_cast<std::uint64_t>(k.a) * 0x9E3779B97F4A7C15ull;
-    h ^= static_cast<std::uint64_t>(k.b) * 0xC2B2AE3D27D4EB4Full + (h >> 29);
-    h ^= static_cast<std::uint64_t>(k.c) * 0x165667B19E3779F9ull + (h >> 31);
-    return static_cast<std::size_t>(h);
-  }
-};
-
 // A face keyed by its sorted ids; `parity` says whether the given winding is an even
 // permutation of the sorted order (same orientation) or odd (opposite).
 FaceKey key_of(Index a, Index b, Index c, bool& parity) {
@@ -39,12 +30,6 @@ FaceKey key_of(Index a, Index b, Index c, bool& parity) {
   parity = (swaps % 2) == 0;
   return {a, b, c};
 }
-
-struct FaceUse {
-  int even = 0;  // tets having the face outward in the sorted winding
-  int odd = 0;   // tets having it in the opposite winding
-  Index tet = geometry::NO_INDEX;
-};
 
 std::string tet_text(Index t, const Tet& k) {
   return "tet " + std::to_string(t) + " (" + std::to_string(k[0]) + ", " + std::to_string(k[1]) + ", " +
@@ -86,9 +71,20 @@ ValidationReport validate(const geometry::TetMesh& mesh, const geometry::Surface
       problem("boundary point " + std::to_string(v) + " moved");
     }
 
-  // Orientation, ids, and face pairing.
-  std::unordered_map<FaceKey, FaceUse, FaceKeyHash> faces;
-  faces.reserve(mesh.tets.size() * 2 + boundary.triangles.size());
+  // Orientation and ids; every tet face as (sorted key, tet and parity), sorted, so that
+  // pairing is a walk over equal keys (16 bytes a face, no hash table).
+  struct FaceRec {
+    FaceKey key;
+    Index tag;  // 2 tet + (1 when the tet winds the face like the sorted key)
+    bool operator<(const FaceRec& o) const {
+      if (key.a != o.key.a) return key.a < o.key.a;
+      if (key.b != o.key.b) return key.b < o.key.b;
+      if (key.c != o.key.c) return key.c < o.key.c;
+      return tag < o.tag;
+    }
+  };
+  std::vector<FaceRec> recs;
+  recs.reserve(mesh.tets.size() * 4);
   std::vector<char> used(np, 0);
   for (Index t = 0; t < mesh.nb_tets(); ++t) {
     const Tet& k = mesh.tets[t];
@@ -110,50 +106,61 @@ ValidationReport validate(const geometry::TetMesh& mesh, const geometry::Surface
     for (const auto& lf : geometry::TET_FACES) {
       bool even;
       const FaceKey key = key_of(k[lf[0]], k[lf[1]], k[lf[2]], even);
-      FaceUse& u = faces[key];
-      (even ? u.even : u.odd) += 1;
-      if (u.tet == geometry::NO_INDEX) u.tet = t;
+      recs.push_back({key, 2 * t + (even ? 1 : 0)});
     }
   }
+  std::sort(recs.begin(), recs.end());
   for (Index v = 0; v < np; ++v)
     if (!used[v]) {
       ++r.orphan_points;
       problem("point " + std::to_string(v) + " is used by no tet");
     }
+  auto group_of = [&](const FaceKey& key) {
+    const auto lo = std::lower_bound(recs.begin(), recs.end(), FaceRec{key, INT32_MIN});
+    auto hi = lo;
+    while (hi != recs.end() && hi->key == key) ++hi;
+    return std::pair{lo, hi};
+  };
 
   // Boundary triangles: each must be a face used once, outward with the same winding.
-  std::unordered_map<FaceKey, char, FaceKeyHash> is_input;
-  is_input.reserve(boundary.triangles.size());
+  std::vector<FaceKey> inputs;
+  inputs.reserve(boundary.triangles.size());
   for (Index b = 0; b < boundary.nb_triangles(); ++b) {
     const Triangle& f = boundary.triangles[b];
     bool even;
     const FaceKey key = key_of(f[0], f[1], f[2], even);
-    is_input[key] = 1;
-    const auto it = faces.find(key);
-    const bool match = it != faces.end() && it->second.even + it->second.odd == 1 &&
-                       (even ? it->second.even : it->second.odd) == 1;
+    inputs.push_back(key);
+    const auto [lo, hi] = group_of(key);
+    const auto uses = hi - lo;
+    const bool match = uses == 1 && ((lo->tag & 1) == 1) == even;
     if (!match) {
       ++r.missing_boundary;
       problem("boundary triangle " + std::to_string(b) + " " + tri_text(key) +
-              (it == faces.end() ? " is not a face of any tet"
-                                 : (it->second.even + it->second.odd > 1 ? " is shared by tets on both sides"
-                                                                        : " is bounded by a tet on its outer side")));
+              (uses == 0 ? " is not a face of any tet"
+                         : (uses > 1 ? " is shared by tets on both sides" : " is bounded by a tet on its outer side")));
     }
   }
+  auto key_less = [](const FaceKey& x, const FaceKey& y) {
+    return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.c < y.c);
+  };
+  std::sort(inputs.begin(), inputs.end(), key_less);
   // Interior faces pair up; faces used once must be input triangles.
-  std::vector<std::pair<FaceKey, FaceUse>> sorted(faces.begin(), faces.end());
-  std::sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) { return x.second.tet < y.second.tet; });
-  for (const auto& [key, u] : sorted) {
-    const int uses = u.even + u.odd;
-    if (uses > 2 || (uses == 2 && u.even != 1)) {
+  for (std::size_t i = 0; i < recs.size();) {
+    std::size_t j = i;
+    int even = 0;
+    while (j < recs.size() && recs[j].key == recs[i].key) even += recs[j++].tag & 1;
+    const int uses = static_cast<int>(j - i);
+    const Index tet = recs[i].tag / 2;
+    if (uses > 2 || (uses == 2 && even != 1)) {
       ++r.bad_faces;
-      problem("face " + tri_text(key) + " of tet " + std::to_string(u.tet) + " is used " + std::to_string(uses) +
-              " times" + (uses == 2 ? " in the same direction (overlapping tets)" : ""));
-    } else if (uses == 1 && !is_input.count(key)) {
+      problem("face " + tri_text(recs[i].key) + " of tet " + std::to_string(tet) + " is used " +
+              std::to_string(uses) + " times" + (uses == 2 ? " in the same direction (overlapping tets)" : ""));
+    } else if (uses == 1 && !std::binary_search(inputs.begin(), inputs.end(), recs[i].key, key_less)) {
       ++r.extra_boundary;
-      problem("face " + tri_text(key) + " of tet " + std::to_string(u.tet) +
+      problem("face " + tri_text(recs[i].key) + " of tet " + std::to_string(tet) +
               " is on the mesh boundary but is not an input triangle (a hole or a gap)");
     }
+    i = j;
   }
 
   // Volume.
