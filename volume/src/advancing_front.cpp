@@ -123,7 +123,6 @@ bool FrontMesher::try_geometry(Index f) {
   }
   if (may_insert) {
     const Index p = add_point(ideal);
-    front_count_[p] = 0;
     if (is_valid_tet(f, p)) {
       make_tet(f, p);
       wake_gathered();
@@ -132,7 +131,6 @@ bool FrontMesher::try_geometry(Index f) {
     }
     // Not taken: forget the point (it is the last one and nothing refers to it).
     points_.pop_back();
-    front_count_.pop_back();
     --stats_.inserted_points;
   }
   if (try_candidates(f, all.subspan(good), 8)) {

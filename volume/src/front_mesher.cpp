@@ -20,7 +20,6 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const SizeField&
   const Vec3 e = box.extent();
   morton_origin_ = box.min;
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
-  front_count_.assign(points_.size(), 0);
   faces_.reserve(boundary.triangles.size() * 2);
   face_index_ = FaceTable(boundary.triangles.size());
   for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
@@ -86,7 +85,6 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
   face.area = 0.5 * geometry::norm(geometry::cross(points_[b] - points_[a], points_[c] - points_[a]));
   face_tree_.insert(f, face_box(f));
   face_index_.insert(key_of(a, b, c), f);
-  for (Index v : face.v) point_gains_face(v);
   ++nb_alive_faces_;
   push(f);
   return f;
@@ -100,7 +98,6 @@ void FrontMesher::remove_face(Index f) {
   face.stamp += 1;
   face_tree_.remove(f);
   face_index_.erase(key_of(face.v[0], face.v[1], face.v[2]));
-  for (Index v : face.v) point_loses_face(v);
   free_faces_.push_back(f);
   --nb_alive_faces_;
 }
@@ -131,14 +128,11 @@ Index FrontMesher::find_face(Index a, Index b, Index c) const {
 Index FrontMesher::add_point(const Vec3& p) {
   const Index v = static_cast<Index>(points_.size());
   points_.push_back(p);
-  front_count_.push_back(0);
   ++stats_.inserted_points;
   return v;
 }
 
-void FrontMesher::point_gains_face(Index v) { ++front_count_[v]; }
 
-void FrontMesher::point_loses_face(Index v) { --front_count_[v]; }
 
 // The tet (a, b, c, p) on base face (a, b, c): face 3 is the base, faces 0..2 are new.
 Index FrontMesher::make_tet(Index base, Index p) {

@@ -9,8 +9,8 @@
 //   FrontFace   three ids, area, the tet behind it (NO_INDEX for an original boundary
 //               face) and its local face there, phase and failure count, alive flag,
 //               a stamp for lazy heap deletion;
-//   points      coordinates, the number of live front faces using each (a point with
-//               none left is never a candidate again);
+//   points      coordinates; the candidates for a base face are the vertices of the live
+//               front faces near it, so a point that left the front is never one again;
 //   tets        four ids, four neighbours across faces 0..3 (face i opposite vertex i,
 //               NO_INDEX for none), alive flag (back-tracking deletes tets).
 // The heap holds (phase, area, face) with lazy deletion; a hash of the sorted id triple
@@ -87,8 +87,6 @@ class FrontMesher {
   void push(Index f, std::int8_t priority);  // with an explicit phase key (back-tracking: < 0)
   std::uint64_t morton_of(const Vec3& p) const;
   Index add_point(const Vec3& p);
-  void point_gains_face(Index v);
-  void point_loses_face(Index v);
   Index make_tet(Index base, Index p);
   void delete_tet(Index t);
   Aabb face_box(Index f) const;
@@ -118,7 +116,6 @@ class FrontMesher {
   Index nb_input_points_;
 
   std::vector<Vec3> points_;
-  std::vector<std::int32_t> front_count_;
 
   std::vector<FrontFace> faces_;
   std::vector<Index> free_faces_;
@@ -135,7 +132,6 @@ class FrontMesher {
   std::vector<std::uint32_t> point_mark_;  // gather(): stamp of the last gather that saw the point
   std::uint32_t gather_stamp_ = 0;
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
-  std::int8_t current_phase_ = GEOMETRY;                     // of the face being tried
   Vec3 morton_origin_;
   double morton_scale_ = 1.0;
   struct Nearby {
