@@ -15,5 +15,7 @@ void add_convert(CLI::App& app, Command& run);
 void add_validate(CLI::App& app, Command& run);
 void add_volume(CLI::App& app, Command& run);
 void add_improve(CLI::App& app, Command& run);
+void add_info(CLI::App& app, Command& run);
+void add_surface(CLI::App& app, Command& run);
 
 }  // namespace crackmesh::app

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   crackmesh::app::add_validate(app, run);
   crackmesh::app::add_volume(app, run);
   crackmesh::app::add_improve(app, run);
+  crackmesh::app::add_info(app, run);
+  crackmesh::app::add_surface(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
-  libocct-data-exchange-dev
+  libocct-data-exchange-dev libtbb-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
   libgtest-dev libgmock-dev
   python3 python3-numpy python3-scipy python3-meshio

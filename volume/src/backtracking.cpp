@@ -99,13 +99,18 @@ void FrontMesher::backtrack(Index f) {
     if (!closed_component(centre, 3.0 * radius, component)) break;
     std::vector<Index> hiding;
     if (fill_star(component, hiding)) return;
-    bool deleted = false;
-    for (Index g : hiding)
-      if (faces_[g].alive && faces_[g].behind_tet != NO_INDEX && tet_alive_[faces_[g].behind_tet]) {
-        delete_tet(faces_[g].behind_tet);
-        deleted = true;
-      }
-    if (!deleted) break;  // only original boundary faces hide the kernel
+    auto delete_behind = [&](const std::vector<Index>& list) {
+      bool deleted = false;
+      for (Index g : list)
+        if (faces_[g].alive && faces_[g].behind_tet != NO_INDEX && tet_alive_[faces_[g].behind_tet]) {
+          delete_tet(faces_[g].behind_tet);
+          deleted = true;
+        }
+      return deleted;
+    };
+    // Only original boundary faces hide the kernel: the paper deletes the tets behind
+    // the cavity's other faces instead and tries again with the larger cavity.
+    if (!delete_behind(hiding) && !delete_behind(component)) break;
   }
   // Otherwise the opened cavity goes back to the front, the stuck place first so that it
   // gets the room the deletion made before its neighbours take it again.

@@ -1,0 +1,73 @@
+// crackmesh info MODEL and crackmesh surface MODEL -o OUT: CAD import and triangulation.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/io.h"
+#include "crackmesh/surface/cad.h"
+#include "crackmesh/surface/surface.h"
+
+namespace crackmesh::app {
+
+void add_info(CLI::App& app, Command& run) {
+  auto* cmd = app.add_subcommand("info", "Describe a CAD model: solids, faces, edges, bounding box, units, volume");
+  auto path = std::make_shared<std::string>();
+  cmd->add_option("MODEL", *path, "CAD model (.step .stp .igs .iges .brep)")->required();
+  cmd->callback([&run, path] {
+    run = [path] {
+      const surface::CadModel model = surface::import_cad(*path);
+      const surface::CadInfo& i = model.info();
+      std::printf("%s\n  units   %s\n  solids  %d (shells %d)\n  faces   %d\n  edges   %d\n", i.path.c_str(),
+                  i.units.c_str(), i.solids, i.shells, i.faces, i.edges);
+      std::printf("  box     [%g, %g, %g] - [%g, %g, %g]\n  volume  %.10g\n", i.box.min.x, i.box.min.y, i.box.min.z,
+                  i.box.max.x, i.box.max.y, i.box.max.z, i.volume);
+      return 0;
+    };
+  });
+}
+
+void add_surface(CLI::App& app, Command& run) {
+  auto* cmd = app.add_subcommand("surface", "Triangulate a CAD model into a closed, tagged surface mesh");
+  struct Options {
+    std::string input, output;
+    surface::TriangulationParams params;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("MODEL", opt->input, "CAD model (.step .stp .igs .iges .brep)")->required();
+  cmd->add_option("-o,--output", opt->output, "Surface mesh (.stl .obj .off .mesh)")->required();
+  cmd->add_option("--size", opt->params.size, "Target edge length (model units; default diagonal / 25)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--deflection", opt->params.deflection, "Largest chord deviation (model units; default size / 10)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--angle", opt->params.angle_deg, "Largest angle between neighbouring normals (degrees)")
+      ->check(CLI::Range(1.0, 90.0));
+  cmd->callback([&run, opt] {
+    run = [opt] {
+      if (!geometry::is_surface_format(opt->output))
+        throw geometry::Error(geometry::ErrorCode::UnsupportedFormat,
+                              opt->output + ": the output must be .stl, .obj, .off or .mesh");
+      const auto t0 = std::chrono::steady_clock::now();
+      const surface::CadModel model = surface::import_cad(opt->input);
+      const auto t1 = std::chrono::steady_clock::now();
+      const geometry::SurfaceMesh mesh = surface::triangulate(model, opt->params);
+      const auto t2 = std::chrono::steady_clock::now();
+      const geometry::SurfaceCheck check = surface::check(mesh);
+      if (!check.ok())
+        throw geometry::Error(geometry::ErrorCode::MeshingFailed,
+                              opt->input + ": the triangulation is not a closed, outward surface:\n" + check.describe());
+      geometry::write_surface(mesh, opt->output);
+      const double cad_volume = model.info().volume;
+      std::printf("crackmesh surface: %s -> %s\n  %d faces, %lld triangles, %lld points\n", opt->input.c_str(),
+                  opt->output.c_str(), model.info().faces, static_cast<long long>(mesh.triangles.size()),
+                  static_cast<long long>(mesh.points.size()));
+      std::printf("  enclosed volume %.10g (CAD %.10g, %+.3f%%)\n  import %.3f s, triangulation %.3f s\n",
+                  check.enclosed_volume, cad_volume, 100.0 * (check.enclosed_volume - cad_volume) / cad_volume,
+                  std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
+      return 0;
+    };
+  });
+}
+
+}  // namespace crackmesh::app

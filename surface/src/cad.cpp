@@ -1,0 +1,253 @@
+// CAD import (STEP / IGES / BREP) and BRepMesh triangulation, stitched along CAD edges.
+#include "crackmesh/surface/cad.h"
+
+#include <BRepBuilderAPI_Sewing.hxx>
+#include <BRepGProp.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
+#include <BRepBndLib.hxx>
+#include <GProp_GProps.hxx>
+#include <IGESControl_Reader.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Poly_PolygonOnTriangulation.hxx>
+#include <Poly_Triangulation.hxx>
+#include <STEPControl_Reader.hxx>
+#include <ShapeFix_Shape.hxx>
+#include <Standard_Failure.hxx>
+#include <TColStd_SequenceOfAsciiString.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Vertex.hxx>
+#include <TopoDS_Shape.hxx>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+
+#include "crackmesh/geometry/error.h"
+
+namespace crackmesh::surface {
+
+using geometry::Error;
+using geometry::ErrorCode;
+
+struct CadModel::Impl {
+  TopoDS_Shape shape;  // a compound of the solids
+  CadInfo info;
+};
+
+CadModel::CadModel() : impl_(std::make_unique<Impl>()) {}
+CadModel::~CadModel() = default;
+CadModel::CadModel(CadModel&&) noexcept = default;
+CadModel& CadModel::operator=(CadModel&&) noexcept = default;
+const CadInfo& CadModel::info() const { return impl_->info; }
+
+namespace {
+
+// OpenCASCADE prints banners and warnings on its default messenger: silence it.
+void silence_occt() {
+  static const bool once = [] {
+    const Handle(Message_Messenger)& m = Message::DefaultMessenger();
+    Message_SequenceOfPrinters printers = m->Printers();
+    for (Message_SequenceOfPrinters::Iterator it(printers); it.More(); it.Next()) m->RemovePrinter(it.Value());
+    return true;
+  }();
+  (void)once;
+}
+
+std::string lower_extension(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+double solid_volume(const TopoDS_Shape& s) {
+  GProp_GProps props;
+  BRepGProp::VolumeProperties(s, props);
+  return props.Mass();
+}
+
+}  // namespace
+
+CadModel import_cad(const std::filesystem::path& path) {
+  silence_occt();
+  const std::string p = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(ErrorCode::FileNotFound, p + ": no such file");
+  const std::string ext = lower_extension(path);
+  CadModel model;
+  CadInfo& info = model.impl().info;
+  info.path = p;
+  info.units = "mm";
+  TopoDS_Shape shape;
+  try {
+    if (ext == ".step" || ext == ".stp") {
+      STEPControl_Reader reader;
+      if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
+        throw Error(ErrorCode::FileFormat, p + ": not a readable STEP file");
+      TColStd_SequenceOfAsciiString length, angle, solid;
+      reader.FileUnits(length, angle, solid);
+      if (length.Length() > 0) {
+        std::string u = length.Value(1).ToCString();
+        std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::tolower(c); });
+        info.units = u == "millimetre" ? "mm" : (u == "metre" ? "m" : (u == "inch" ? "in" : u));
+      }
+      reader.TransferRoots();
+      shape = reader.OneShape();
+    } else if (ext == ".igs" || ext == ".iges") {
+      IGESControl_Reader reader;
+      if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
+        throw Error(ErrorCode::FileFormat, p + ": not a readable IGES file");
+      reader.TransferRoots();
+      shape = reader.OneShape();
+    } else if (ext == ".brep") {
+      BRep_Builder builder;
+      if (!BRepTools::Read(shape, p.c_str(), builder))
+        throw Error(ErrorCode::FileFormat, p + ": not a readable BREP file");
+    } else {
+      throw Error(ErrorCode::UnsupportedFormat,
+                  p + ": unknown CAD format \"" + path.extension().string() + "\" (expected .step, .stp, .igs, .iges or .brep)");
+    }
+    if (shape.IsNull()) throw Error(ErrorCode::FileFormat, p + ": the file holds no shape");
+    // Heal; when there is no solid, sew the faces and try to close them into one.
+    Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
+    fix->Perform();
+    shape = fix->Shape();
+    TopTools_IndexedMapOfShape solids;
+    TopExp::MapShapes(shape, TopAbs_SOLID, solids);
+    if (solids.Extent() == 0) {
+      TopTools_IndexedMapOfShape faces;
+      TopExp::MapShapes(shape, TopAbs_FACE, faces);
+      if (faces.Extent() == 0) throw Error(ErrorCode::FileFormat, p + ": the file holds no solid and no face");
+      BRepBuilderAPI_Sewing sewing;
+      sewing.Add(shape);
+      sewing.Perform();
+      Handle(ShapeFix_Shape) close = new ShapeFix_Shape(sewing.SewedShape());
+      close->Perform();
+      shape = close->Shape();
+      TopExp::MapShapes(shape, TopAbs_SOLID, solids);
+      if (solids.Extent() == 0)
+        throw Error(ErrorCode::FileFormat, p + ": the file holds no solid, and its " +
+                                               std::to_string(faces.Extent()) + " faces do not close into one");
+    }
+    TopoDS_Compound compound;
+    BRep_Builder builder;
+    builder.MakeCompound(compound);
+    for (int i = 1; i <= solids.Extent(); ++i) {
+      const double v = solid_volume(solids(i));
+      if (!(std::fabs(v) > 0.0))
+        throw Error(ErrorCode::FileFormat, p + ": solid " + std::to_string(i) + " has zero volume");
+      builder.Add(compound, solids(i));
+      info.volume += std::fabs(v);
+    }
+    model.impl().shape = compound;
+    TopTools_IndexedMapOfShape shells, faces, edges;
+    TopExp::MapShapes(compound, TopAbs_SHELL, shells);
+    TopExp::MapShapes(compound, TopAbs_FACE, faces);
+    TopExp::MapShapes(compound, TopAbs_EDGE, edges);
+    info.solids = solids.Extent();
+    info.shells = shells.Extent();
+    info.faces = faces.Extent();
+    info.edges = edges.Extent();
+    Bnd_Box box;
+    BRepBndLib::Add(compound, box);
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    info.box.extend({x0, y0, z0});
+    info.box.extend({x1, y1, z1});
+  } catch (const Standard_Failure& e) {
+    throw Error(ErrorCode::FileFormat, p + ": OpenCASCADE failed to read it: " + e.GetMessageString());
+  }
+  return model;
+}
+
+geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params) {
+  silence_occt();
+  const CadInfo& info = model.info();
+  const TopoDS_Shape& shape = model.impl().shape;
+  const double size = params.size > 0 ? params.size : info.box.diagonal() / 25.0;
+  const double deflection = params.deflection > 0 ? params.deflection : size / 10.0;
+  geometry::SurfaceMesh mesh;
+  try {
+    BRepMesh_IncrementalMesh mesher(shape, deflection, false, params.angle_deg * M_PI / 180.0, false);
+    if (!mesher.IsDone()) throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed");
+    TopTools_IndexedMapOfShape faces, edges, vertices;
+    TopExp::MapShapes(shape, TopAbs_FACE, faces);
+    TopExp::MapShapes(shape, TopAbs_EDGE, edges);
+    TopExp::MapShapes(shape, TopAbs_VERTEX, vertices);
+    std::vector<geometry::Index> vertex_id(vertices.Extent() + 1, geometry::NO_INDEX);
+    std::vector<std::vector<geometry::Index>> edge_ids(edges.Extent() + 1);  // global ids along each edge
+    for (int fi = 1; fi <= faces.Extent(); ++fi) {
+      const TopoDS_Face face = TopoDS::Face(faces(fi));
+      TopLoc_Location loc;
+      const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+      if (tri.IsNull())
+        throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh left CAD face " + std::to_string(fi) + " empty");
+      const gp_Trsf trsf = loc.Transformation();
+      std::vector<geometry::Index> local(tri->NbNodes() + 1, geometry::NO_INDEX);
+      // Nodes on the face's edges take the ids of the edge (and of its end vertices).
+      for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
+        const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
+        const int ei = edges.FindIndex(edge);
+        const Handle(Poly_PolygonOnTriangulation) poly = BRep_Tool::PolygonOnTriangulation(edge, tri, loc);
+        if (poly.IsNull()) continue;
+        const TColStd_Array1OfInteger& nodes = poly->Nodes();
+        const int n = nodes.Length();
+        auto& ids = edge_ids[ei];
+        TopoDS_Vertex first, last;
+        TopExp::Vertices(edge, first, last);
+        if (ids.empty()) {
+          ids.assign(n, geometry::NO_INDEX);
+          const int vf = vertices.FindIndex(first), vl = vertices.FindIndex(last);
+          for (int k = 0; k < n; ++k) {
+            const int node = nodes(nodes.Lower() + k);
+            geometry::Index* vertex = k == 0 ? &vertex_id[vf] : (k == n - 1 ? &vertex_id[vl] : nullptr);
+            if (vertex && *vertex != geometry::NO_INDEX) {
+              ids[k] = *vertex;
+            } else {
+              const gp_Pnt q = tri->Node(node).Transformed(trsf);
+              ids[k] = mesh.nb_points();
+              mesh.points.push_back({q.X(), q.Y(), q.Z()});
+              if (vertex) *vertex = ids[k];
+            }
+          }
+        }
+        if (static_cast<int>(ids.size()) != n)
+          throw Error(ErrorCode::MeshingFailed, info.path + ": CAD edge " + std::to_string(ei) +
+                                                    " is discretised differently on its two faces");
+        for (int k = 0; k < n; ++k) local[nodes(nodes.Lower() + k)] = ids[k];
+      }
+      for (int i = 1; i <= tri->NbNodes(); ++i)
+        if (local[i] == geometry::NO_INDEX) {
+          const gp_Pnt q = tri->Node(i).Transformed(trsf);
+          local[i] = mesh.nb_points();
+          mesh.points.push_back({q.X(), q.Y(), q.Z()});
+        }
+      const bool reversed = face.Orientation() == TopAbs_REVERSED;
+      for (int t = 1; t <= tri->NbTriangles(); ++t) {
+        int a, b, c;
+        tri->Triangle(t).Get(a, b, c);
+        geometry::Triangle f{local[a], local[b], local[c]};
+        if (reversed) std::swap(f[1], f[2]);
+        if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;  // collapsed on a degenerate edge
+        mesh.triangles.push_back(f);
+        mesh.patch.push_back(fi);
+        mesh.patch_names[fi] = "face_" + std::to_string(fi);
+      }
+    }
+  } catch (const Standard_Failure& e) {
+    throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed: " + e.GetMessageString());
+  }
+  return mesh;
+}
+
+}  // namespace crackmesh::surface
