@@ -16,6 +16,15 @@
 
 namespace crackmesh::app {
 
+// The alpha histograms before and after improvement side by side (the paper's Figs 16-18).
+void print_histograms(const geometry::QualityStats& before, const geometry::QualityStats& after) {
+  std::printf("  alpha histogram      generated     improved\n");
+  for (int b = 0; b < 10; ++b)
+    std::printf("  [%.1f, %.1f%c  %10.3f%%  %10.3f%%\n", b / 10.0, (b + 1) / 10.0, b == 9 ? ']' : ')',
+                100.0 * before.alpha_histogram[b] / std::max<double>(1, before.tets),
+                100.0 * after.alpha_histogram[b] / std::max<double>(1, after.tets));
+}
+
 void print_quality_row(const char* label, const geometry::QualityStats& q) {
   std::printf("  %-10s %9lld tets  alpha avg %.4f min %.4f max %.4f  <0.1 %.3f%%  <0.2 %.3f%%  dihedral %.2f-%.2f deg\n",
               label, static_cast<long long>(q.tets), q.alpha_mean, q.alpha_min, q.alpha_max,
@@ -92,6 +101,7 @@ void add_volume(CLI::App& app, Command& run) {
         print_quality_row("generated", before);
         if (opt->improve) {
           print_quality_row("improved", q);
+          print_histograms(before, q);
           std::printf("  improvement %.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, "
                       "%lld face flips, %lld cavities refilled\n",
                       istats.seconds, static_cast<long long>(istats.smoothing_moves),
