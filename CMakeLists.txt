@@ -24,6 +24,16 @@ find_package(pugixml REQUIRED)
 # -Wno-restrict: GCC 12 reports false positives inside std::string (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
 
+# One library per folder: public headers in include/, sources and private headers in src/.
+function(crackmesh_library name)
+  add_library(${name} ${ARGN})
+  add_library(crackmesh::${name} ALIAS ${name})
+  target_include_directories(${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+    PRIVATE src)
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME crackmesh_${name} POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
 add_subdirectory(geometry)
 add_subdirectory(surface)
 add_subdirectory(cracks)

@@ -1,4 +1,4 @@
-add_library(geometry
+crackmesh_library(geometry
   src/mesh.cpp
   src/predicates.cpp
   src/intersect.cpp
@@ -16,9 +16,4 @@ add_library(geometry
   src/io_vtu.cpp
   src/io_inp.cpp
 )
-add_library(crackmesh::geometry ALIAS geometry)
-target_include_directories(geometry
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE src)
 target_link_libraries(geometry PRIVATE CGAL::CGAL pugixml::pugixml)
-set_target_properties(geometry PROPERTIES OUTPUT_NAME crackmesh_geometry POSITION_INDEPENDENT_CODE ON)

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <optional>
+#include <cstdlib>
 #include <cstring>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -76,6 +78,20 @@ inline CommandResult run_command(const std::string& command) {
 
 inline bool has_python_module(const std::string& module) {
   return run_command("/usr/bin/python3 -c 'import " + module + "'").exit_code == 0;
+}
+
+// The benchmark surfaces of shared/tools/make_corpus.py at their small size, made once per
+// test program in a temporary folder; empty when the tool or gmsh's python module is absent.
+inline std::optional<fs::path> small_corpus() {
+  static const std::optional<fs::path> dir = []() -> std::optional<fs::path> {
+    const std::string tool = std::string(CRACKMESH_SHARED_DIR) + "/tools/make_corpus.py";
+    if (!fs::exists(tool)) return std::nullopt;
+    const fs::path out = fs::temp_directory_path() / ("crackmesh_corpus_" + std::to_string(::getpid()));
+    if (run_command("/usr/bin/python3 " + tool + " " + out.string() + " --res s").exit_code != 0) return std::nullopt;
+    std::atexit([] { std::error_code ec; fs::remove_all(fs::temp_directory_path() / ("crackmesh_corpus_" + std::to_string(::getpid())), ec); });
+    return out;
+  }();
+  return dir;
 }
 
 // Boundary triangles in a canonical form: each rotated to start at its smallest id

@@ -15,6 +15,7 @@
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/validate.h"
 #include "surfaces.h"
+#include "test_support.h"
 
 using namespace crackmesh;
 using geometry::SurfaceMesh;
@@ -68,7 +69,9 @@ void improve_and_check(const char* name, const SurfaceMesh& s, const Expect& e, 
     EXPECT_LE(count_pinned_slivers(mesh), pinned_allowed) << name;
   }
   EXPECT_GE(q.alpha_mean, before.alpha_mean) << name;
-  if (before.alpha_below_01 > 0) EXPECT_GT(stats.smoothing_moves + stats.edge_removals, 0) << name;
+  if (before.alpha_below_01 > 0) {
+    EXPECT_GT(stats.smoothing_moves + stats.edge_removals, 0) << name;
+  }
 }
 
 }  // namespace
@@ -116,15 +119,11 @@ TEST(Improve, Deterministic) {
 // graded 100:1, whose boundary triangles limit it, is held to alpha mean 0.79), and no
 // tet below alpha 0.2.
 TEST(Improve, BenchmarkCorpusSmall) {
-  const std::string tool = std::string(CRACKMESH_SHARED_DIR) + "/tools/make_corpus.py";
-  if (!std::filesystem::exists(tool)) GTEST_SKIP() << "no " << tool;
-  const auto dir = std::filesystem::temp_directory_path() / ("crackmesh_icorpus_" + std::to_string(::getpid()));
-  const std::string cmd = "/usr/bin/python3 " + tool + " " + dir.string() + " --res s > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "make_corpus.py did not run";
+  const auto dir = test::small_corpus();
+  if (!dir) GTEST_SKIP() << "make_corpus.py did not run (no ../shared, or gmsh's python module missing)";
   for (const char* name : {"sphere", "torus", "cube_void", "bracket", "plate", "graded"}) {
-    const SurfaceMesh s = geometry::read_surface(dir / (std::string(name) + "_s.off"));
+    const SurfaceMesh s = geometry::read_surface(*dir / (std::string(name) + "_s.off"));
     const bool graded = std::string(name) == "graded";
     improve_and_check(name, s, {graded ? 0.79 : 0.80, 0.2, 12.0});
   }
-  std::filesystem::remove_all(dir);
 }

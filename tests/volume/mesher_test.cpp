@@ -15,6 +15,7 @@
 #include "crackmesh/volume/size_field.h"
 #include "crackmesh/volume/validate.h"
 #include "surfaces.h"
+#include "test_support.h"
 
 using namespace crackmesh;
 using geometry::SurfaceMesh;
@@ -212,18 +213,13 @@ TEST(SizeField, GradedBoundaryRefinesTheOctreeLocally) {
 // kernel), at their small size: sphere, torus, cube with inclined void, L-bracket with a
 // fillet and three holes, 20:1 plate, box graded 100:1 toward an edge.
 TEST(Mesher, BenchmarkCorpusSmall) {
-  const std::string tool = std::string(CRACKMESH_SHARED_DIR) + "/tools/make_corpus.py";
-  if (!std::filesystem::exists(tool)) GTEST_SKIP() << "no " << tool;
-  const auto dir = std::filesystem::temp_directory_path() / ("crackmesh_corpus_" + std::to_string(::getpid()));
-  const std::string cmd = "/usr/bin/python3 " + tool + " " + dir.string() + " --res s > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "make_corpus.py did not run (gmsh's python module missing?)";
+  const auto dir = test::small_corpus();
+  if (!dir) GTEST_SKIP() << "make_corpus.py did not run (no ../shared, or gmsh's python module missing)";
   for (const char* name : {"sphere", "torus", "cube_void", "bracket", "plate", "graded"}) {
-    const auto path = dir / (std::string(name) + "_s.off");
-    const SurfaceMesh s = geometry::read_surface(path);
+    const SurfaceMesh s = geometry::read_surface(*dir / (std::string(name) + "_s.off"));
     const geometry::TetMesh mesh = volume::generate(s);
     const auto r = volume::validate(mesh, s);
     EXPECT_TRUE(r.ok()) << name << ": " << r.describe();
     EXPECT_GT(mesh.nb_tets(), 5000) << name;
   }
-  std::filesystem::remove_all(dir);
 }
