@@ -73,7 +73,7 @@ void FrontMesher::backtrack(Index f) {
   const std::uint64_t place = (q(centre.x) << 42) | (q(centre.y) << 21) | q(centre.z);
   const int visits = ++backtrack_level_[place];
   if (std::getenv("CRACKMESH_DEBUG"))
-    std::fprintf(stderr, "backtrack %lld: face (%d %d %d) area %g near (%g %g %g), visit %d, %lld tets, %d front faces\n",
+    std::fprintf(stderr, "[volume] backtrack %lld: face (%d %d %d) area %g near (%g %g %g), visit %d, %lld tets, %d front faces\n",
                  static_cast<long long>(stats_.backtracks), seed.v[0], seed.v[1], seed.v[2], seed.area, centre.x,
                  centre.y, centre.z, visits, static_cast<long long>(stats_.tets), nb_alive_faces_);
   if (visits > MAX_VISITS) fail(f, "back-tracking did not resolve a cavity");

@@ -62,7 +62,9 @@ struct MesherStats {
 //                  triangle uses (the message names the first offending ids);
 //   MeshingFailed  the front could not be closed (the message gives where and how big
 //                  the remaining cavity is).
-// Nothing is returned on failure: never a partial mesh.
+// Nothing is returned on failure: never a partial mesh. For debugging, the environment
+// variable CRACKMESH_DUMP_FRONT=FILE.obj makes a failed run write its remaining front there,
+// and CRACKMESH_DEBUG=1 logs every back-tracking step on stderr (tag "[volume]").
 geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherParams& params = {},
                            MesherStats* stats = nullptr);
 
