@@ -19,12 +19,18 @@ std::atomic<std::uint64_t> orient2d_exact_calls{0};
 namespace detail {
 
 int orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // Four points on one axis-aligned plane are coplanar, exactly: the common case on the
+  // flat faces of CAD parts, where the filter cannot decide and CGAL's exact path is slow.
+  if ((a.x == b.x && a.x == c.x && a.x == d.x) || (a.y == b.y && a.y == c.y && a.y == d.y) ||
+      (a.z == b.z && a.z == c.z && a.z == d.z))
+    return 0;
   orient3d_exact_calls.fetch_add(1, std::memory_order_relaxed);
   const Kernel::Point_3 pa(a.x, a.y, a.z), pb(b.x, b.y, b.z), pc(c.x, c.y, c.z), pd(d.x, d.y, d.z);
   return static_cast<int>(CGAL::orientation(pa, pb, pc, pd));
 }
 
 int orient2d_exact(double ax, double ay, double bx, double by, double cx, double cy) {
+  if ((ax == bx && ax == cx) || (ay == by && ay == cy)) return 0;  // on one axis-parallel line
   orient2d_exact_calls.fetch_add(1, std::memory_order_relaxed);
   const Kernel::Point_2 pa(ax, ay), pb(bx, by), pc(cx, cy);
   return static_cast<int>(CGAL::orientation(pa, pb, pc));

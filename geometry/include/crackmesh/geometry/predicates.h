@@ -56,7 +56,8 @@ inline int orient2d(double ax, double ay, double bx, double by, double cx, doubl
   return detail::orient2d_exact(ax, ay, bx, by, cx, cy);
 }
 
-// How often each predicate needed its exact path (for stage statistics).
+// How often each predicate needed its exact (multi-precision) path, for stage statistics;
+// points on one axis-aligned plane (line) are decided without it and not counted.
 struct PredicateStats {
   std::uint64_t orient3d_exact = 0;
   std::uint64_t orient2d_exact = 0;
