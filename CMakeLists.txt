@@ -20,6 +20,7 @@ option(CRACKMESH_BUILD_TESTS "Build the GoogleTest suites" ON)
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
 find_package(pugixml REQUIRED)
+find_package(OpenCASCADE REQUIRED)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)

@@ -8,3 +8,9 @@ target_link_libraries(make_box_mesh PRIVATE crackmesh_samples)
 
 add_executable(make_surface make_surface.cpp)
 target_link_libraries(make_surface PRIVATE crackmesh_samples)
+
+# CAD sample parts (STEP), made with OpenCASCADE primitives and booleans.
+add_executable(make_cad_samples make_cad_samples.cpp)
+target_include_directories(make_cad_samples SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(make_cad_samples PRIVATE TKSTEP TKXSBase TKFillet TKBO TKPrim TKTopAlgo TKBRep TKGeomAlgo
+  TKGeomBase TKG3d TKG2d TKMath TKernel)

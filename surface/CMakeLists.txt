@@ -1,5 +1,3 @@
-find_package(OpenCASCADE REQUIRED)
-
 crackmesh_library(surface
   src/surface.cpp
   src/cad.cpp

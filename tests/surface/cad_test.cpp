@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <tuple>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/surface/surface.h"
@@ -80,4 +81,21 @@ TEST(Cad, BadInput) {
   EXPECT_NE(error_of(d / "part.x_t").find("unknown CAD format \".x_t\""), std::string::npos);
   test::write_text(d / "empty.brep", "");
   EXPECT_NE(error_of(d / "empty.brep").find("empty.brep: not a readable BREP file"), std::string::npos);
+}
+
+// The project's own parts (samples/make_cad_samples writes samples/parts/*.step).
+TEST(Cad, SampleParts) {
+  const fs::path dir = fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts";
+  for (const auto& [name, faces, volume] : {std::tuple{"bracket.step", 17, 50738.23032},
+                                            std::tuple{"housing.step", 11, 45465.12888}}) {
+    SCOPED_TRACE(name);
+    const surface::CadModel model = surface::import_cad(dir / name);
+    EXPECT_EQ(model.info().solids, 1);
+    EXPECT_EQ(model.info().faces, faces);
+    EXPECT_NEAR(model.info().volume, volume, 1e-3 * volume);
+    const geometry::SurfaceMesh mesh = surface::triangulate(model);
+    const geometry::SurfaceCheck check = surface::check(mesh);
+    EXPECT_TRUE(check.ok()) << check.describe();
+    EXPECT_NEAR(check.enclosed_volume, volume, 0.01 * volume);
+  }
 }
