@@ -43,6 +43,8 @@ void add_surface(CLI::App& app, Command& run) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--angle", opt->params.angle_deg, "Largest angle between neighbouring normals (degrees)")
       ->check(CLI::Range(1.0, 90.0));
+  cmd->add_flag("--remesh", opt->params.remesh,
+                "Remesh isotropically to --size with CGAL, CAD borders kept, points back on the CAD (experimental)");
   cmd->callback([&run, opt] {
     run = [opt] {
       if (!geometry::is_surface_format(opt->output))

@@ -7,6 +7,12 @@
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <GeomAPI_ProjectPointOnCurve.hxx>
+#include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <Geom_Curve.hxx>
+#include <Geom_Surface.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
 #include <Bnd_Box.hxx>
 #include <BRepBndLib.hxx>
 #include <GProp_GProps.hxx>
@@ -30,20 +36,19 @@
 #include <TopoDS_Shape.hxx>
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <map>
+#include <set>
 
+#include "cad_impl.h"
+#include "remesh.h"
 #include "crackmesh/geometry/error.h"
 
 namespace crackmesh::surface {
 
 using geometry::Error;
 using geometry::ErrorCode;
-
-struct CadModel::Impl {
-  TopoDS_Shape shape;  // a compound of the solids
-  CadInfo info;
-};
 
 CadModel::CadModel() : impl_(std::make_unique<Impl>()) {}
 CadModel::~CadModel() = default;
@@ -170,6 +175,58 @@ CadModel import_cad(const std::filesystem::path& path) {
   return model;
 }
 
+// Puts every point back on its exact CAD geometry: a point inside one face onto the face's
+// surface, a point on the border of two faces onto the CAD edge they share; points on
+// three or more faces (CAD vertices) stay.
+void project_onto_cad(const CadModel& model, geometry::SurfaceMesh& mesh) {
+  const TopoDS_Shape& shape = model.impl().shape;
+  TopTools_IndexedMapOfShape faces_map;
+  TopExp::MapShapes(shape, TopAbs_FACE, faces_map);
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+  TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  std::map<std::pair<int, int>, std::vector<TopoDS_Edge>> shared_edges;
+  for (int i = 1; i <= edge_faces.Extent(); ++i) {
+    std::set<int> ids;
+    for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next()) ids.insert(faces_map.FindIndex(it.Value()));
+    if (ids.size() == 2) shared_edges[{*ids.begin(), *ids.rbegin()}].push_back(TopoDS::Edge(edge_faces.FindKey(i)));
+  }
+  std::vector<std::set<int>> around(mesh.points.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (geometry::Index v : mesh.triangles[t]) around[v].insert(mesh.patch[t]);
+  for (std::size_t v = 0; v < mesh.points.size(); ++v) {
+    gp_Pnt q(mesh.points[v].x, mesh.points[v].y, mesh.points[v].z);
+    try {
+      if (around[v].size() == 1) {
+        const TopoDS_Face face = TopoDS::Face(faces_map(*around[v].begin()));
+        TopLoc_Location loc;
+        const Handle(Geom_Surface) surface = BRep_Tool::Surface(face, loc);
+        GeomAPI_ProjectPointOnSurf proj(q.Transformed(loc.Transformation().Inverted()), surface);
+        if (proj.NbPoints() > 0) q = proj.NearestPoint().Transformed(loc.Transformation());
+      } else if (around[v].size() == 2) {
+        const auto it = shared_edges.find({*around[v].begin(), *around[v].rbegin()});
+        double best = HUGE_VAL;
+        gp_Pnt best_point = q;
+        if (it != shared_edges.end())
+          for (const TopoDS_Edge& edge : it->second) {
+            TopLoc_Location loc;
+            double first, last;
+            const Handle(Geom_Curve) curve = BRep_Tool::Curve(edge, loc, first, last);
+            if (curve.IsNull()) continue;
+            GeomAPI_ProjectPointOnCurve proj(q.Transformed(loc.Transformation().Inverted()), curve, first, last);
+            if (proj.NbPoints() > 0 && proj.LowerDistance() < best) {
+              best = proj.LowerDistance();
+              best_point = proj.NearestPoint().Transformed(loc.Transformation());
+            }
+          }
+        q = best_point;
+      }
+    } catch (const Standard_Failure&) {
+      // Keep the remeshed position: it lies on the BRepMesh triangulation, within the deflection.
+    }
+    mesh.points[v] = {q.X(), q.Y(), q.Z()};
+  }
+}
+
 geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params) {
   silence_occt();
   const CadInfo& info = model.info();
@@ -247,7 +304,42 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   } catch (const Standard_Failure& e) {
     throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed: " + e.GetMessageString());
   }
-  return mesh;
+  if (!params.remesh) return mesh;
+  // Curvature limits per CAD face, from the turning of the BRepMesh normals across its
+  // interior edges: radius R ~ edge length / angle; a chord of length h deviates by about
+  // h^2 / (8 R), so h <= sqrt(8 R deflection), and turns by h / R, so h <= R angle.
+  std::map<geometry::Index, double> patch_size;
+  {
+    std::map<std::pair<geometry::Index, geometry::Index>, std::vector<std::size_t>> edge_tris;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        auto a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+        edge_tris[{std::min(a, b), std::max(a, b)}].push_back(t);
+      }
+    auto normal = [&](std::size_t t) {
+      const auto& f = mesh.triangles[t];
+      return geometry::normalized(
+          geometry::cross(mesh.points[f[1]] - mesh.points[f[0]], mesh.points[f[2]] - mesh.points[f[0]]));
+    };
+    const double angle = params.angle_deg * M_PI / 180.0;
+    for (const auto& [e, tris] : edge_tris) {
+      if (tris.size() != 2 || mesh.patch[tris[0]] != mesh.patch[tris[1]]) continue;
+      const double turn = std::acos(std::clamp(geometry::dot(normal(tris[0]), normal(tris[1])), -1.0, 1.0));
+      if (!(turn > 1e-6)) continue;
+      // Across the edge, the triangles' centroids are about one edge apart.
+      const auto& f0 = mesh.triangles[tris[0]];
+      const auto& f1 = mesh.triangles[tris[1]];
+      const geometry::Vec3 c0 = (mesh.points[f0[0]] + mesh.points[f0[1]] + mesh.points[f0[2]]) / 3.0;
+      const geometry::Vec3 c1 = (mesh.points[f1[0]] + mesh.points[f1[1]] + mesh.points[f1[2]]) / 3.0;
+      const double radius = geometry::distance(c0, c1) / turn;
+      const double h = std::min(std::sqrt(8.0 * radius * deflection), radius * angle);
+      auto& slot = patch_size.try_emplace(mesh.patch[tris[0]], h).first->second;
+      slot = std::min(slot, h);
+    }
+  }
+  geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
+  project_onto_cad(model, remeshed);
+  return remeshed;
 }
 
 }  // namespace crackmesh::surface

@@ -10,6 +10,8 @@
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/surface/surface.h"
+#include "crackmesh/volume/mesher.h"
+#include "crackmesh/volume/validate.h"
 #include "test_support.h"
 
 using namespace crackmesh;
@@ -97,5 +99,24 @@ TEST(Cad, SampleParts) {
     const geometry::SurfaceCheck check = surface::check(mesh);
     EXPECT_TRUE(check.ok()) << check.describe();
     EXPECT_NEAR(check.enclosed_volume, volume, 0.01 * volume);
+  }
+}
+
+// Remeshed to size, the sample parts stay watertight and on their CAD volume, and the
+// volume mesher fills them with a valid mesh (raw BRepMesh triangles are too long for it).
+TEST(Cad, RemeshedSamplePartsVolumeMesh) {
+  const fs::path dir = fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts";
+  for (const char* name : {"bracket.step", "housing.step"}) {
+    SCOPED_TRACE(name);
+    const surface::CadModel model = surface::import_cad(dir / name);
+    surface::TriangulationParams params;
+    params.remesh = true;
+    const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
+    const geometry::SurfaceCheck check = surface::check(mesh);
+    ASSERT_TRUE(check.ok()) << check.describe();
+    EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.01 * model.info().volume);
+    const geometry::TetMesh tets = volume::generate(mesh);
+    const auto report = volume::validate(tets, mesh);
+    EXPECT_TRUE(report.ok()) << report.describe();
   }
 }

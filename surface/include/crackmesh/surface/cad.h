@@ -4,7 +4,9 @@
 // (ShapeFix, and sewing when the file has faces but no solid) and keeps its solids.
 // triangulate meshes every face with OpenCASCADE's BRepMesh and stitches the faces along
 // their shared edges (the same points on both sides of every edge), each triangle tagged
-// with its CAD face id (1-based, in TopExp order) and wound out of its solid.
+// with its CAD face id (1-based, in TopExp order) and wound out of its solid; optionally
+// (TriangulationParams::remesh) remeshes it isotropically with CGAL, CAD face borders
+// constrained, and puts every point back on its CAD face or edge.
 #pragma once
 
 #include <filesystem>
@@ -49,6 +51,10 @@ struct TriangulationParams {
   double size = 0.0;        // target edge length (model units); 0: bounding-box diagonal / 25
   double deflection = 0.0;  // largest chord deviation (model units); 0: size / 10
   double angle_deg = 20.0;  // largest angle between neighbouring normals on curved faces
+  // Isotropic remeshing to `size` (per face no coarser than the curvature allows, CAD
+  // borders kept), points put back on the CAD faces and edges. Experimental: on some parts
+  // the projection leaves self-intersections, hence off by default.
+  bool remesh = false;
 };
 
 // A closed, outward triangulation of all solids of `model`, patch = CAD face id.

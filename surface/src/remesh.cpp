@@ -1,0 +1,89 @@
+// Isotropic remeshing of a patch-tagged triangulation with CGAL: edges between two
+// patches stay on their polylines (constrained), points where three or more patches meet
+// never move. (No OpenCASCADE here: its Handle macro and CGAL's do not mix.)
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <map>
+#include <set>
+
+#include "remesh.h"
+#include "crackmesh/geometry/error.h"
+
+namespace crackmesh::surface {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+}  // namespace
+
+geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& in, double target,
+                                     const std::map<geometry::Index, double>& patch_size) {
+  Mesh mesh;
+  std::vector<Mesh::Vertex_index> vertex(in.points.size());
+  for (std::size_t v = 0; v < in.points.size(); ++v)
+    vertex[v] = mesh.add_vertex(Kernel::Point_3(in.points[v].x, in.points[v].y, in.points[v].z));
+  auto patch = mesh.add_property_map<Mesh::Face_index, int>("f:patch", 0).first;
+  for (std::size_t t = 0; t < in.triangles.size(); ++t) {
+    const auto& f = in.triangles[t];
+    const Mesh::Face_index fi = mesh.add_face(vertex[f[0]], vertex[f[1]], vertex[f[2]]);
+    if (fi == Mesh::null_face())
+      throw geometry::Error(geometry::ErrorCode::MeshingFailed,
+                            "the triangulation to remesh is not manifold at triangle " + std::to_string(t));
+    patch[fi] = in.patch[t];
+  }
+  // Constraints: edges between two CAD faces; fixed: points on three or more faces.
+  auto constrained = mesh.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
+  auto fixed = mesh.add_property_map<Mesh::Vertex_index, bool>("v:fixed", false).first;
+  for (Mesh::Edge_index e : mesh.edges()) {
+    const auto h = mesh.halfedge(e);
+    constrained[e] = patch[mesh.face(h)] != patch[mesh.face(mesh.opposite(h))];
+  }
+  for (Mesh::Vertex_index v : mesh.vertices()) {
+    std::set<int> around;
+    for (Mesh::Face_index f : mesh.faces_around_target(mesh.halfedge(v))) around.insert(patch[f]);
+    fixed[v] = around.size() >= 3;
+  }
+  // Remesh patch by patch, each to its own size (CGAL 5.5's target is uniform).
+  std::map<int, std::vector<Mesh::Face_index>> by_patch;
+  for (Mesh::Face_index f : mesh.faces()) by_patch[patch[f]].push_back(f);
+  for (auto& [p, list] : by_patch) {
+    const auto it = patch_size.find(p);
+    const double h = it != patch_size.end() ? std::min(target, it->second) : target;
+    // Faces made while remeshing other patches carry their patch in `patch`; gather again.
+    std::vector<Mesh::Face_index> current;
+    for (Mesh::Face_index f : mesh.faces())
+      if (!mesh.is_removed(f) && patch[f] == p) current.push_back(f);
+    PMP::isotropic_remeshing(current, h, mesh,
+                             CGAL::parameters::number_of_iterations(5)
+                                 .edge_is_constrained_map(constrained)
+                                 .vertex_is_constrained_map(fixed)
+                                 .face_patch_map(patch)
+                                 .protect_constraints(false)
+                                 .collapse_constraints(false)
+                                 .number_of_relaxation_steps(2));
+  }
+  mesh.collect_garbage();
+
+  geometry::SurfaceMesh out;
+  out.patch_names = in.patch_names;
+  std::map<Mesh::Vertex_index, geometry::Index> id;
+  for (Mesh::Vertex_index v : mesh.vertices()) {
+    const Kernel::Point_3& p = mesh.point(v);
+    id[v] = out.nb_points();
+    out.points.push_back({p.x(), p.y(), p.z()});
+  }
+  for (Mesh::Face_index f : mesh.faces()) {
+    geometry::Triangle t;
+    int k = 0;
+    for (Mesh::Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f))) t[k++] = id[v];
+    out.triangles.push_back(t);
+    out.patch.push_back(patch[f]);
+  }
+  return out;
+}
+
+}  // namespace crackmesh::surface
