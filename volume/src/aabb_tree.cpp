@@ -73,7 +73,7 @@ void AabbTree::insert(std::int32_t id, const Aabb& box) {
     object_box_.resize(leaf_of_.size());
   }
   object_box_[id] = box;
-  if (++inserts_since_rebuild_ > std::max<std::size_t>(leaves_, 1024)) rebuild();
+  if (++inserts_since_rebuild_ > std::max<std::size_t>(2 * leaves_, 1024)) rebuild();
   const std::int32_t leaf = allocate();
   const BoxF fbox = BoxF::outward(box);
   hot_[leaf].box = fbox;

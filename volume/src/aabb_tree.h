@@ -8,7 +8,7 @@
 // would not cope with the 100:1 gradings of crack meshes).
 //
 // Incremental insertion slowly degrades the hierarchy while the front sweeps through
-// space, and scatters nodes in memory; so once as many objects have been inserted as the
+// space, and scatters nodes in memory; so once twice as many objects have been inserted as the
 // tree holds, it is rebuilt top-down (median splits) with its nodes laid out in
 // depth-first order, which keeps a query's nodes close together in memory.
 #pragma once
