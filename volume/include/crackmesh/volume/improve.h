@@ -1,8 +1,9 @@
 // crackmesh::volume — a-posteriori improvement of a tet mesh (paper 2.3, and beyond).
 //
 // Without moving a boundary point or changing a boundary face (crack faces included):
-//   * weighted Laplacian smoothing of interior points (paper eq. 2, phi = 0.5), a move
-//     kept only when no incident tet inverts (exact orient3d) or falls below a floor;
+//   * Laplacian smoothing of interior points (paper eq. 2 with unit weights, phi = 0.5)
+//     where the point's worst incident tet is below `smooth_below`, a move kept only when
+//     no incident tet inverts (exact orient3d) or falls below a floor;
 //   * optimisation-based smoothing: an interior point of a bad tet moves to the position
 //     that maximises the worst radius ratio of its ball (pattern search);
 //   * topological improvement: edge removal (3-2 flips and their generalisation to rings
