@@ -73,7 +73,8 @@ void add_volume(CLI::App& app, Command& run) {
         throw geometry::Error(e.code(), opt->input + ": " + e.what());
       }
       if (tty) std::fprintf(stderr, "\r%70s\r", "");
-      const geometry::QualityStats before = geometry::quality_stats(mesh);
+      // The quality before improvement is only for the summary.
+      const geometry::QualityStats before = opt->quiet ? geometry::QualityStats{} : geometry::quality_stats(mesh);
       volume::ImproveStats istats;
       if (opt->improve) volume::improve(mesh, {}, &istats);
       const volume::ValidationReport report = volume::validate(mesh, surface);

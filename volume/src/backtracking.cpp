@@ -96,7 +96,7 @@ void FrontMesher::backtrack(Index f) {
   // component is safe); faces that hide every candidate point lose the tet behind them.
   for (int round = 0; round < 8; ++round) {
     std::vector<Index> component;
-    if (!closed_component(centre, 3.0 * radius, component)) break;
+    if (!front_component(centre, 3.0 * radius, component)) break;
     std::vector<Index> hiding;
     if (fill_star(component, hiding)) return;
     auto delete_behind = [&](const std::vector<Index>& list) {
@@ -128,7 +128,7 @@ void FrontMesher::backtrack(Index f) {
   }
 }
 
-bool FrontMesher::closed_component(const Vec3& centre, double reach, std::vector<Index>& component) {
+bool FrontMesher::front_component(const Vec3& centre, double reach, std::vector<Index>& component) {
   std::unordered_map<std::uint64_t, std::vector<Index>> by_edge;
   std::vector<Index> near;
   face_tree_.query({centre - Vec3{reach, reach, reach}, centre + Vec3{reach, reach, reach}}, [&](std::int32_t g) {

@@ -106,7 +106,9 @@ class FrontMesher {
 
   // ---- Back-tracking with face deletion (backtracking.cpp) ----
   void backtrack(Index f);
-  bool closed_component(const Vec3& centre, double reach, std::vector<Index>& component);
+  // The front faces edge-connected to the one nearest `centre` (within `reach`); false when
+  // there are none or more than a star fill takes.
+  bool front_component(const Vec3& centre, double reach, std::vector<Index>& component);
   bool fill_star(const std::vector<Index>& component, std::vector<Index>& hiding);
   [[noreturn]] void fail(Index f, const std::string& why) const;
 
