@@ -8,30 +8,46 @@ std::int32_t AabbTree::allocate() {
   if (!free_.empty()) {
     const std::int32_t n = free_.back();
     free_.pop_back();
-    hot_[n] = Hot{};
-    cold_[n] = Cold{};
+    nodes_[n] = Node{};
     return n;
   }
-  hot_.emplace_back();
-  cold_.emplace_back();
-  return static_cast<std::int32_t>(hot_.size() - 1);
+  nodes_.emplace_back();
+  return static_cast<std::int32_t>(nodes_.size() - 1);
 }
 
-void AabbTree::release(std::int32_t n) { free_.push_back(n); }
+BoxF AabbTree::box_of(std::int32_t ref) const {
+  if (ref < 0) return BoxF::outward(object_box_[~ref]);
+  return BoxF::merge(nodes_[ref].box[0], nodes_[ref].box[1]);
+}
 
-// Builds the subtree of `objects` in depth-first order (appending to the node arrays);
-// returns its root.
-std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, std::int32_t parent) {
-  const std::int32_t n = static_cast<std::int32_t>(hot_.size());
-  hot_.emplace_back();
-  cold_.emplace_back();
-  cold_[n].parent = parent;
-  if (count == 1) {
-    hot_[n].child1 = objects[0];
-    hot_[n].box = BoxF::outward(object_box_[objects[0]]);
-    leaf_of_[objects[0]] = n;
-    return n;
+void AabbTree::set_parent(std::int32_t ref, std::int32_t parent) {
+  if (ref < 0)
+    object_parent_[~ref] = parent;
+  else
+    nodes_[ref].parent = parent;
+}
+
+void AabbTree::replace_child(std::int32_t parent, std::int32_t old_ref, std::int32_t ref, const BoxF& box) {
+  if (parent == NONE) {
+    root_ = ref;
+    return;
   }
+  Node& p = nodes_[parent];
+  const int k = p.child[0] == old_ref ? 0 : 1;
+  p.child[k] = ref;
+  p.box[k] = box;
+}
+
+// Builds the subtree of `objects` with its nodes in depth-first order (appended to
+// nodes_); returns its reference.
+std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, std::int32_t parent) {
+  if (count == 1) {
+    object_parent_[objects[0]] = parent;
+    return ~objects[0];
+  }
+  const std::int32_t n = static_cast<std::int32_t>(nodes_.size());
+  nodes_.emplace_back();
+  nodes_[n].parent = parent;
   auto centre = [&](std::int32_t o, int axis) { return object_box_[o].lo[axis] + object_box_[o].hi[axis]; };
   Aabb centres{{HUGE_VAL, HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
   for (std::int32_t k = 0; k < count; ++k)
@@ -45,149 +61,159 @@ std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, std::int
   });
   const std::int32_t left = build(objects, half, n);
   const std::int32_t right = build(objects + half, count - half, n);
-  hot_[n].child0 = left;
-  hot_[n].child1 = right;
-  hot_[n].box = BoxF::merge(hot_[left].box, hot_[right].box);
-  cold_[n].height = 1 + std::max(cold_[left].height, cold_[right].height);
+  Node& node = nodes_[n];
+  node.child[0] = left;
+  node.child[1] = right;
+  node.box[0] = box_of(left);
+  node.box[1] = box_of(right);
+  node.height = 1 + std::max(height_of(left), height_of(right));
   return n;
 }
 
 void AabbTree::rebuild() {
   inserts_since_rebuild_ = 0;
-  if (root_ == NONE) return;
+  if (root_ == EMPTY) return;
   std::vector<std::int32_t> objects;
-  objects.reserve(leaves_);
-  for (std::int32_t id = 0; id < static_cast<std::int32_t>(leaf_of_.size()); ++id)
-    if (leaf_of_[id] != NONE) objects.push_back(id);
-  hot_.clear();
-  cold_.clear();
+  objects.reserve(objects_);
+  for (std::int32_t id = 0; id < static_cast<std::int32_t>(present_.size()); ++id)
+    if (present_[id]) objects.push_back(id);
+  nodes_.clear();
   free_.clear();
-  hot_.reserve(2 * objects.size());
-  cold_.reserve(2 * objects.size());
+  nodes_.reserve(objects.size());
   root_ = build(objects.data(), static_cast<std::int32_t>(objects.size()), NONE);
 }
 
 void AabbTree::insert(std::int32_t id, const Aabb& box) {
-  if (id >= static_cast<std::int32_t>(leaf_of_.size())) {
-    leaf_of_.resize(std::max<std::size_t>(id + 1, leaf_of_.size() * 3 / 2), NONE);
-    object_box_.resize(leaf_of_.size());
+  if (id >= static_cast<std::int32_t>(present_.size())) {
+    const std::size_t n = std::max<std::size_t>(id + 1, present_.size() * 3 / 2);
+    present_.resize(n, 0);
+    object_parent_.resize(n, NONE);
+    object_box_.resize(n);
   }
   object_box_[id] = box;
-  if (++inserts_since_rebuild_ > std::max<std::size_t>(2 * leaves_, 1024)) rebuild();
-  const std::int32_t leaf = allocate();
-  const BoxF fbox = BoxF::outward(box);
-  hot_[leaf].box = fbox;
-  hot_[leaf].child1 = id;
-  leaf_of_[id] = leaf;
-  ++leaves_;
-  if (root_ == NONE) {
-    root_ = leaf;
+  present_[id] = 1;
+  ++objects_;
+  if (++inserts_since_rebuild_ > std::max<std::size_t>(2 * objects_, 1024)) {
+    object_parent_[id] = NONE;
+    if (root_ == EMPTY) {
+      root_ = ~id;
+      inserts_since_rebuild_ = 0;
+      return;
+    }
+    rebuild();  // takes the new object in with the others
     return;
   }
+  const std::int32_t leaf = ~id;
+  if (root_ == EMPTY) {
+    root_ = leaf;
+    object_parent_[id] = NONE;
+    return;
+  }
+  const BoxF fbox = BoxF::outward(box);
   // Descend toward the sibling whose merge costs the least surface area.
   std::int32_t s = root_;
-  while (!is_leaf(s)) {
-    const Hot& n = hot_[s];
-    const double area = n.box.half_area();
-    const double merged = BoxF::merge(n.box, fbox).half_area();
+  BoxF sbox = box_of(root_);
+  while (s >= 0) {
+    const Node& n = nodes_[s];
+    const double area = sbox.half_area();
+    const double merged = BoxF::merge(sbox, fbox).half_area();
     const double cost_here = 2.0 * merged;
     const double inherit = 2.0 * (merged - area);
     double cost[2];
-    const std::int32_t children[2] = {n.child0, n.child1};
     for (int k = 0; k < 2; ++k) {
-      const Hot& c = hot_[children[k]];
-      const double m = BoxF::merge(c.box, fbox).half_area();
-      cost[k] = (is_leaf(children[k]) ? m : m - c.box.half_area()) + inherit;
+      const double m = BoxF::merge(n.box[k], fbox).half_area();
+      cost[k] = (n.child[k] < 0 ? m : m - n.box[k].half_area()) + inherit;
     }
     if (cost_here < cost[0] && cost_here < cost[1]) break;
-    s = cost[0] <= cost[1] ? children[0] : children[1];
+    const int k = cost[0] <= cost[1] ? 0 : 1;
+    s = n.child[k];
+    sbox = n.box[k];
   }
-  // New parent for the sibling and the leaf.
-  const std::int32_t old_parent = cold_[s].parent;
+  // New parent for the sibling and the new object.
+  const std::int32_t old_parent = parent_of(s);
   const std::int32_t parent = allocate();
-  cold_[parent].parent = old_parent;
-  hot_[parent].box = BoxF::merge(hot_[s].box, fbox);
-  cold_[parent].height = cold_[s].height + 1;
-  hot_[parent].child0 = s;
-  hot_[parent].child1 = leaf;
-  cold_[s].parent = parent;
-  cold_[leaf].parent = parent;
-  if (old_parent == NONE) {
-    root_ = parent;
-  } else {
-    Hot& op = hot_[old_parent];
-    (op.child0 == s ? op.child0 : op.child1) = parent;
-  }
-  refit_upward(parent);
+  Node& p = nodes_[parent];
+  p.parent = old_parent;
+  p.child[0] = s;
+  p.box[0] = sbox;
+  p.child[1] = leaf;
+  p.box[1] = fbox;
+  p.height = height_of(s) + 1;
+  set_parent(s, parent);
+  object_parent_[id] = parent;
+  replace_child(old_parent, s, parent, BoxF::merge(sbox, fbox));
+  refit_upward(old_parent);
 }
 
 void AabbTree::remove(std::int32_t id) {
-  const std::int32_t leaf = leaf_of_[id];
-  leaf_of_[id] = NONE;
-  --leaves_;
-  if (leaf == root_) {
-    root_ = NONE;
-    release(leaf);
+  const std::int32_t leaf = ~id;
+  const std::int32_t parent = object_parent_[id];
+  present_[id] = 0;
+  --objects_;
+  if (parent == NONE) {
+    root_ = EMPTY;
     return;
   }
-  const std::int32_t parent = cold_[leaf].parent;
-  const std::int32_t grand = cold_[parent].parent;
-  const std::int32_t sibling = hot_[parent].child0 == leaf ? hot_[parent].child1 : hot_[parent].child0;
-  if (grand == NONE) {
-    root_ = sibling;
-    cold_[sibling].parent = NONE;
-  } else {
-    Hot& g = hot_[grand];
-    (g.child0 == parent ? g.child0 : g.child1) = sibling;
-    cold_[sibling].parent = grand;
-    refit_upward(grand);
-  }
-  release(parent);
-  release(leaf);
+  const Node& p = nodes_[parent];
+  const int k = p.child[0] == leaf ? 1 : 0;  // the sibling's slot
+  const std::int32_t sibling = p.child[k];
+  const BoxF sibling_box = p.box[k];
+  const std::int32_t grand = p.parent;
+  set_parent(sibling, grand);
+  replace_child(grand, parent, sibling, sibling_box);
+  free_.push_back(parent);
+  refit_upward(grand);
 }
 
+// From node n up to the root: rebalance, then refresh height and the box the parent
+// keeps for it.
 void AabbTree::refit_upward(std::int32_t n) {
   while (n != NONE) {
     n = balance(n);
-    Hot& node = hot_[n];
-    node.box = BoxF::merge(hot_[node.child0].box, hot_[node.child1].box);
-    cold_[n].height = 1 + std::max(cold_[node.child0].height, cold_[node.child1].height);
-    n = cold_[n].parent;
+    Node& node = nodes_[n];
+    node.height = 1 + std::max(height_of(node.child[0]), height_of(node.child[1]));
+    const std::int32_t p = node.parent;
+    if (p != NONE) {
+      Node& pn = nodes_[p];
+      pn.box[pn.child[0] == n ? 0 : 1] = BoxF::merge(node.box[0], node.box[1]);
+    }
+    n = p;
   }
 }
 
-// One AVL rotation at `a` when its subtrees' heights differ by more than one; returns the
-// node now at a's place.
+// One AVL rotation at node `a` when its subtrees' heights differ by more than one;
+// returns the node now at a's place.
 std::int32_t AabbTree::balance(std::int32_t a) {
-  if (is_leaf(a) || cold_[a].height < 2) return a;
-  std::int32_t* child_a[2] = {&hot_[a].child0, &hot_[a].child1};
-  const std::int32_t diff = cold_[*child_a[1]].height - cold_[*child_a[0]].height;
+  Node& na = nodes_[a];
+  const std::int32_t diff = height_of(na.child[1]) - height_of(na.child[0]);
   if (diff <= 1 && diff >= -1) return a;
-  // Rotate the taller child `up` above a.
-  const int tall_side = diff > 1 ? 1 : 0;
-  const std::int32_t up = *child_a[tall_side];
-  const std::int32_t keep = *child_a[1 - tall_side];
-  const std::int32_t f = hot_[up].child0, g = hot_[up].child1;
-  hot_[up].child0 = a;
-  cold_[up].parent = cold_[a].parent;
-  cold_[a].parent = up;
-  if (cold_[up].parent == NONE) {
-    root_ = up;
-  } else {
-    Hot& p = hot_[cold_[up].parent];
-    (p.child0 == a ? p.child0 : p.child1) = up;
-  }
+  // Rotate the taller child `up` (a node: its height is at least 2) above a.
+  const int tall = diff > 1 ? 1 : 0;
+  const std::int32_t up = na.child[tall];
+  const std::int32_t keep = na.child[1 - tall];
+  const BoxF keep_box = na.box[1 - tall];
+  Node& nu = nodes_[up];
   // The taller grandchild stays under `up`, the shorter one moves to a.
-  const bool f_taller = cold_[f].height > cold_[g].height;
-  const std::int32_t stay = f_taller ? f : g, move = f_taller ? g : f;
-  hot_[up].child1 = stay;
-  *child_a[tall_side] = move;
-  *child_a[1 - tall_side] = keep;
-  cold_[move].parent = a;
-  hot_[a].box = BoxF::merge(hot_[keep].box, hot_[move].box);
-  cold_[a].height = 1 + std::max(cold_[keep].height, cold_[move].height);
-  hot_[up].box = BoxF::merge(hot_[a].box, hot_[stay].box);
-  cold_[up].height = 1 + std::max(cold_[a].height, cold_[stay].height);
+  const int stay_k = height_of(nu.child[0]) > height_of(nu.child[1]) ? 0 : 1;
+  const std::int32_t stay = nu.child[stay_k], move = nu.child[1 - stay_k];
+  const BoxF stay_box = nu.box[stay_k], move_box = nu.box[1 - stay_k];
+  const std::int32_t grand = na.parent;
+
+  na.child[tall] = move;
+  na.box[tall] = move_box;
+  na.child[1 - tall] = keep;
+  na.box[1 - tall] = keep_box;
+  na.parent = up;
+  na.height = 1 + std::max(height_of(keep), height_of(move));
+  set_parent(move, a);
+
+  nu.child[0] = a;
+  nu.box[0] = BoxF::merge(keep_box, move_box);
+  nu.child[1] = stay;
+  nu.box[1] = stay_box;
+  nu.parent = grand;
+  nu.height = 1 + std::max(na.height, height_of(stay));
+  replace_child(grand, a, up, BoxF::merge(nu.box[0], nu.box[1]));
   return up;
 }
 

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -81,13 +82,11 @@ struct BoxF {
 
 class AabbTree {
  public:
-  static constexpr std::int32_t NONE = -1;
-
   // Inserts object `id` (>= 0, not in the tree) with box `box`.
   void insert(std::int32_t id, const Aabb& box);
   // Removes object `id` (in the tree).
   void remove(std::int32_t id);
-  std::size_t size() const { return leaves_; }
+  std::size_t size() const { return objects_; }
 
   // Calls visit(id) or visit(id, box) for every object whose box overlaps `box`, until
   // visit returns false. `visit` may not modify the tree. Returns false when stopped.
@@ -95,55 +94,68 @@ class AabbTree {
   // touches may be reported too.)
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
-    if (root_ == NONE) return true;
+    if (root_ == EMPTY) return true;
     const BoxF q = BoxF::outward(box);
+    auto report = [&](std::int32_t ref) {
+      const std::int32_t id = ~ref;
+      if constexpr (std::is_invocable_v<Visit, std::int32_t, const Aabb&>)
+        return visit(id, object_box_[id]);
+      else
+        return visit(id);
+    };
+    if (root_ < 0) return !BoxF::outward(object_box_[~root_]).overlaps(q) || report(root_);
     std::int32_t stack[128];
     int top = 0;
     stack[top++] = root_;
     while (top > 0) {
-      const Hot& node = hot_[stack[--top]];
-      if (!node.box.overlaps(q)) continue;
-      if (node.child0 == NONE) {
-        if constexpr (std::is_invocable_v<Visit, std::int32_t, const Aabb&>) {
-          if (!visit(node.child1, object_box_[node.child1])) return false;
-        } else {
-          if (!visit(node.child1)) return false;
+      const Node& node = nodes_[stack[--top]];
+      for (int k = 1; k >= 0; --k) {
+        if (!node.box[k].overlaps(q)) continue;
+        const std::int32_t c = node.child[k];
+        if (c >= 0) {
+          stack[top++] = c;
+        } else if (!report(c)) {
+          return false;
         }
-      } else {
-        stack[top++] = node.child1;
-        stack[top++] = node.child0;
       }
     }
     return true;
   }
 
  private:
-  // What a query reads, 32 bytes a node; a leaf has child0 == NONE and its object in child1.
-  struct Hot {
-    BoxF box;
-    std::int32_t child0 = NONE;
-    std::int32_t child1 = NONE;
-  };
-  struct Cold {
+  // A reference to a subtree: a node index (>= 0), an object ~id (< 0), or EMPTY.
+  static constexpr std::int32_t EMPTY = INT32_MIN;
+  static constexpr std::int32_t NONE = -1;  // no parent node
+
+  // An internal node holds its children's boxes, so a query decides which children to
+  // enter without reading them, and objects are reported from their parent: one cache
+  // line a node.
+  struct alignas(64) Node {
+    BoxF box[2];
+    std::int32_t child[2] = {EMPTY, EMPTY};
     std::int32_t parent = NONE;
-    std::int32_t height = 0;  // 0 for a leaf
+    std::int32_t height = 1;  // objects have height 0
   };
 
-  bool is_leaf(std::int32_t n) const { return hot_[n].child0 == NONE; }
   std::int32_t allocate();
-  void release(std::int32_t n);
+  BoxF box_of(std::int32_t ref) const;
+  std::int32_t height_of(std::int32_t ref) const { return ref < 0 ? 0 : nodes_[ref].height; }
+  std::int32_t parent_of(std::int32_t ref) const { return ref < 0 ? object_parent_[~ref] : nodes_[ref].parent; }
+  void set_parent(std::int32_t ref, std::int32_t parent);
+  // In `parent` (or at the root when NONE), the child `old_ref` becomes `ref` with box `box`.
+  void replace_child(std::int32_t parent, std::int32_t old_ref, std::int32_t ref, const BoxF& box);
   std::int32_t balance(std::int32_t a);
   void refit_upward(std::int32_t n);
   void rebuild();
   std::int32_t build(std::int32_t* objects, std::int32_t count, std::int32_t parent);
 
-  std::vector<Hot> hot_;
-  std::vector<Cold> cold_;
+  std::vector<Node> nodes_;
   std::vector<std::int32_t> free_;
-  std::vector<std::int32_t> leaf_of_;  // object id -> leaf node, NONE when absent
-  std::vector<Aabb> object_box_;       // object id -> exact box (valid while present)
-  std::int32_t root_ = NONE;
-  std::size_t leaves_ = 0;
+  std::vector<std::int32_t> object_parent_;  // object id -> parent node (NONE at the root)
+  std::vector<char> present_;                // object id -> in the tree
+  std::vector<Aabb> object_box_;             // object id -> exact box (valid while present)
+  std::int32_t root_ = EMPTY;
+  std::size_t objects_ = 0;
   std::size_t inserts_since_rebuild_ = 0;
 };
 
