@@ -89,21 +89,24 @@ class AabbTree {
   std::size_t size() const { return objects_; }
 
   // Calls visit(id) or visit(id, box) for every object whose box overlaps `box`, until
-  // visit returns false. `visit` may not modify the tree. Returns false when stopped.
+  // visit returns false; the box passed is the object's, rounded outward to single precision. `visit` may not modify the tree. Returns false when stopped.
   // (Pruning is conservative in single precision: an object whose box only nearly
   // touches may be reported too.)
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
     if (root_ == EMPTY) return true;
     const BoxF q = BoxF::outward(box);
-    auto report = [&](std::int32_t ref) {
+    auto report = [&](std::int32_t ref, const BoxF& fbox) {
       const std::int32_t id = ~ref;
-      if constexpr (std::is_invocable_v<Visit, std::int32_t, const Aabb&>)
-        return visit(id, object_box_[id]);
+      if constexpr (std::is_invocable_v<Visit, std::int32_t, const BoxF&>)
+        return visit(id, fbox);
       else
         return visit(id);
     };
-    if (root_ < 0) return !BoxF::outward(object_box_[~root_]).overlaps(q) || report(root_);
+    if (root_ < 0) {
+      const BoxF b = BoxF::outward(object_box_[~root_]);
+      return !b.overlaps(q) || report(root_, b);
+    }
     std::int32_t stack[128];
     int top = 0;
     stack[top++] = root_;
@@ -114,7 +117,7 @@ class AabbTree {
         const std::int32_t c = node.child[k];
         if (c >= 0) {
           stack[top++] = c;
-        } else if (!report(c)) {
+        } else if (!report(c, node.box[k])) {
           return false;
         }
       }

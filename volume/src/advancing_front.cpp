@@ -86,8 +86,7 @@ bool FrontMesher::try_geometry(Index f) {
   // Candidate region: a sphere around the ideal point, above the lower bound height.
   ranked_.clear();
   bool crowded = false;  // an existing point is too close to the ideal one to add it
-  for (const Nearby& n : near_points_) {
-    const Index q = n.id;
+  for (const Index q : near_points_) {
     const Vec3& pq = points_[q];
     const double d2 = squared_distance(pq, ideal);
     if (d2 < keep_away * keep_away) crowded = true;
@@ -102,10 +101,9 @@ bool FrontMesher::try_geometry(Index f) {
   bool may_insert = !crowded;
   if (may_insert) {
     const double clear2 = 0.25 * height * height;
-    const Aabb clear_box = box_around(ideal, 0.5 * height);
-    for (const Nearby& n : near_faces_) {
-      if (n.id == f || !n.box.overlaps(clear_box)) continue;
-      const FrontFace& o = faces_[n.id];
+    const BoxF clear_box = BoxF::outward(box_around(ideal, 0.5 * height));
+    for (const NearFace& o : near_faces_) {
+      if (o.id == f || !o.box.overlaps(clear_box)) continue;
       if (point_triangle_distance2(ideal, points_[o.v[0]], points_[o.v[1]], points_[o.v[2]]) < clear2) {
         may_insert = false;
         break;
@@ -150,8 +148,7 @@ bool FrontMesher::try_topology(Index f) {
   Aabb region = box_around(centroid, 2.0 * h);
   for (const Vec3& v : {a, b, c}) region.extend(v);
   gather(region);
-  for (const Nearby& n : near_points_) {
-    const Index q = n.id;
+  for (const Index q : near_points_) {
     if (q == face.v[0] || q == face.v[1] || q == face.v[2]) continue;
     const Vec3& pq = points_[q];
     if (geometry::orient3d(a, b, c, pq) <= 0) continue;

@@ -180,10 +180,10 @@ bool FrontMesher::fill_star(const std::vector<Index>& component, std::vector<Ind
   Aabb region = Aabb::of(*kernel);
   for (const Triangle& f : faces)
     for (Index v : f) region.extend(points_[v]);
-  gather(region);
   const Index p = add_point(*kernel);
   for (Index g : component) {
     if (!faces_[g].alive) continue;
+    gather(region);  // afresh: each tet made changes the front in the region
     if (!is_valid_tet(g, p)) return true;  // the rest goes back to the front; what was made is valid
     make_tet(g, p);
     ++stats_.backtracking_tets;

@@ -111,9 +111,10 @@ void FrontMesher::wake_gathered() {
   const Vec3 margin = 0.25 * (box.hi - box.lo);
   box.lo -= margin;
   box.hi += margin;
-  for (const Nearby& n : near_faces_) {
+  const BoxF fbox = BoxF::outward(box);
+  for (const NearFace& n : near_faces_) {
     FrontFace& g = faces_[n.id];
-    if (g.alive && g.waiting && n.box.overlaps(box)) {
+    if (g.alive && g.waiting && n.box.overlaps(fbox)) {
       g.waiting = false;
       --nb_waiting_;
       push(n.id);
@@ -195,8 +196,9 @@ void FrontMesher::delete_tet(Index t) {
 void FrontMesher::gather(const Aabb& box) {
   near_faces_.clear();
   near_points_.clear();
-  face_tree_.query(box, [&](std::int32_t g, const Aabb& b) {
-    near_faces_.push_back({g, b});
+  face_tree_.query(box, [&](std::int32_t g, const BoxF& b) {
+    const FrontFace& f = faces_[g];
+    near_faces_.push_back({g, {f.v[0], f.v[1], f.v[2]}, b});
     return true;
   });
   // Every front point is a vertex of a front face, and a face holding a point in `box`
@@ -206,14 +208,14 @@ void FrontMesher::gather(const Aabb& box) {
     std::fill(point_mark_.begin(), point_mark_.end(), 0);
     gather_stamp_ = 1;
   }
-  for (const Nearby& n : near_faces_)
-    for (Index v : faces_[n.id].v) {
+  for (const NearFace& n : near_faces_)
+    for (Index v : n.v) {
       if (point_mark_[v] == gather_stamp_) continue;
       point_mark_[v] = gather_stamp_;
       const Vec3& p = points_[v];
       if (box.lo.x <= p.x && p.x <= box.hi.x && box.lo.y <= p.y && p.y <= box.hi.y && box.lo.z <= p.z &&
           p.z <= box.hi.z)
-        near_points_.push_back({v, Aabb::of(p)});
+        near_points_.push_back(v);
     }
 }
 
@@ -232,10 +234,10 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   box.extend(P[c]);
   box.extend(P[p]);
 
+  const BoxF fbox = BoxF::outward(box);
   const Index tv[4] = {a, b, c, p};
-  for (const Nearby& n : near_faces_) {
-    if (n.id == base || !n.box.overlaps(box)) continue;
-    const FrontFace& f = faces_[n.id];
+  for (const NearFace& f : near_faces_) {
+    if (f.id == base || !f.box.overlaps(fbox)) continue;
     const FaceKey k = key_of(f.v[0], f.v[1], f.v[2]);
     int closing = -1;
     for (int i = 0; i < 3; ++i)
@@ -270,9 +272,11 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     for (const Triangle& t : fresh)
       if (geometry::triangles_cross(P, t, other)) return false;
   }
-  for (const Nearby& n : near_points_) {
-    const Index q = n.id;
-    if (q == a || q == b || q == c || q == p || !n.box.overlaps(box)) continue;
+  for (const Index q : near_points_) {
+    if (q == a || q == b || q == c || q == p) continue;
+    const Vec3& pq = P[q];
+    if (pq.x < box.lo.x || pq.x > box.hi.x || pq.y < box.lo.y || pq.y > box.hi.y || pq.z < box.lo.z || pq.z > box.hi.z)
+      continue;
     if (geometry::locate_in_tet(P[q], P[a], P[b], P[c], P[p]) != geometry::TetLocation::Outside) return false;
   }
   return true;

@@ -136,11 +136,15 @@ class FrontMesher {
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
   Vec3 morton_origin_;
   double morton_scale_ = 1.0;
-  struct Nearby {
+  // A front face near the base face, with what the tests read of it (its box rounded
+  // outward to single precision, as the tree keeps it).
+  struct NearFace {
     Index id;
-    Aabb box;
+    Index v[3];
+    BoxF box;
   };
-  std::vector<Nearby> near_faces_, near_points_;
+  std::vector<NearFace> near_faces_;
+  std::vector<Index> near_points_;
   std::vector<std::pair<double, Index>> ranked_;
 };
 
