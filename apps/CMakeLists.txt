@@ -1,5 +1,11 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# The pipeline and scenario files, a library so that tests drive them directly.
+add_library(crackmesh_app STATIC scenario.cpp pipeline.cpp report.cpp json_out.cpp)
+target_include_directories(crackmesh_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(crackmesh_app PUBLIC geometry surface cracks volume nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 add_executable(crackmesh
@@ -10,6 +16,7 @@ add_executable(crackmesh
   cmd_volume.cpp
   cmd_improve.cpp
   cmd_cad.cpp
+  cmd_run.cpp
 )
 target_include_directories(crackmesh PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(crackmesh PRIVATE geometry surface cracks volume CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(crackmesh PRIVATE crackmesh_app CLI11::CLI11)

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "json_out.h"
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/quality.h"
 
@@ -17,28 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json to_json(const geometry::QualityStats& s) {
-  const double n = s.tets > 0 ? static_cast<double>(s.tets) : 1.0;
-  nlohmann::json j;
-  j["tets"] = s.tets;
-  j["alpha"] = {{"mean", s.alpha_mean},
-                {"min", s.alpha_min},
-                {"max", s.alpha_max},
-                {"below_0.1", static_cast<double>(s.alpha_below_01) / n},
-                {"below_0.2", static_cast<double>(s.alpha_below_02) / n},
-                {"count_below_0.1", s.alpha_below_01},
-                {"count_below_0.2", s.alpha_below_02},
-                {"histogram", s.alpha_histogram}};
-  j["dihedral"] = {{"min", s.dihedral_min}, {"max", s.dihedral_max}};
-  j["gamma"] = {{"mean", s.gamma_mean}, {"max", finite_or_null(s.gamma_max)}};
-  j["inverted"] = s.inverted;
-  j["zero_volume"] = s.zero_volume;
-  j["volume"] = s.volume;
-  return j;
-}
 
 void print_table(const geometry::QualityStats& s) {
   const double n = s.tets > 0 ? static_cast<double>(s.tets) : 1.0;
@@ -83,7 +62,7 @@ void add_quality(CLI::App& app, Command& run) {
       const geometry::QualityStats s = geometry::quality_stats(mesh);
       const double quality_s = seconds_since(t1);
       if (opt->json) {
-        nlohmann::json j = to_json(s);
+        nlohmann::json j = quality_json(s);
         j["file"] = mesh_path;
         j["seconds"] = {{"read", read_s}, {"quality", quality_s}};
         std::cout << j.dump(2) << '\n';

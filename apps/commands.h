@@ -17,5 +17,6 @@ void add_volume(CLI::App& app, Command& run);
 void add_improve(CLI::App& app, Command& run);
 void add_info(CLI::App& app, Command& run);
 void add_surface(CLI::App& app, Command& run);
+void add_run(CLI::App& app, Command& run);
 
 }  // namespace crackmesh::app

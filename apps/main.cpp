@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "crackmesh " CRACKMESH_VERSION);
   app.require_subcommand(1);
   crackmesh::app::Command run;
+  crackmesh::app::add_run(app, run);
   crackmesh::app::add_quality(app, run);
   crackmesh::app::add_convert(app, run);
   crackmesh::app::add_validate(app, run);

@@ -2,7 +2,8 @@ crackmesh_library(surface
   src/surface.cpp
   src/cad.cpp
   src/remesh.cpp
+  src/primitive.cpp
 )
 target_include_directories(surface SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-target_link_libraries(surface PUBLIC geometry PRIVATE CGAL::CGAL TKSTEP TKIGES TKXSBase TKShHealing TKMesh TKTopAlgo TKBRep
+target_link_libraries(surface PUBLIC geometry PRIVATE CGAL::CGAL TKSTEP TKIGES TKBO TKPrim TKXSBase TKShHealing TKMesh TKTopAlgo TKBRep
   TKGeomAlgo TKGeomBase TKG3d TKG2d TKMath TKernel)

@@ -2,6 +2,7 @@
 #include "crackmesh/geometry/io.h"
 
 #include "crackmesh/geometry/error.h"
+#include "file_writer.h"
 #include "io_common.h"
 
 namespace crackmesh::geometry {
@@ -25,6 +26,12 @@ bool is_surface_format(const std::filesystem::path& path) {
 bool is_volume_format(const std::filesystem::path& path) {
   const std::string e = io_detail::extension_of(path);
   return e == ".msh" || e == ".vtu" || e == ".inp" || e == ".mesh";
+}
+
+void write_text(const std::filesystem::path& path, std::string_view text) {
+  io_detail::FileWriter out(path);
+  out << text;
+  out.commit();
 }
 
 bool has_tetrahedra(const std::filesystem::path& path) {

@@ -83,46 +83,9 @@ double solid_volume(const TopoDS_Shape& s) {
 
 }  // namespace
 
-CadModel import_cad(const std::filesystem::path& path) {
-  silence_occt();
-  const std::string p = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(ErrorCode::FileNotFound, p + ": no such file");
-  const std::string ext = lower_extension(path);
-  CadModel model;
+void adopt_shape(CadModel& model, TopoDS_Shape shape) {
   CadInfo& info = model.impl().info;
-  info.path = p;
-  info.units = "mm";
-  TopoDS_Shape shape;
-  try {
-    if (ext == ".step" || ext == ".stp") {
-      STEPControl_Reader reader;
-      if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
-        throw Error(ErrorCode::FileFormat, p + ": not a readable STEP file");
-      TColStd_SequenceOfAsciiString length, angle, solid;
-      reader.FileUnits(length, angle, solid);
-      if (length.Length() > 0) {
-        std::string u = length.Value(1).ToCString();
-        std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::tolower(c); });
-        info.units = u == "millimetre" ? "mm" : (u == "metre" ? "m" : (u == "inch" ? "in" : u));
-      }
-      reader.TransferRoots();
-      shape = reader.OneShape();
-    } else if (ext == ".igs" || ext == ".iges") {
-      IGESControl_Reader reader;
-      if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
-        throw Error(ErrorCode::FileFormat, p + ": not a readable IGES file");
-      reader.TransferRoots();
-      shape = reader.OneShape();
-    } else if (ext == ".brep") {
-      BRep_Builder builder;
-      if (!BRepTools::Read(shape, p.c_str(), builder))
-        throw Error(ErrorCode::FileFormat, p + ": not a readable BREP file");
-    } else {
-      throw Error(ErrorCode::UnsupportedFormat,
-                  p + ": unknown CAD format \"" + path.extension().string() + "\" (expected .step, .stp, .igs, .iges or .brep)");
-    }
-    if (shape.IsNull()) throw Error(ErrorCode::FileFormat, p + ": the file holds no shape");
+  const std::string& p = info.path;
     // Heal; when there is no solid, sew the faces and try to close them into one.
     Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
     fix->Perform();
@@ -169,6 +132,49 @@ CadModel import_cad(const std::filesystem::path& path) {
     box.Get(x0, y0, z0, x1, y1, z1);
     info.box.extend({x0, y0, z0});
     info.box.extend({x1, y1, z1});
+}
+
+CadModel import_cad(const std::filesystem::path& path) {
+  silence_occt();
+  const std::string p = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(ErrorCode::FileNotFound, p + ": no such file");
+  const std::string ext = lower_extension(path);
+  CadModel model;
+  CadInfo& info = model.impl().info;
+  info.path = p;
+  info.units = "mm";
+  TopoDS_Shape shape;
+  try {
+    if (ext == ".step" || ext == ".stp") {
+      STEPControl_Reader reader;
+      if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
+        throw Error(ErrorCode::FileFormat, p + ": not a readable STEP file");
+      TColStd_SequenceOfAsciiString length, angle, solid;
+      reader.FileUnits(length, angle, solid);
+      if (length.Length() > 0) {
+        std::string u = length.Value(1).ToCString();
+        std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::tolower(c); });
+        info.units = u == "millimetre" ? "mm" : (u == "metre" ? "m" : (u == "inch" ? "in" : u));
+      }
+      reader.TransferRoots();
+      shape = reader.OneShape();
+    } else if (ext == ".igs" || ext == ".iges") {
+      IGESControl_Reader reader;
+      if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
+        throw Error(ErrorCode::FileFormat, p + ": not a readable IGES file");
+      reader.TransferRoots();
+      shape = reader.OneShape();
+    } else if (ext == ".brep") {
+      BRep_Builder builder;
+      if (!BRepTools::Read(shape, p.c_str(), builder))
+        throw Error(ErrorCode::FileFormat, p + ": not a readable BREP file");
+    } else {
+      throw Error(ErrorCode::UnsupportedFormat,
+                  p + ": unknown CAD format \"" + path.extension().string() + "\" (expected .step, .stp, .igs, .iges or .brep)");
+    }
+    if (shape.IsNull()) throw Error(ErrorCode::FileFormat, p + ": the file holds no shape");
+    adopt_shape(model, shape);
   } catch (const Standard_Failure& e) {
     throw Error(ErrorCode::FileFormat, p + ": OpenCASCADE failed to read it: " + e.GetMessageString());
   }
@@ -233,6 +239,14 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   const TopoDS_Shape& shape = model.impl().shape;
   const double size = params.size > 0 ? params.size : info.box.diagonal() / 25.0;
   const double deflection = params.deflection > 0 ? params.deflection : size / 10.0;
+  for (const auto& [id, h] : params.face_sizes) {
+    if (id < 1 || id > info.faces)
+      throw Error(ErrorCode::InvalidArgument, info.path + ": face_sizes names CAD face " + std::to_string(id) +
+                                                  ", but the model's faces are 1 to " + std::to_string(info.faces));
+    if (!(std::isfinite(h) && h > 0.0))
+      throw Error(ErrorCode::InvalidArgument,
+                  info.path + ": the size of CAD face " + std::to_string(id) + " must be a positive number");
+  }
   geometry::SurfaceMesh mesh;
   try {
     BRepMesh_IncrementalMesh mesher(shape, deflection, false, params.angle_deg * M_PI / 180.0, false);
@@ -241,6 +255,18 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     TopExp::MapShapes(shape, TopAbs_FACE, faces);
     TopExp::MapShapes(shape, TopAbs_EDGE, edges);
     TopExp::MapShapes(shape, TopAbs_VERTEX, vertices);
+    // Patch names: the face's name, numbered when several faces share it (x_min_1,
+    // x_min_2), so that every patch has a set of its own in the outputs.
+    std::vector<std::string> patch_name(faces.Extent() + 1);
+    std::map<std::string, int> uses, seen;
+    for (const auto& [id, name] : info.face_names) ++uses[name];
+    for (int fi = 1; fi <= faces.Extent(); ++fi) {
+      const auto it = info.face_names.find(fi);
+      if (it == info.face_names.end())
+        patch_name[fi] = "face_" + std::to_string(fi);
+      else
+        patch_name[fi] = uses[it->second] > 1 ? it->second + "_" + std::to_string(++seen[it->second]) : it->second;
+    }
     std::vector<geometry::Index> vertex_id(vertices.Extent() + 1, geometry::NO_INDEX);
     std::vector<std::vector<geometry::Index>> edge_ids(edges.Extent() + 1);  // global ids along each edge
     for (int fi = 1; fi <= faces.Extent(); ++fi) {
@@ -298,7 +324,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;  // collapsed on a degenerate edge
         mesh.triangles.push_back(f);
         mesh.patch.push_back(fi);
-        mesh.patch_names[fi] = "face_" + std::to_string(fi);
+        mesh.patch_names[fi] = patch_name[fi];
       }
     }
   } catch (const Standard_Failure& e) {
@@ -337,6 +363,13 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
       slot = std::min(slot, h);
     }
   }
+  // Each face's size: its own (face_sizes) or the global one, no coarser than its curvature allows.
+  for (const auto& [id, h] : params.face_sizes) {
+    const double limit = patch_size.count(id) ? patch_size[id] : HUGE_VAL;
+    patch_size[id] = std::min(h, limit);
+  }
+  for (auto& [id, h] : patch_size)
+    if (!params.face_sizes.count(id)) h = std::min(h, size);
   geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
   project_onto_cad(model, remeshed);
   return remeshed;

@@ -12,5 +12,10 @@ struct CadModel::Impl {
   CadInfo info;
 };
 
+// Heals `shape`, keeps its solids (sewing its faces into one when it has none) and fills
+// the model's shape and info; info.path must name the source (used in messages).
+// Throws geometry::Error{FileFormat} when no solid results or one has zero volume.
+void adopt_shape(CadModel& model, TopoDS_Shape shape);
+
 
 }  // namespace crackmesh::surface

@@ -52,7 +52,7 @@ geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& in, double tar
   for (Mesh::Face_index f : mesh.faces()) by_patch[patch[f]].push_back(f);
   for (auto& [p, list] : by_patch) {
     const auto it = patch_size.find(p);
-    const double h = it != patch_size.end() ? std::min(target, it->second) : target;
+    const double h = it != patch_size.end() ? it->second : target;
     // Faces made while remeshing other patches carry their patch in `patch`; gather again.
     std::vector<Mesh::Face_index> current;
     for (Mesh::Face_index f : mesh.faces())

@@ -237,6 +237,7 @@ geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherPa
   SizeFieldParams sp;
   sp.max_size = params.max_size;
   sp.min_size = params.min_size;
+  sp.grading = params.grading;
   sp.size_function = params.size_function;
   const SizeField size(boundary, sp);
   s.octree_cells = static_cast<std::int64_t>(size.nb_cells());

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 
 #include "crackmesh/geometry/mesh.h"
 
@@ -65,6 +66,10 @@ TetMesh read_inp(const std::filesystem::path& path);
 void write_inp(const TetMesh& mesh, const std::filesystem::path& path);
 TetMesh read_medit_volume(const std::filesystem::path& path);
 void write_medit_volume(const TetMesh& mesh, const std::filesystem::path& path);
+
+// Writes `text` to `path` through a temporary file renamed at the end (reports, JSON);
+// throws Error{FileWrite} when it cannot, leaving nothing behind.
+void write_text(const std::filesystem::path& path, std::string_view text);
 
 // True when a Medit .mesh file has a non-empty Tetrahedra section (other volume
 // formats: always). Throws like the readers.

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -23,6 +24,9 @@ struct CadInfo {
   int solids = 0, shells = 0, faces = 0, edges = 0;
   geometry::Box3 box;       // model units
   double volume = 0.0;      // sum of the solids' volumes (BRepGProp), model units^3
+  // Names of CAD faces by id (primitives name theirs: x_min, top, load_holes, ...); a face
+  // without a name is "face_<id>" in meshes. Several faces may share a name.
+  std::map<int, std::string> face_names;
 };
 
 class CadModel {
@@ -47,6 +51,29 @@ class CadModel {
 // or a solid has zero volume), naming the file.
 CadModel import_cad(const std::filesystem::path& path);
 
+// A solid built with OpenCASCADE primitives (shared/SCENARIO.md, "model: {primitive: ...}").
+struct Primitive {
+  enum class Kind { Box, Cylinder, CtSpecimen };
+  Kind kind = Kind::Box;
+  geometry::Vec3 size;         // Box: edge lengths along x, y, z; corner at the origin
+  double radius = 0.0;         // Cylinder: axis z, base centred at the origin
+  double height = 0.0;
+  // CtSpecimen (ASTM E399 compact tension, proportions of width W): body 1.25W (x) by
+  // 1.2W (y) by the thickness B (z), load line at x = 0, the back face at x = W, two load
+  // holes of diameter 0.25W at y = +-0.275W, and a notch of width W/16 along the plane
+  // y = 0 from the front face (x = -0.25W) to x = notch_length (default 0.45W), square
+  // at its tip; the crack plane is y = 0, z runs through the thickness from 0 to B.
+  double width = 0.0;
+  double thickness = 0.0;
+  double notch_length = 0.0;
+};
+
+// Builds the primitive. Faces are named: a box x_min x_max y_min y_max z_min z_max (by
+// the side they lie on), a cylinder bottom top side, a CT specimen load_holes, notch and
+// the box names for its outer sides. Throws geometry::Error{InvalidArgument} for sizes that
+// are not positive and finite, or a notch length outside [0.15W, 0.9W].
+CadModel make_primitive(const Primitive& primitive);
+
 struct TriangulationParams {
   double size = 0.0;        // target edge length (model units); 0: bounding-box diagonal / 25
   double deflection = 0.0;  // largest chord deviation (model units); 0: size / 10
@@ -55,10 +82,16 @@ struct TriangulationParams {
   // borders kept), points put back on the CAD faces and edges. Experimental: on some parts
   // the projection leaves self-intersections, hence off by default.
   bool remesh = false;
+  // With remesh: target edge lengths for single CAD faces (by id), instead of `size`; the
+  // curvature limit still applies. Ids that the model does not have are an error.
+  std::map<int, double> face_sizes;
 };
 
-// A closed, outward triangulation of all solids of `model`, patch = CAD face id.
-// Throws geometry::Error{MeshingFailed} naming the face when BRepMesh fails on it.
+// A closed, outward triangulation of all solids of `model`, patch = CAD face id, patch
+// name = the face's name (numbered _1, _2, ... when several faces share it) or face_<id>.
+// Throws geometry::Error{MeshingFailed} naming the face when BRepMesh fails on it, and
+// {InvalidArgument} for a face_sizes id the model does not have or a size that is not
+// positive.
 geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params = {});
 
 }  // namespace crackmesh::surface

@@ -20,6 +20,7 @@ struct MesherParams {
   // ---- Sizing (model units) ----
   double max_size = 0.0;  // largest target edge length inside the volume; 0: none
   double min_size = 0.0;  // smallest target edge length; 0: none
+  double grading = 0.3;   // interior size growth per unit distance (the size field's), > 0
   // Optional target edge length at a point; the smaller of it and the octree size wins.
   std::function<double(const geometry::Vec3&)> size_function;
 

@@ -1,0 +1,295 @@
+// The pipeline of `crackmesh run` (see pipeline.h).
+#include "pipeline.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/io.h"
+#include "crackmesh/surface/cad.h"
+#include "crackmesh/volume/improve.h"
+#include "crackmesh/volume/mesher.h"
+#include "crackmesh/volume/validate.h"
+#include "json_out.h"
+#include "report.h"
+
+namespace crackmesh::app {
+
+using geometry::Error;
+using geometry::ErrorCode;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int STAGES = 7;
+
+// Runs the stages in order: a live line while one runs (progress), its time when it ends,
+// and errors prefixed with the stage's name.
+class Stages {
+ public:
+  Stages(const RunOptions& options, RunSummary& summary) : options_(options), summary_(summary) {}
+
+  template <class Work>
+  void run(const char* name, Work&& work) {
+    ++index_;
+    current_ = name;
+    if (options_.progress) {
+      std::fprintf(stderr, "\r  [%d/%d] %-12s ...%30s", index_, STAGES, name, "");
+      std::fflush(stderr);
+    }
+    const auto t0 = Clock::now();
+    std::string detail;
+    try {
+      detail = work();
+    } catch (const Error& e) {
+      if (options_.progress) std::fprintf(stderr, "\r%72s\r", "");
+      throw Error(e.code(), std::string(name) + ": " + e.what());
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    summary_.stages.push_back({name, seconds});
+    if (options_.progress) std::fprintf(stderr, "\r%72s\r", "");
+    if (!options_.quiet) {
+      std::printf("  [%d/%d] %-12s %8.3f s  %s\n", index_, STAGES, name, seconds, detail.c_str());
+      std::fflush(stdout);
+    }
+  }
+
+  // A live line inside the current stage (terminal only).
+  void progress(const std::string& text) const {
+    if (!options_.progress) return;
+    std::fprintf(stderr, "\r  [%d/%d] %-12s %-40s", index_, STAGES, current_, text.c_str());
+    std::fflush(stderr);
+  }
+
+ private:
+  const RunOptions& options_;
+  RunSummary& summary_;
+  int index_ = 0;
+  const char* current_ = "";
+};
+
+std::string fmt(const char* format, auto... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, format, args...);
+  return buffer;
+}
+
+bool is_cad(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e == ".step" || e == ".stp" || e == ".igs" || e == ".iges" || e == ".brep";
+}
+
+// Every output's folder exists (made when missing) and takes a file, before any work.
+void prepare_outputs(const Scenario& s) {
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  for (std::size_t i = 0; i < s.outputs.size(); ++i)
+    files.push_back({s.outputs[i], "outputs[" + std::to_string(i) + "]"});
+  if (s.report) files.push_back({*s.report, "report"});
+  for (const auto& [path, key] : files) {
+    const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+      throw Error(ErrorCode::FileWrite, s.file.string() + ": " + key + ": cannot make the folder " + dir.string() +
+                                            (ec ? ": " + ec.message() : ""));
+    if (access(dir.c_str(), W_OK) != 0)
+      throw Error(ErrorCode::FileWrite,
+                  s.file.string() + ": " + key + ": the folder " + dir.string() + " is not writable");
+  }
+}
+
+// The patch ids a load or support names: numbers are CAD face ids, words patch names.
+void check_face_names(const Scenario& s, const geometry::SurfaceMesh& surface, const surface::CadModel* cad) {
+  if (!s.analysis) return;
+  std::set<std::string> known;
+  std::set<geometry::Index> ids(surface.patch.begin(), surface.patch.end());
+  for (const auto& [id, name] : surface.patch_names) known.insert(name);
+  if (cad)
+    for (const auto& [id, name] : cad->info().face_names) known.insert(name);  // x_min for x_min_1 and x_min_2
+  std::vector<std::string> names(known.begin(), known.end());
+  auto check = [&](const std::vector<std::string>& faces, const Where& where) {
+    for (const std::string& f : faces) {
+      const bool numeric =
+          !f.empty() && std::all_of(f.begin(), f.end(), [](unsigned char c) { return std::isdigit(c); });
+      if (numeric ? ids.count(std::stoi(f)) > 0 : known.count(f) > 0) continue;
+      const std::string near = closest_word(f, names);
+      throw Error(ErrorCode::InvalidArgument, where.at() + ".faces: the model has no face \"" + f + "\"" +
+                                                  (near.empty() ? std::string() : "; did you mean \"" + near + "\"?"));
+    }
+  };
+  for (const LoadSpec& l : s.analysis->loads) check(l.faces, l.where);
+  for (const SupportSpec& l : s.analysis->supports) check(l.faces, l.where);
+}
+
+}  // namespace
+
+RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
+  RunSummary sum;
+  sum.scenario = s.file.string();
+  sum.units = s.units;
+  sum.improve = s.mesh.improve;
+  // What this version cannot do yet is refused before any work.
+  if (s.mesh.order != 1)
+    throw Error(ErrorCode::InvalidArgument,
+                s.mesh.where.at() + ".order: quadratic elements (order 2) are not implemented yet; use order: 1");
+  if (!s.cracks.empty())
+    throw Error(ErrorCode::InvalidArgument, s.crack_where.front().at() + ": crack \"" + s.cracks.front().name +
+                                                "\": crack insertion is not implemented yet; remove the cracks "
+                                                "to mesh the uncracked model");
+  prepare_outputs(s);
+
+  Stages stages(options, sum);
+  std::optional<surface::CadModel> cad;
+  geometry::SurfaceMesh surface;
+  stages.run("import", [&] {
+    if (s.model.primitive) {
+      cad = surface::make_primitive(*s.model.primitive);
+      sum.model = s.model.primitive_name + " primitive";
+    } else if (is_cad(s.model.file)) {
+      cad = surface::import_cad(s.model.file);
+      sum.model = s.model.file.string();
+    } else {
+      surface = geometry::read_surface(s.model.file);
+      sum.model = s.model.file.string();
+      return fmt("%s: surface mesh, %zu points, %zu triangles", sum.model.c_str(), surface.points.size(),
+                 surface.triangles.size());
+    }
+    const surface::CadInfo& info = cad->info();
+    sum.cad_faces = info.faces;
+    return fmt("%s: %d solids, %d faces, %d edges, volume %.6g", sum.model.c_str(), info.solids, info.faces, info.edges,
+               info.volume);
+  });
+
+  stages.run("triangulate", [&] {
+    if (!cad) {
+      if (!s.mesh.face_sizes.empty())
+        throw Error(
+            ErrorCode::InvalidArgument,
+            s.mesh.where.at() + ".face_sizes: per-face sizes need a CAD model or primitive, not a surface mesh");
+      return std::string("kept the model's own triangles");
+    }
+    surface::TriangulationParams tp;
+    tp.size = s.mesh.size;
+    tp.deflection = s.mesh.curvature > 0 ? s.mesh.curvature * s.mesh.size : 0.0;
+    tp.remesh = true;  // the scenario's sizes are edge lengths, which only remeshing controls
+    tp.face_sizes = s.mesh.face_sizes;
+    if (s.mesh.min_size > 0)
+      for (auto& [id, h] : tp.face_sizes) h = std::max(h, s.mesh.min_size);
+    surface = surface::triangulate(*cad, tp);
+    return fmt("%zu points, %zu triangles (size %g)", surface.points.size(), surface.triangles.size(), s.mesh.size);
+  });
+  sum.surface_points = static_cast<std::int64_t>(surface.points.size());
+  sum.surface_triangles = static_cast<std::int64_t>(surface.triangles.size());
+  for (const auto& [id, name] : surface.patch_names) sum.patches.push_back({std::to_string(id), name});
+  check_face_names(s, surface, cad ? &*cad : nullptr);
+
+  stages.run("cracks", [&] { return std::string("none"); });
+
+  geometry::TetMesh mesh;
+  volume::MesherStats ms;
+  stages.run("volume", [&] {
+    volume::MesherParams mp;
+    mp.min_size = s.mesh.min_size;
+    mp.max_size = s.mesh.max_size;
+    if (s.mesh.grading > 0) mp.grading = s.mesh.grading;
+    mp.progress = [&](std::int64_t tets, std::int64_t faces) {
+      stages.progress(fmt("%lld tets, %lld front faces", static_cast<long long>(tets), static_cast<long long>(faces)));
+    };
+    mesh = volume::generate(surface, mp, &ms);
+    return fmt("%lld tets, %lld points; octree %.3f s, front %.3f s (%.0f tets/s)", static_cast<long long>(ms.tets),
+               static_cast<long long>(mesh.points.size()), ms.seconds_octree, ms.seconds_front,
+               ms.seconds_front > 0 ? static_cast<double>(ms.tets) / ms.seconds_front : 0.0);
+  });
+  sum.inserted_points = ms.inserted_points;
+  sum.geometry_tets = ms.geometry_tets;
+  sum.topology_tets = ms.topology_tets;
+  sum.backtracking_tets = ms.backtracking_tets;
+  sum.backtracks = ms.backtracks;
+  sum.generated = geometry::quality_stats(mesh);
+
+  stages.run("improve", [&] {
+    if (!s.mesh.improve) {
+      sum.improved = sum.generated;
+      return std::string("off (mesh.improve: false)");
+    }
+    volume::ImproveStats is;
+    volume::improve(mesh, {}, &is);
+    sum.improved = geometry::quality_stats(mesh);
+    return fmt("alpha min %.3f -> %.3f, mean %.3f -> %.3f, below 0.1: %lld -> %lld", sum.generated.alpha_min,
+               sum.improved.alpha_min, sum.generated.alpha_mean, sum.improved.alpha_mean,
+               static_cast<long long>(sum.generated.alpha_below_01),
+               static_cast<long long>(sum.improved.alpha_below_01));
+  });
+
+  stages.run("validate", [&] {
+    const volume::ValidationReport report = volume::validate(mesh, surface);
+    if (!report.ok())
+      throw Error(ErrorCode::MeshingFailed, "the mesh fails validation, nothing written:\n" + report.describe());
+    sum.volume_error = report.relative_volume_error;
+    return fmt("boundary kept exactly, all tets positive, volume error %.2e", report.relative_volume_error);
+  });
+  sum.points = mesh.nb_points();
+  sum.tets = mesh.nb_tets();
+  sum.regions = mesh.region.empty() ? 0 : *std::max_element(mesh.region.begin(), mesh.region.end()) + 1;
+
+  stages.run("write", [&] {
+    std::string list;
+    for (const auto& out : s.outputs) {
+      geometry::write_volume(mesh, out);
+      sum.outputs.push_back(out.string());
+      list += (list.empty() ? "" : ", ") + out.string();
+    }
+    if (s.report) {
+      sum.report = s.report->string();
+      geometry::write_text(*s.report, html_report(sum, mesh));
+      list += ", " + s.report->string();
+    }
+    return list;
+  });
+  return sum;
+}
+
+std::string summary_json(const RunSummary& s) {
+  nlohmann::json j;
+  j["scenario"] = s.scenario;
+  j["model"] = s.model;
+  j["units"] = s.units;
+  nlohmann::json stages = nlohmann::json::array();
+  double total = 0.0;
+  for (const StageTime& t : s.stages) {
+    stages.push_back({{"name", t.name}, {"seconds", t.seconds}});
+    total += t.seconds;
+  }
+  j["stages"] = stages;
+  j["seconds"] = total;
+  j["surface"] = {{"points", s.surface_points}, {"triangles", s.surface_triangles}, {"cad_faces", s.cad_faces}};
+  nlohmann::json patches = nlohmann::json::object();
+  for (const auto& [id, name] : s.patches) patches[id] = name;
+  j["surface"]["patches"] = patches;
+  j["mesh"] = {{"points", s.points},
+               {"tets", s.tets},
+               {"regions", s.regions},
+               {"inserted_points", s.inserted_points},
+               {"volume_error", s.volume_error},
+               {"phases",
+                {{"geometry_tets", s.geometry_tets},
+                 {"topology_tets", s.topology_tets},
+                 {"backtracking_tets", s.backtracking_tets},
+                 {"backtracks", s.backtracks}}}};
+  j["quality"] = {{"generated", quality_json(s.generated)}, {"improved", quality_json(s.improved)}};
+  j["improve"] = s.improve;
+  j["cracks"] = nlohmann::json::array();
+  j["outputs"] = s.outputs;
+  j["report"] = s.report ? nlohmann::json(*s.report) : nlohmann::json(nullptr);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace crackmesh::app

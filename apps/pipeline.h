@@ -1,0 +1,51 @@
+// The pipeline of `crackmesh run`: import -> triangulate -> insert cracks -> volume ->
+// improve -> validate -> write, driven by a Scenario.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "crackmesh/geometry/quality.h"
+#include "scenario.h"
+
+namespace crackmesh::app {
+
+struct RunOptions {
+  bool progress = false;  // a live line per stage (for a terminal)
+  bool quiet = false;     // no stage lines and no summary
+};
+
+struct StageTime {
+  std::string name;
+  double seconds = 0.0;
+};
+
+struct RunSummary {
+  std::string scenario;
+  std::string model;  // the file, or "box primitive", ...
+  std::string units;
+  std::vector<StageTime> stages;
+  std::int64_t cad_faces = 0;  // 0 for a surface-mesh model
+  std::int64_t surface_points = 0, surface_triangles = 0;
+  std::int64_t points = 0, tets = 0, regions = 0;
+  std::int64_t inserted_points = 0, geometry_tets = 0, topology_tets = 0, backtracking_tets = 0, backtracks = 0;
+  geometry::QualityStats generated, improved;  // improved == generated without improvement
+  bool improve = true;
+  double volume_error = 0.0;  // |mesh volume - enclosed volume| / enclosed volume
+  std::vector<std::string> outputs;
+  std::optional<std::string> report;
+  std::vector<std::pair<std::string, std::string>> patches;  // (id, name) of the boundary patches
+};
+
+// Runs `scenario` end to end. Every output is written only after the mesh validated, each
+// through a temporary file renamed at the end (parent folders are made). Throws
+// geometry::Error naming the stage and the cause ("volume: ..."); nothing is written then.
+RunSummary run_scenario(const Scenario& scenario, const RunOptions& options);
+
+// The summary as one JSON document.
+std::string summary_json(const RunSummary& summary);
+
+}  // namespace crackmesh::app

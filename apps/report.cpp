@@ -1,0 +1,229 @@
+// The HTML report of a run (see report.h).
+#include "report.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "crackmesh/geometry/quality.h"
+
+namespace crackmesh::app {
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string num(double v, const char* format = "%.4g") {
+  char b[64];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
+
+double percent(std::int64_t count, std::int64_t total) {
+  return total > 0 ? 100.0 * static_cast<double>(count) / static_cast<double>(total) : 0.0;
+}
+
+// Red (alpha 0) through yellow (0.5) to green (1).
+std::string alpha_colour(double a) {
+  a = std::clamp(a, 0.0, 1.0);
+  const int r = a < 0.5 ? 220 : static_cast<int>(220 - 180 * (a - 0.5) * 2);
+  const int g = a < 0.5 ? static_cast<int>(40 + 160 * a * 2) : 200;
+  char b[16];
+  std::snprintf(b, sizeof b, "#%02x%02x%02x", r, g, 60);
+  return b;
+}
+
+// The paper's Table 1: element count and alpha statistics.
+void table_one(std::ostringstream& h, const RunSummary& s) {
+  h << "<table><tr><th></th><th>elements</th><th>&alpha; mean</th><th>&alpha; min</th><th>&alpha; max</th>"
+       "<th>&alpha; &lt; 0.1</th><th>&alpha; &lt; 0.2</th><th>dihedral min</th><th>dihedral max</th></tr>";
+  auto row = [&](const char* label, const geometry::QualityStats& q) {
+    h << "<tr><td>" << label << "</td><td>" << q.tets << "</td><td>" << num(q.alpha_mean, "%.4f") << "</td><td>"
+      << num(q.alpha_min, "%.4f") << "</td><td>" << num(q.alpha_max, "%.4f") << "</td><td>"
+      << num(percent(q.alpha_below_01, q.tets), "%.3f") << "%</td><td>"
+      << num(percent(q.alpha_below_02, q.tets), "%.3f") << "%</td><td>" << num(q.dihedral_min, "%.2f")
+      << "&deg;</td><td>" << num(q.dihedral_max, "%.2f") << "&deg;</td></tr>";
+  };
+  row("generated", s.generated);
+  if (s.improve) row("improved", s.improved);
+  h << "</table>\n";
+}
+
+// Alpha histograms (the paper's Figs 16-18): percent of elements per bin of 0.1.
+void histogram_svg(std::ostringstream& h, const RunSummary& s) {
+  const int W = 640, H = 260, left = 50, bottom = 30, top = 10;
+  double peak = 1.0;
+  for (int b = 0; b < 10; ++b)
+    peak = std::max({peak, percent(s.generated.alpha_histogram[b], s.generated.tets),
+                     percent(s.improved.alpha_histogram[b], s.improved.tets)});
+  peak = std::ceil(peak / 10.0) * 10.0;
+  const double plot_h = H - bottom - top, bin_w = (W - left - 10) / 10.0;
+  h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-size=\"11\">";
+  for (int g = 0; g <= 4; ++g) {
+    const double y = top + plot_h * (1.0 - g / 4.0);
+    h << "<line x1=\"" << left << "\" x2=\"" << W - 10 << "\" y1=\"" << y << "\" y2=\"" << y
+      << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">"
+      << num(peak * g / 4.0, "%.0f") << "%</text>";
+  }
+  for (int b = 0; b < 10; ++b) {
+    const double x = left + b * bin_w;
+    const double series[2] = {percent(s.generated.alpha_histogram[b], s.generated.tets),
+                              percent(s.improved.alpha_histogram[b], s.improved.tets)};
+    const char* colours[2] = {"#9ab", "#2a6"};
+    const int count = s.improve ? 2 : 1;
+    for (int k = 0; k < count; ++k) {
+      const double bh = plot_h * series[k] / peak;
+      h << "<rect x=\"" << x + 4 + k * (bin_w - 8) / count << "\" y=\"" << top + plot_h - bh << "\" width=\""
+        << (bin_w - 8) / count << "\" height=\"" << bh << "\" fill=\"" << colours[k] << "\"><title>"
+        << num(series[k], "%.3f") << "%</title></rect>";
+    }
+    h << "<text x=\"" << x + bin_w / 2 << "\" y=\"" << H - 12 << "\" text-anchor=\"middle\">" << num(b / 10.0, "%.1f")
+      << "-" << num((b + 1) / 10.0, "%.1f") << "</text>";
+  }
+  h << "<rect x=\"" << W - 170 << "\" y=\"14\" width=\"10\" height=\"10\" fill=\"#9ab\"/><text x=\"" << W - 155
+    << "\" y=\"23\">generated</text>";
+  if (s.improve)
+    h << "<rect x=\"" << W - 90 << "\" y=\"14\" width=\"10\" height=\"10\" fill=\"#2a6\"/><text x=\"" << W - 75
+      << "\" y=\"23\">improved</text>";
+  h << "</svg>\n";
+}
+
+void stages_svg(std::ostringstream& h, const RunSummary& s) {
+  double total = 0.0, peak = 1e-9;
+  for (const StageTime& t : s.stages) {
+    total += t.seconds;
+    peak = std::max(peak, t.seconds);
+  }
+  const int row = 20, W = 640, label = 100;
+  h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << row * s.stages.size() + 10
+    << "\" font-size=\"11\">";
+  for (std::size_t i = 0; i < s.stages.size(); ++i) {
+    const double w = (W - label - 120) * s.stages[i].seconds / peak;
+    const double y = 5 + row * static_cast<double>(i);
+    h << "<text x=\"" << label - 6 << "\" y=\"" << y + 13 << "\" text-anchor=\"end\">" << escape(s.stages[i].name)
+      << "</text><rect x=\"" << label << "\" y=\"" << y + 3 << "\" width=\"" << std::max(1.0, w)
+      << "\" height=\"12\" fill=\"#58a\"/><text x=\"" << label + w + 6 << "\" y=\"" << y + 13 << "\">"
+      << num(s.stages[i].seconds, "%.3f") << " s (" << num(total > 0 ? 100 * s.stages[i].seconds / total : 0, "%.0f")
+      << "%)</text>";
+  }
+  h << "</svg>\n";
+}
+
+// The tets cut by the plane through the box middle across its thinnest direction, each
+// cut polygon filled by the tet's alpha.
+void cut_view_svg(std::ostringstream& h, const geometry::TetMesh& mesh, std::string& caption) {
+  geometry::Box3 box;
+  for (const auto& p : mesh.points) box.extend(p);
+  const geometry::Vec3 e = box.extent();
+  const int axis = (e.x <= e.y && e.x <= e.z) ? 0 : (e.y <= e.z ? 1 : 2);
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  // Slightly off the middle, so that structured meshes do not put points on the plane.
+  const double at = 0.5 * (box.min[axis] + box.max[axis]) + 1.234567e-4 * e[axis];
+  const char* names = "xyz";
+  caption = std::string("cut at ") + names[axis] + " = " + num(at, "%.6g") + ", seen along " + names[axis] +
+            "; colour: alpha (red 0, yellow 0.5, green 1)";
+  const int W = 800;
+  const double span_u = std::max(e[u], 1e-300), span_v = std::max(e[v], 1e-300);
+  const double scale = (W - 20) / std::max(span_u, span_v);
+  const int H = static_cast<int>(span_v * scale) + 20;
+  h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+    << "\" stroke=\"#222\" stroke-width=\"0.3\" stroke-linejoin=\"round\">";
+  static constexpr int EDGES[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  for (const geometry::Tet& t : mesh.tets) {
+    double d[4];
+    bool below = false, above = false;
+    for (int k = 0; k < 4; ++k) {
+      d[k] = mesh.points[t[k]][axis] - at;
+      below |= d[k] < 0;
+      above |= d[k] > 0;
+    }
+    if (!below || !above) continue;
+    std::array<std::pair<double, double>, 4> poly;
+    int n = 0;
+    for (const auto& ed : EDGES) {
+      const double da = d[ed[0]], db = d[ed[1]];
+      if ((da < 0) == (db < 0) || da == db) continue;
+      const double s = da / (da - db);
+      const geometry::Vec3 p = mesh.points[t[ed[0]]] + s * (mesh.points[t[ed[1]]] - mesh.points[t[ed[0]]]);
+      if (n < 4) poly[n++] = {10 + (p[u] - box.min[u]) * scale, H - 10 - (p[v] - box.min[v]) * scale};
+    }
+    if (n < 3) continue;
+    double cx = 0, cy = 0;
+    for (int k = 0; k < n; ++k) {
+      cx += poly[k].first / n;
+      cy += poly[k].second / n;
+    }
+    std::sort(poly.begin(), poly.begin() + n, [&](const auto& a, const auto& b) {
+      return std::atan2(a.second - cy, a.first - cx) < std::atan2(b.second - cy, b.first - cx);
+    });
+    const double alpha =
+        geometry::radius_ratio(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
+    h << "<polygon fill=\"" << alpha_colour(alpha) << "\" points=\"";
+    for (int k = 0; k < n; ++k) h << (k ? " " : "") << num(poly[k].first, "%.1f") << "," << num(poly[k].second, "%.1f");
+    h << "\"/>";
+  }
+  h << "</svg>\n";
+}
+
+}  // namespace
+
+std::string html_report(const RunSummary& s, const geometry::TetMesh& mesh) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>crackmesh report: " << escape(s.scenario)
+    << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:60em}table{border-collapse:collapse}"
+       "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}td:first-child{text-align:left}"
+       "h2{margin-top:1.5em}.note{color:#555}</style></head><body>\n";
+  h << "<h1>crackmesh report</h1>\n<p>Scenario <code>" << escape(s.scenario) << "</code>, model <code>"
+    << escape(s.model) << "</code>, units " << escape(s.units) << ".</p>\n";
+  double total = 0.0;
+  for (const StageTime& t : s.stages) total += t.seconds;
+  h << "<h2>Mesh</h2>\n<table><tr><th></th><th>count</th></tr><tr><td>tetrahedra</td><td>" << s.tets
+    << "</td></tr><tr><td>points</td><td>" << s.points << "</td></tr><tr><td>inserted points</td><td>"
+    << s.inserted_points << "</td></tr><tr><td>regions</td><td>" << s.regions
+    << "</td></tr><tr><td>boundary triangles</td><td>" << s.surface_triangles << "</td></tr><tr><td>CAD faces</td><td>"
+    << s.cad_faces << "</td></tr><tr><td>volume error</td><td>" << num(s.volume_error, "%.2e")
+    << "</td></tr><tr><td>total time</td><td>" << num(total, "%.3f") << " s</td></tr></table>\n";
+  h << "<p class=\"note\">Tets by phase: geometry " << s.geometry_tets << ", topology " << s.topology_tets
+    << ", back-tracking " << s.backtracking_tets << " (" << s.backtracks << " steps).</p>\n";
+  h << "<h2>Quality (Table 1)</h2>\n";
+  table_one(h, s);
+  h << "<h2>&alpha; histogram</h2>\n";
+  histogram_svg(h, s);
+  h << "<h2>Cracks</h2>\n<p>None in this scenario.</p>\n";
+  h << "<h2>Stage times</h2>\n";
+  stages_svg(h, s);
+  std::ostringstream cut;
+  std::string caption;
+  cut_view_svg(cut, mesh, caption);
+  h << "<h2>Cut view</h2>\n<p class=\"note\">" << escape(caption) << "</p>\n" << cut.str();
+  h << "<h2>Boundary patches</h2>\n<table><tr><th>id</th><th>name</th></tr>";
+  for (const auto& [id, name] : s.patches) h << "<tr><td>" << escape(id) << "</td><td>" << escape(name) << "</td></tr>";
+  h << "</table>\n<h2>Outputs</h2>\n<ul>";
+  for (const std::string& o : s.outputs) h << "<li><code>" << escape(o) << "</code></li>";
+  h << "</ul>\n</body></html>\n";
+  return h.str();
+}
+
+}  // namespace crackmesh::app

@@ -1,0 +1,340 @@
+// Scenario files: every key of shared/SCENARIO.md, exact messages for bad input,
+// overrides, and runs of the pipeline through the library and the command.
+#include "scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/io.h"
+#include "crackmesh/volume/validate.h"
+#include "pipeline.h"
+#include "test_support.h"
+
+namespace crackmesh {
+namespace {
+
+using app::load_scenario;
+using app::Scenario;
+namespace fs = std::filesystem;
+
+const fs::path BRACKET = fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts/bracket.step";
+
+// The message load_scenario throws for `text` (written to dir/s.yaml), or "" when it parses.
+std::string error_of(const test::TempDir& dir, const std::string& text,
+                     const std::vector<std::string>& overrides = {}) {
+  test::write_text(dir / "s.yaml", text);
+  try {
+    load_scenario(dir / "s.yaml", overrides);
+  } catch (const geometry::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, EveryKeyOfTheContractReads) {
+  test::TempDir dir;
+  fs::create_directories(dir / "cracks");
+  test::write_text(dir / "cracks/curved.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string text = "model: " + BRACKET.string() + R"(
+units: mm
+mesh:
+  size: 2.0
+  min_size: 0.05
+  max_size: 5.0
+  curvature: 0.1
+  grading: 0.3
+  face_sizes: {3: 0.5, 7: 0.25}
+  improve: false
+  order: 2
+  quarter_point: true
+cracks:
+  - {name: penny1, type: penny, center: [5, 10, 15], normal: [0, 0, 1], radius: 1.0, front_size: 0.05}
+  - {name: ell1, type: ellipse, center: [5, 10, 15], normal: [0, 1, 1], major_axis: [1, 0, 0], a: 0.5, c: 1.0, front_size: 0.05}
+  - {name: surf1, type: semi_ellipse, center: [50, 25, 10], normal: [1, 0, 0], depth_dir: [0, 0, -1], a: 2.0, c: 4.0, front_size: 0.1}
+  - {name: corner1, type: quarter_ellipse, center: [0, 0, 10], normal: [0, 0, 1], axis_a: [1, 0, 0], axis_c: [0, 1, 0], a: 1.0, c: 1.5, front_size: 0.05}
+  - {name: thru1, type: through, start: [0, 25, 0], normal: [0, 1, 0], direction: [1, 0, 0], length: 10, front_size: 0.2}
+  - {name: custom1, type: surface, file: cracks/curved.obj, front_size: 0.05}
+analysis:
+  material: {E: 210000, nu: 0.3}
+  loads:
+    - {faces: [z_max], traction: [0, 0, 100]}
+    - {faces: [z_min], traction: [0, 0, -100]}
+  supports:
+    - {faces: [3], fix: [x, y, z]}
+outputs:
+  - out/bracket.msh
+  - out/bracket.inp
+report: out/bracket.html
+)";
+  test::write_text(dir / "s.yaml", text);
+  const Scenario s = load_scenario(dir / "s.yaml");
+  EXPECT_EQ(s.model.file, BRACKET.lexically_normal());
+  EXPECT_FALSE(s.model.primitive);
+  EXPECT_EQ(s.units, "mm");
+  EXPECT_EQ(s.mesh.size, 2.0);
+  EXPECT_EQ(s.mesh.min_size, 0.05);
+  EXPECT_EQ(s.mesh.max_size, 5.0);
+  EXPECT_EQ(s.mesh.curvature, 0.1);
+  EXPECT_EQ(s.mesh.grading, 0.3);
+  EXPECT_EQ(s.mesh.face_sizes, (std::map<int, double>{{3, 0.5}, {7, 0.25}}));
+  EXPECT_FALSE(s.mesh.improve);
+  EXPECT_EQ(s.mesh.order, 2);
+  EXPECT_TRUE(s.mesh.quarter_point);
+  ASSERT_EQ(s.cracks.size(), 6u);
+  const char* types[] = {"penny", "ellipse", "semi_ellipse", "quarter_ellipse", "through", "surface"};
+  for (int i = 0; i < 6; ++i) EXPECT_STREQ(cracks::type_name(s.cracks[i].shape), types[i]);
+  EXPECT_EQ(std::get<cracks::PennyCrack>(s.cracks[0].shape).radius, 1.0);
+  EXPECT_EQ(std::get<cracks::EllipticalCrack>(s.cracks[1].shape).normal.z, 1.0);
+  EXPECT_EQ(std::get<cracks::SemiEllipticalCrack>(s.cracks[2].shape).depth_dir.z, -1.0);
+  EXPECT_EQ(std::get<cracks::QuarterEllipticalCrack>(s.cracks[3].shape).c, 1.5);
+  EXPECT_EQ(std::get<cracks::ThroughCrack>(s.cracks[4].shape).length, 10.0);
+  EXPECT_EQ(fs::path(std::get<cracks::SurfaceCrack>(s.cracks[5].shape).file),
+            (dir / "cracks/curved.obj").lexically_normal());
+  EXPECT_EQ(s.cracks[2].front_size, 0.1);
+  EXPECT_EQ(s.crack_where[1].location, (dir / "s.yaml").string() + ":15:5");
+  ASSERT_TRUE(s.analysis);
+  EXPECT_EQ(s.analysis->young, 210000.0);
+  EXPECT_EQ(s.analysis->poisson, 0.3);
+  ASSERT_EQ(s.analysis->loads.size(), 2u);
+  EXPECT_EQ(s.analysis->loads[1].faces, std::vector<std::string>{"z_min"});
+  EXPECT_EQ(s.analysis->loads[1].traction.z, -100.0);
+  ASSERT_EQ(s.analysis->supports.size(), 1u);
+  EXPECT_EQ(s.analysis->supports[0].fix, (std::array<bool, 3>{true, true, true}));
+  ASSERT_EQ(s.outputs.size(), 2u);
+  EXPECT_EQ(s.outputs[1], dir / "out/bracket.inp");
+  EXPECT_EQ(*s.report, dir / "out/bracket.html");
+}
+
+TEST(Scenario, PrimitivesRead) {
+  test::TempDir dir;
+  const char* tail = "mesh: {size: 1}\noutputs: [a.msh]\n";
+  struct Case {
+    std::string model;
+    surface::Primitive::Kind kind;
+  };
+  for (const Case& c :
+       {Case{"{primitive: box, size: [10, 20, 30]}", surface::Primitive::Kind::Box},
+        Case{"{primitive: plate, size: [100, 50, 10]}", surface::Primitive::Kind::Box},
+        Case{"{primitive: cylinder, radius: 5, height: 20}", surface::Primitive::Kind::Cylinder},
+        Case{"{primitive: ct_specimen, width: 50, thickness: 25}", surface::Primitive::Kind::CtSpecimen}}) {
+    test::write_text(dir / "s.yaml", "model: " + c.model + "\n" + tail);
+    const Scenario s = load_scenario(dir / "s.yaml");
+    ASSERT_TRUE(s.model.primitive) << c.model;
+    EXPECT_EQ(s.model.primitive->kind, c.kind);
+  }
+  test::write_text(dir / "s.yaml", std::string("model: {primitive: plate, size: [100, 50, 10]}\n") + tail);
+  EXPECT_EQ(load_scenario(dir / "s.yaml").model.primitive->size.y, 50.0);
+}
+
+TEST(Scenario, BadValuesNameFileLineColumnAndKey) {
+  test::TempDir dir;
+  const std::string f = (dir / "s.yaml").string();
+  const std::string head = "model: {primitive: box, size: [1, 1, 1]}\nmesh:\n  size: 0.5\noutputs: [a.msh]\n";
+  // The example of the contract.
+  EXPECT_EQ(error_of(dir, head + "cracks:\n  - name: p\n    type: penny\n    center: [0, 0, 0]\n    normal: [0, 0, 1]\n"
+                                 "    radius: abc\n    front_size: 0.1\n"),
+            f + ":10:13: cracks[0].radius: expected a positive number, got \"abc\"");
+  EXPECT_EQ(error_of(dir, "model: {primitive: box, size: [1, 1, 1]}\nmesh:\n  size: -2\noutputs: [a.msh]\n"),
+            f + ":3:9: mesh.size: expected a positive number, got \"-2\"");
+  EXPECT_EQ(error_of(dir, head + "cracks:\n  - {name: p, type: penny, center: [0, 0], normal: [0, 0, 1], radius: 1, "
+                                 "front_size: 0.1}\n"),
+            f + ":6:36: cracks[0].center: expected a list of 3 numbers, got a list");
+  EXPECT_EQ(error_of(dir, head + "cracks:\n  - {name: p, type: penny, center: [0, 0, 0], normal: [0, 0, 0], radius: 1, "
+                                 "front_size: 0.1}\n"),
+            f + ":6:55: cracks[0].normal: expected a non-zero direction, got [0, 0, 0]");
+  EXPECT_EQ(error_of(dir, "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1, order: 3}\noutputs: [a.msh]\n"),
+            f + ":2:24: mesh.order: expected 1 or 2, got \"3\"");
+  EXPECT_EQ(
+      error_of(dir, "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1, improve: maybe}\noutputs: [a.msh]\n"),
+      f + ":2:26: mesh.improve: expected true or false, got \"maybe\"");
+  EXPECT_EQ(error_of(dir, "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1}\noutputs: [a.stl]\n"),
+            f + ":3:11: outputs[0]: unknown mesh format \".stl\" (expected .msh .vtu .inp .mesh)");
+  EXPECT_EQ(error_of(dir, "model: part.step\nmesh: {size: 1}\noutputs: [a.msh]\n"),
+            f + ":1:8: model: no such file " + (dir / "part.step").string());
+  EXPECT_EQ(
+      error_of(dir, "model: part.dwg\nmesh: {size: 1}\noutputs: [a.msh]\n"),
+      f + ":1:8: model: unknown model format \".dwg\" (expected .step .stp .igs .iges .brep .stl .obj .off .mesh)");
+  EXPECT_EQ(error_of(dir, "model: {primitive: sphere, radius: 1}\nmesh: {size: 1}\noutputs: [a.msh]\n"),
+            f + ":1:20: model.primitive: unknown primitive \"sphere\" (expected box, plate, cylinder or ct_specimen)");
+  EXPECT_EQ(error_of(dir,
+                     "model: {primitive: ct_specimen, width: 50, thickness: 20, notch_length: 48}\nmesh: {size: 1}\n"
+                     "outputs: [a.msh]\n"),
+            f + ":1:73: model.notch_length: expected a length between 0.15 and 0.9 x width, got \"48\"");
+  EXPECT_EQ(
+      error_of(dir, head + "analysis:\n  material: {E: 1, nu: 0.7}\n  loads: [{faces: [top], traction: [0, 0, 1]}]\n"),
+      f + ":6:24: analysis.material.nu: expected a Poisson ratio in (-1, 0.5), got \"0.7\"");
+}
+
+TEST(Scenario, UnknownKeysSuggestTheClosestAndMissingKeysAreNamed) {
+  test::TempDir dir;
+  const std::string f = (dir / "s.yaml").string();
+  EXPECT_EQ(
+      error_of(dir, "model: {primitive: box, size: [1, 1, 1]}\nmesh:\n  szie: 2\noutputs: [a.msh]\n"),
+      f + ":3:3: mesh.szie: unknown key; did you mean \"size\"?\n" + f + ":3:3: mesh: missing required key \"size\"");
+  EXPECT_EQ(error_of(dir, "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1}\noutput: [a.msh]\n"),
+            f + ":3:1: output: unknown key; did you mean \"outputs\"?\n" + f + ":1:1: outputs: missing required key");
+  EXPECT_EQ(error_of(dir, "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1}\noutputs: [a.msh]\nzzz: 1\n"),
+            f + ":4:1: zzz: unknown key");
+  EXPECT_EQ(error_of(dir,
+                     "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1}\noutputs: [a.msh]\ncracks:\n"
+                     "  - {name: p, type: peny, radius: 1, front_size: 0.1}\n"),
+            f + ":5:21: cracks[0].type: unknown crack type \"peny\" (expected penny, ellipse, semi_ellipse, "
+                "quarter_ellipse, through or surface); did you mean \"penny\"?");
+  EXPECT_EQ(error_of(dir,
+                     "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1}\noutputs: [a.msh]\ncracks:\n"
+                     "  - {name: p, type: penny, center: [0, 0, 0], normal: [0, 0, 1], radius: 1}\n"),
+            f + ":5:5: cracks[0]: missing required key \"front_size\"");
+  EXPECT_EQ(error_of(dir,
+                     "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1}\noutputs: [a.msh]\ncracks:\n"
+                     "  - {name: p, type: penny, center: [0, 0, 0], normal: [0, 0, 1], radius: 1, front_size: 1}\n"
+                     "  - {name: p, type: penny, center: [0, 0, 0], normal: [0, 0, 1], radius: 1, front_size: 1}\n"),
+            f + ":6:12: cracks[1].name: duplicate crack name \"p\" (first at " + f + ":5:12)");
+  EXPECT_EQ(error_of(dir, "mesh: {size: 1, size: 2}\n"), f + ":1:1: model: missing required key\n" + f +
+                                                             ":1:1: outputs: missing required key\n" + f +
+                                                             ":1:17: mesh.size: duplicate key");
+}
+
+TEST(Scenario, SyntaxErrorsAndEmptyFiles) {
+  test::TempDir dir;
+  const std::string f = (dir / "s.yaml").string();
+  EXPECT_EQ(error_of(dir, "model: [1, 2\nmesh: 3\n"), f + ":2:5: YAML syntax error: end of sequence flow not found");
+  EXPECT_EQ(error_of(dir, "- 1\n- 2\n"), f + ":1:1: expected a map of scenario keys (model, mesh, ...) at the top");
+  EXPECT_EQ(error_of(dir, ""), f + ":1:1: model: missing required key\n" + f + ":1:1: mesh: missing required key\n" +
+                                   f + ":1:1: outputs: missing required key");
+  try {
+    load_scenario(dir / "missing.yaml");
+    FAIL() << "no error";
+  } catch (const geometry::Error& e) {
+    EXPECT_EQ(e.code(), geometry::ErrorCode::FileNotFound);
+    EXPECT_EQ(std::string(e.what()), (dir / "missing.yaml").string() + ": no such file");
+  }
+}
+
+TEST(Scenario, OverridesSetValuesAndAreNamedInMessages) {
+  test::TempDir dir;
+  const std::string text =
+      "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 1}\noutputs: [a.msh]\ncracks:\n"
+      "  - {name: p, type: penny, center: [0, 0, 0], normal: [0, 0, 1], radius: 1, front_size: 0.1}\n";
+  test::write_text(dir / "s.yaml", text);
+  const Scenario s = load_scenario(dir / "s.yaml", {"mesh.size=0.25", "cracks[0].radius=2.5", "cracks.0.center=[1,2,3]",
+                                                    "mesh.max_size=4", "report=r.html"});
+  EXPECT_EQ(s.mesh.size, 0.25);
+  EXPECT_EQ(s.mesh.max_size, 4.0);
+  EXPECT_EQ(std::get<cracks::PennyCrack>(s.cracks[0].shape).radius, 2.5);
+  EXPECT_EQ(std::get<cracks::PennyCrack>(s.cracks[0].shape).center.y, 2.0);
+  EXPECT_EQ(*s.report, dir / "r.html");
+  EXPECT_EQ(error_of(dir, text, {"cracks[0].radius=abc"}),
+            "--set cracks[0].radius=abc: cracks[0].radius: expected a positive number, got \"abc\"");
+  EXPECT_EQ(error_of(dir, text, {"mesh.sise=2"}), "--set mesh.sise=2: mesh.sise: unknown key; did you mean \"size\"?");
+  EXPECT_EQ(error_of(dir, text, {"cracks[3].radius=1"}), "--set cracks[3].radius=1: cracks[3]: the list has 1 entries");
+  EXPECT_EQ(error_of(dir, text, {"mesh.size"}), "--set mesh.size: expected key.path=value");
+  EXPECT_EQ(error_of(dir, text, {"mesh.size=[1"}).rfind("--set mesh.size=[1: the value is not valid YAML", 0), 0u);
+}
+
+TEST(Scenario, ClosestWord) {
+  EXPECT_EQ(app::closest_word("szie", {"size", "min_size", "max_size"}), "size");
+  EXPECT_EQ(app::closest_word("front_siz", {"name", "front_size"}), "front_size");
+  EXPECT_EQ(app::closest_word("qqqqqq", {"size", "order"}), "");
+}
+
+// A scenario run through the library: outputs written and valid, faces named, JSON summary.
+TEST(Pipeline, BoxPrimitiveRunsEndToEnd) {
+  test::TempDir dir;
+  test::write_text(dir / "s.yaml",
+                   "model: {primitive: box, size: [4, 2, 1]}\nmesh: {size: 0.4}\n"
+                   "analysis:\n  material: {E: 1000, nu: 0.3}\n  loads: [{faces: [x_max], traction: [1, 0, 0]}]\n"
+                   "outputs: [out/box.msh, out/box.inp]\nreport: out/box.html\n");
+  const Scenario s = load_scenario(dir / "s.yaml");
+  app::RunOptions quiet;
+  quiet.quiet = true;
+  const app::RunSummary sum = app::run_scenario(s, quiet);
+  ASSERT_EQ(sum.stages.size(), 7u);
+  const char* stages[] = {"import", "triangulate", "cracks", "volume", "improve", "validate", "write"};
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(sum.stages[i].name, stages[i]);
+  EXPECT_EQ(sum.cad_faces, 6);
+  EXPECT_GT(sum.tets, 500);
+  EXPECT_EQ(sum.regions, 1);
+  EXPECT_EQ(sum.improved.inverted, 0);
+  EXPECT_GT(sum.improved.alpha_min, 0.2);
+  const geometry::TetMesh mesh = geometry::read_volume(dir / "out/box.msh");
+  EXPECT_EQ(mesh.nb_tets(), sum.tets);
+  EXPECT_NEAR(geometry::quality_stats(mesh).volume, 8.0, 1e-9);
+  std::set<std::string> names;
+  for (const auto& [id, name] : mesh.patch_names) names.insert(name);
+  EXPECT_EQ(names, (std::set<std::string>{"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}));
+  // Every point of a face named x_max lies on x = 4.
+  std::size_t on_x_max = 0;
+  for (std::size_t t = 0; t < mesh.boundary.size(); ++t) {
+    if (mesh.patch_names.at(mesh.boundary_patch[t]) != "x_max") continue;
+    ++on_x_max;
+    for (geometry::Index v : mesh.boundary[t]) EXPECT_EQ(mesh.points[v].x, 4.0);
+  }
+  EXPECT_GT(on_x_max, 10u);
+  EXPECT_TRUE(fs::exists(dir / "out/box.inp"));
+  const std::string html = test::read_text(dir / "out/box.html");
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("<polygon"), std::string::npos);  // the cut view
+  const nlohmann::json j = nlohmann::json::parse(app::summary_json(sum));
+  EXPECT_EQ(j["mesh"]["tets"], sum.tets);
+  EXPECT_EQ(j["stages"].size(), 7u);
+  EXPECT_EQ(j["quality"]["improved"]["tets"], sum.tets);
+}
+
+TEST(Pipeline, FailuresWriteNothingAndNameTheStage) {
+  test::TempDir dir;
+  // An open surface: the volume stage refuses it.
+  test::write_text(dir / "open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
+  test::write_text(dir / "s.yaml", "model: open.obj\nmesh: {size: 0.4}\noutputs: [out/a.msh]\nreport: out/a.html\n");
+  try {
+    app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+    FAIL() << "no error";
+  } catch (const geometry::Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("volume: the boundary cannot be meshed", 0), 0u) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/a.msh"));
+  EXPECT_FALSE(fs::exists(dir / "out/a.html"));
+  // A load on a face the model does not have.
+  test::write_text(dir / "s.yaml",
+                   "model: {primitive: cylinder, radius: 1, height: 2}\nmesh: {size: 0.5}\n"
+                   "analysis:\n  material: {E: 1000, nu: 0.3}\n  loads: [{faces: [tops], traction: [1, 0, 0]}]\n"
+                   "outputs: [out/a.msh]\n");
+  try {
+    app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+    FAIL() << "no error";
+  } catch (const geometry::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "s.yaml").string() +
+                  ":5:11: analysis.loads[0].faces: the model has no face \"tops\"; did you mean \"top\"?");
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/a.msh"));
+}
+
+TEST(Pipeline, CommandRunsAScenarioAndRefusesBadOnes) {
+  test::TempDir dir;
+  test::write_text(dir / "s.yaml",
+                   "model: {primitive: cylinder, radius: 1, height: 2}\nmesh: {size: 0.4}\n"
+                   "outputs: [out/c.vtu]\n");
+  const auto ok = test::run_command(std::string(CRACKMESH_BIN) + " run " + (dir / "s.yaml").string() + " --json " +
+                                    (dir / "out/summary.json").string() + " --set mesh.size=0.3");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("[4/7] volume"), std::string::npos) << ok.output;
+  const nlohmann::json j = nlohmann::json::parse(test::read_text(dir / "out/summary.json"));
+  EXPECT_EQ(geometry::read_volume(dir / "out/c.vtu").nb_tets(), j["mesh"]["tets"].get<std::int64_t>());
+  const auto check = test::run_command(std::string(CRACKMESH_BIN) + " run --check " + (dir / "s.yaml").string());
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+
+  test::write_text(dir / "bad.yaml",
+                   "model: {primitive: cylinder, radius: 1, height: 2}\nmesh: {size: abc}\n"
+                   "outputs: [out/d.vtu]\n");
+  const auto bad = test::run_command(std::string(CRACKMESH_BIN) + " run " + (dir / "bad.yaml").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find((dir / "bad.yaml").string() + ":2:14: mesh.size: expected a positive number, got \"abc\""),
+            std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "out/d.vtu"));
+}
+
+}  // namespace
+}  // namespace crackmesh
