@@ -42,6 +42,25 @@ add_subdirectory(volume)
 add_subdirectory(apps)
 add_subdirectory(samples)
 
+# `cmake --install`: the four libraries, their public headers, and a CMake package, so that
+# another project can find_package(crackmesh) and link crackmesh::volume alone.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS geometry surface cracks volume EXPORT crackmeshTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(lib geometry surface cracks volume)
+  install(DIRECTORY ${lib}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+install(EXPORT crackmeshTargets NAMESPACE crackmesh:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crackmesh)
+configure_package_config_file(cmake/crackmeshConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/crackmeshConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crackmesh)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/crackmeshConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/crackmeshConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/crackmeshConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crackmesh)
+install(TARGETS crackmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(CRACKMESH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -338,3 +338,33 @@ TEST(Pipeline, CommandRunsAScenarioAndRefusesBadOnes) {
 
 }  // namespace
 }  // namespace crackmesh
+
+namespace crackmesh {
+namespace {
+
+// Every bundled scenario runs and gives a valid mesh (outputs redirected to a temp folder).
+TEST(Pipeline, EveryBundledScenarioRuns) {
+  test::TempDir dir;
+  const fs::path folder = fs::path(CRACKMESH_SOURCE_DIR) / "samples/scenarios";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 5u);
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.string());
+    const std::string stem = f.stem().string();
+    const app::Scenario s = app::load_scenario(
+        f, {"outputs=[" + (dir / (stem + ".msh")).string() + "]", "report=" + (dir / (stem + ".html")).string()});
+    const app::RunSummary sum = app::run_scenario(s, app::RunOptions{false, true});
+    EXPECT_GT(sum.tets, 1000);
+    EXPECT_EQ(sum.improved.inverted, 0);
+    EXPECT_EQ(sum.improved.zero_volume, 0);
+    EXPECT_LT(sum.volume_error, 1e-9);
+    EXPECT_EQ(geometry::read_volume(dir / (stem + ".msh")).nb_tets(), sum.tets);
+    EXPECT_TRUE(fs::exists(dir / (stem + ".html")));
+  }
+}
+
+}  // namespace
+}  // namespace crackmesh
