@@ -42,6 +42,7 @@
 #include <set>
 
 #include "cad_impl.h"
+#include "cleanup.h"
 #include "remesh.h"
 #include "crackmesh/geometry/error.h"
 
@@ -371,6 +372,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   for (auto& [id, h] : patch_size)
     if (!params.face_sizes.count(id)) h = std::min(h, size);
   geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
+  clean_up_triangles(remeshed, patch_size, size);
   project_onto_cad(model, remeshed);
   return remeshed;
 }

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+#include <set>
 #include <tuple>
 
 #include "crackmesh/geometry/error.h"
@@ -88,8 +90,8 @@ TEST(Cad, BadInput) {
 // The project's own parts (samples/make_cad_samples writes samples/parts/*.step).
 TEST(Cad, SampleParts) {
   const fs::path dir = fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts";
-  for (const auto& [name, faces, volume] : {std::tuple{"bracket.step", 17, 50738.23032},
-                                            std::tuple{"housing.step", 11, 45465.12888}}) {
+  for (const auto& [name, faces, volume] :
+       {std::tuple{"bracket.step", 17, 50738.23032}, std::tuple{"housing.step", 11, 45465.12888}}) {
     SCOPED_TRACE(name);
     const surface::CadModel model = surface::import_cad(dir / name);
     EXPECT_EQ(model.info().solids, 1);
@@ -118,5 +120,90 @@ TEST(Cad, RemeshedSamplePartsVolumeMesh) {
     const geometry::TetMesh tets = volume::generate(mesh);
     const auto report = volume::validate(tets, mesh);
     EXPECT_TRUE(report.ok()) << report.describe();
+  }
+}
+
+namespace {
+// The smallest angle of each triangle, in degrees.
+std::vector<double> min_angles(const geometry::SurfaceMesh& mesh) {
+  std::vector<double> out;
+  for (const auto& t : mesh.triangles) {
+    double m = 180.0;
+    for (int k = 0; k < 3; ++k) {
+      const geometry::Vec3 u = mesh.points[t[(k + 1) % 3]] - mesh.points[t[k]];
+      const geometry::Vec3 v = mesh.points[t[(k + 2) % 3]] - mesh.points[t[k]];
+      m = std::min(m, std::acos(std::clamp(geometry::dot(u, v) / (geometry::norm(u) * geometry::norm(v)), -1.0, 1.0)) *
+                          180.0 / M_PI);
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+}  // namespace
+
+// Remeshing grades each face from its borders and cleans up small angles: on the housing
+// no angle is below 20 degrees; on the bracket only the triangles where the fillet's arc
+// meets the side faces tangentially are (fewer than 0.2%; two below 10 degrees, at the
+// tips of the thin horns between the arc and the straight edge it touches).
+TEST(Cad, RemeshedSamplePartsHaveGoodAngles) {
+  const fs::path dir = fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts";
+  surface::TriangulationParams params;
+  params.remesh = true;
+  params.size = 3.0;
+  const auto housing = min_angles(surface::triangulate(surface::import_cad(dir / "housing.step"), params));
+  EXPECT_GE(*std::min_element(housing.begin(), housing.end()), 20.0);
+  const auto bracket = min_angles(surface::triangulate(surface::import_cad(dir / "bracket.step"), params));
+  const auto below = std::count_if(bracket.begin(), bracket.end(), [](double a) { return a < 20.0; });
+  EXPECT_LT(below, static_cast<long>(bracket.size() / 500)) << below << " of " << bracket.size();
+  EXPECT_LE(std::count_if(bracket.begin(), bracket.end(), [](double a) { return a < 10.0; }), 2);
+}
+
+TEST(Cad, PrimitivesAreBuiltWithNamedFaces) {
+  surface::Primitive box;
+  box.size = {4, 2, 1};
+  const surface::CadModel b = surface::make_primitive(box);
+  EXPECT_EQ(b.info().faces, 6);
+  EXPECT_NEAR(b.info().volume, 8.0, 1e-9);
+  std::set<std::string> names;
+  for (const auto& [id, name] : b.info().face_names) names.insert(name);
+  EXPECT_EQ(names, (std::set<std::string>{"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}));
+
+  surface::Primitive cyl;
+  cyl.kind = surface::Primitive::Kind::Cylinder;
+  cyl.radius = 2;
+  cyl.height = 5;
+  const surface::CadModel c = surface::make_primitive(cyl);
+  EXPECT_NEAR(c.info().volume, M_PI * 4 * 5, 1e-6);
+  names.clear();
+  for (const auto& [id, name] : c.info().face_names) names.insert(name);
+  EXPECT_EQ(names, (std::set<std::string>{"bottom", "top", "side"}));
+
+  surface::Primitive ct;
+  ct.kind = surface::Primitive::Kind::CtSpecimen;
+  ct.width = 50;
+  ct.thickness = 25;
+  const surface::CadModel s = surface::make_primitive(ct);
+  // Body minus two holes minus the notch (width W/16 from x = -0.25 W to 0.45 W).
+  const double w = 50, expected = (1.25 * w * 1.2 * w - 2 * M_PI * std::pow(0.125 * w, 2) - (w / 16) * 0.7 * w) * 25;
+  EXPECT_NEAR(s.info().volume, expected, 1e-6 * expected);
+  std::map<std::string, int> count;
+  for (const auto& [id, name] : s.info().face_names) ++count[name];
+  EXPECT_EQ(count["load_holes"], 2);
+  EXPECT_EQ(count["notch"], 3);
+  EXPECT_EQ(count["x_min"], 2);  // the front face, cut in two by the notch
+  const geometry::SurfaceMesh mesh = surface::triangulate(s, {.size = 3.0, .remesh = true});
+  std::set<std::string> patch_names;
+  for (const auto& [id, name] : mesh.patch_names) patch_names.insert(name);
+  EXPECT_TRUE(patch_names.count("load_holes_1") && patch_names.count("load_holes_2") && patch_names.count("notch_3"));
+  EXPECT_TRUE(surface::check(mesh).ok());
+
+  surface::Primitive bad;
+  bad.size = {1, -1, 1};
+  try {
+    surface::make_primitive(bad);
+    FAIL() << "no error";
+  } catch (const geometry::Error& e) {
+    EXPECT_EQ(e.code(), geometry::ErrorCode::InvalidArgument);
+    EXPECT_EQ(std::string(e.what()), "primitive: size y must be a positive number, got -1.000000");
   }
 }

@@ -1,0 +1,363 @@
+// Angle-driven cleanup of a remeshed, patch-tagged triangulation (see cleanup.h).
+#include "cleanup.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <queue>
+#include <set>
+#include <unordered_map>
+#include <vector>
+
+namespace crackmesh::surface {
+namespace {
+
+using geometry::Index;
+using geometry::Triangle;
+using geometry::Vec3;
+
+constexpr double FLAT_COS = 0.97;  // two triangles count as one flat piece within ~14 degrees
+
+std::uint64_t edge_key(Index a, Index b) {
+  if (a > b) std::swap(a, b);
+  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b);
+}
+
+double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) {  // at p
+  const Vec3 u = q - p, v = r - p;
+  const double d = geometry::norm(u) * geometry::norm(v);
+  if (!(d > 0.0)) return 0.0;
+  return std::acos(std::clamp(geometry::dot(u, v) / d, -1.0, 1.0));
+}
+
+class Cleaner {
+ public:
+  explicit Cleaner(geometry::SurfaceMesh& mesh) : m_(mesh) { rebuild(); }
+
+  // Returns the number of changes.
+  std::int64_t flip_pass() {
+    std::int64_t changes = 0;
+    for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t)
+      for (int k = 0; k < 3; ++k)
+        if (try_flip(t, k)) {
+          ++changes;
+          break;
+        }
+    return changes;
+  }
+
+  std::int64_t split_pass() {
+    std::int64_t changes = 0;
+    const Index n = static_cast<Index>(m_.triangles.size());
+    for (Index t = 0; t < n; ++t)
+      if (try_split_cap(t)) ++changes;
+    return changes;
+  }
+
+  // The size wanted at each point: within a patch, at most the patch's target, and
+  // growing by at most `grading` per unit distance from the patch's border, where it is
+  // the length of the border edges (which remeshing does not coarsen).
+  void compute_sizes(const std::map<Index, double>& patch_target, double default_target, double grading) {
+    const Index n = static_cast<Index>(m_.points.size());
+    size_.assign(n, HUGE_VAL);
+    // Border points: the mean length of their border edges.
+    std::vector<double> border_sum(n, 0.0);
+    std::vector<int> border_count(n, 0);
+    for (const auto& [key, tris] : edge_tris_) {
+      if (tris.empty()) continue;
+      const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xffffffffu);
+      if (!is_border(a, b)) continue;
+      const double l = geometry::distance(m_.points[a], m_.points[b]);
+      border_sum[a] += l;
+      border_sum[b] += l;
+      ++border_count[a];
+      ++border_count[b];
+    }
+    std::vector<double> cap(n, HUGE_VAL);  // the smallest target of the patches around a point
+    for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t) {
+      const auto it = patch_target.find(m_.patch[t]);
+      const double target = it != patch_target.end() ? it->second : default_target;
+      for (Index v : m_.triangles[t]) cap[v] = std::min(cap[v], target);
+    }
+    using Item = std::pair<double, Index>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    for (Index v = 0; v < n; ++v) {
+      if (border_count[v] > 0)
+        size_[v] = std::min(cap[v], border_sum[v] / border_count[v]);
+      else if (cap[v] < HUGE_VAL)
+        size_[v] = cap[v];
+      if (size_[v] < HUGE_VAL) queue.push({size_[v], v});
+    }
+    while (!queue.empty()) {
+      const auto [h, v] = queue.top();
+      queue.pop();
+      if (h > size_[v]) continue;
+      for (Index t : vertex_tris_[v])
+        for (Index w : m_.triangles[t]) {
+          if (w == v || border_count[w] > 0) continue;
+          const double candidate = std::min(cap[w], h + grading * geometry::distance(m_.points[v], m_.points[w]));
+          if (candidate < size_[w]) {
+            size_[w] = candidate;
+            queue.push({candidate, w});
+          }
+        }
+    }
+  }
+
+  // Splits edges inside a patch that are longer than 4/3 of the size at their ends.
+  std::int64_t refine_pass() {
+    std::int64_t splits = 0;
+    const Index n = static_cast<Index>(m_.triangles.size());
+    for (Index t = 0; t < n; ++t) {
+      const Triangle f = m_.triangles[t];
+      int longest = -1;
+      double best = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const Index a = f[k], b = f[(k + 1) % 3];
+        const double l = geometry::distance(m_.points[a], m_.points[b]);
+        if (l > best && l > (4.0 / 3.0) * 0.5 * (size_[a] + size_[b]) && !is_border(a, b)) {
+          best = l;
+          longest = k;
+        }
+      }
+      if (longest >= 0 && split_interior_edge(t, longest)) ++splits;
+    }
+    return splits;
+  }
+
+  std::int64_t smooth_pass() {
+    std::int64_t moves = 0;
+    for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v)
+      if (try_smooth(v)) ++moves;
+    return moves;
+  }
+
+ private:
+  geometry::SurfaceMesh& m_;
+  std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris_;
+  std::vector<double> size_;  // compute_sizes(), by point
+  std::vector<std::vector<Index>> vertex_tris_;
+
+  void rebuild() {
+    edge_tris_.clear();
+    vertex_tris_.assign(m_.points.size(), {});
+    for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t) add(t);
+  }
+  void add(Index t) {
+    const Triangle& f = m_.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      edge_tris_[edge_key(f[k], f[(k + 1) % 3])].push_back(t);
+      if (static_cast<std::size_t>(f[k]) >= vertex_tris_.size()) vertex_tris_.resize(f[k] + 1);
+      vertex_tris_[f[k]].push_back(t);
+    }
+  }
+  void remove(Index t) {
+    const Triangle& f = m_.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      auto& e = edge_tris_[edge_key(f[k], f[(k + 1) % 3])];
+      e.erase(std::find(e.begin(), e.end(), t));
+      auto& vt = vertex_tris_[f[k]];
+      vt.erase(std::find(vt.begin(), vt.end(), t));
+    }
+  }
+  void replace(Index t, const Triangle& f) {
+    remove(t);
+    m_.triangles[t] = f;
+    add(t);
+  }
+
+  Vec3 normal(const Triangle& f) const {
+    return geometry::cross(m_.points[f[1]] - m_.points[f[0]], m_.points[f[2]] - m_.points[f[0]]);
+  }
+  double min_angle(const Triangle& f) const {
+    const Vec3 &a = m_.points[f[0]], &b = m_.points[f[1]], &c = m_.points[f[2]];
+    return std::min({corner_angle(a, b, c), corner_angle(b, c, a), corner_angle(c, a, b)});
+  }
+  static bool same_side(const Vec3& n0, const Vec3& n1) {
+    const double d = geometry::norm(n0) * geometry::norm(n1);
+    return d > 0.0 && geometry::dot(n0, n1) >= FLAT_COS * d;
+  }
+  bool is_border(Index a, Index b) const {
+    const auto it = edge_tris_.find(edge_key(a, b));
+    if (it == edge_tris_.end() || it->second.size() != 2) return true;
+    return m_.patch[it->second[0]] != m_.patch[it->second[1]];
+  }
+
+  // Flips edge k of t (from corner k to k+1) when both triangles lie in one patch, are
+  // flat together, and the flip raises the smaller minimum angle.
+  bool try_flip(Index t, int k) {
+    const Triangle f = m_.triangles[t];
+    const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
+    const auto it = edge_tris_.find(edge_key(a, b));
+    if (it == edge_tris_.end() || it->second.size() != 2) return false;
+    const Index u = it->second[0] == t ? it->second[1] : it->second[0];
+    if (m_.patch[u] != m_.patch[t]) return false;
+    const Triangle g = m_.triangles[u];
+    Index d = geometry::NO_INDEX;
+    for (Index v : g)
+      if (v != a && v != b) d = v;
+    const auto cd = edge_tris_.find(edge_key(c, d));
+    if (d == geometry::NO_INDEX || d == c || (cd != edge_tris_.end() && !cd->second.empty())) return false;
+    const Triangle t1{a, d, c}, t2{b, c, d};
+    const Vec3 n_old = normal(f) + normal(g);
+    if (!same_side(normal(f), normal(g)) || !same_side(normal(t1), n_old) || !same_side(normal(t2), n_old) ||
+        !same_side(normal(t1), normal(t2)))
+      return false;
+    const double before = std::min(min_angle(f), min_angle(g));
+    const double after = std::min(min_angle(t1), min_angle(t2));
+    if (!(after > before + 1e-3)) return false;
+    replace(t, t1);
+    replace(u, t2);
+    return true;
+  }
+
+  // Splits edge k of t (inside one patch) at its midpoint, in both triangles along it.
+  bool split_interior_edge(Index t, int k) {
+    const Triangle f = m_.triangles[t];
+    const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
+    const auto it = edge_tris_.find(edge_key(a, b));
+    if (it == edge_tris_.end() || it->second.size() != 2) return false;
+    const Index u = it->second[0] == t ? it->second[1] : it->second[0];
+    const Triangle g = m_.triangles[u];
+    Index d = geometry::NO_INDEX;
+    for (Index v : g)
+      if (v != a && v != b) d = v;
+    const Index m = static_cast<Index>(m_.points.size());
+    m_.points.push_back(0.5 * (m_.points[a] + m_.points[b]));
+    size_.push_back(0.5 * (size_[a] + size_[b]));
+    vertex_tris_.resize(m_.points.size());
+    // t = (a, b, c); u holds b -> a, so u = (b, a, d) up to rotation.
+    replace(t, {a, m, c});
+    replace(u, {b, m, d});
+    const Index t_new = static_cast<Index>(m_.triangles.size());
+    m_.triangles.push_back({m, b, c});
+    m_.patch.push_back(m_.patch[t]);
+    add(t_new);
+    m_.triangles.push_back({m, a, d});
+    m_.patch.push_back(m_.patch[u]);
+    add(t_new + 1);
+    return true;
+  }
+
+  // A cap (an angle above 120 degrees) whose long edge is a patch border: split the border
+  // edge at the foot of the apex, in both triangles along it.
+  bool try_split_cap(Index t) {
+    const Triangle f = m_.triangles[t];
+    int k = -1;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 &p = m_.points[f[i]], &q = m_.points[f[(i + 1) % 3]], &r = m_.points[f[(i + 2) % 3]];
+      if (corner_angle(p, q, r) > 2.0 * M_PI / 3.0) k = i;
+    }
+    if (k < 0) return false;
+    const Index c = f[k], a = f[(k + 1) % 3], b = f[(k + 2) % 3];  // the long edge a-b opposite the apex c
+    if (!is_border(a, b)) return false;
+    const auto it = edge_tris_.find(edge_key(a, b));
+    if (it == edge_tris_.end() || it->second.size() != 2) return false;
+    const Index u = it->second[0] == t ? it->second[1] : it->second[0];
+    const Triangle g = m_.triangles[u];
+    Index d = geometry::NO_INDEX;
+    for (Index v : g)
+      if (v != a && v != b) d = v;
+    const Vec3 &pa = m_.points[a], &pb = m_.points[b];
+    const double s =
+        std::clamp(geometry::dot(m_.points[c] - pa, pb - pa) / geometry::squared_norm(pb - pa), 0.25, 0.75);
+    const Vec3 mid = pa + s * (pb - pa);
+    // t = (c, a, b) in its winding; u holds b -> a.
+    const Index mnew = static_cast<Index>(m_.points.size());
+    const Triangle t1{c, a, mnew}, t2{c, mnew, b};
+    Triangle u1{}, u2{};
+    for (int i = 0; i < 3; ++i)
+      if (g[i] == b && g[(i + 1) % 3] == a) {
+        u1 = {b, mnew, d};
+        u2 = {mnew, a, d};
+      }
+    if (u1[0] == u1[1]) return false;
+    m_.points.push_back(mid);
+    const double before = std::min(min_angle(f), min_angle(g));
+    const double after = std::min({min_angle(t1), min_angle(t2), min_angle(u1), min_angle(u2)});
+    const bool flat = same_side(normal(t1), normal(f)) && same_side(normal(t2), normal(f)) &&
+                      same_side(normal(u1), normal(g)) && same_side(normal(u2), normal(g));
+    if (!(after > before + 1e-3) || !flat) {
+      m_.points.pop_back();
+      return false;
+    }
+    vertex_tris_.resize(m_.points.size());
+    replace(t, t1);
+    replace(u, u1);
+    const Index t_new = static_cast<Index>(m_.triangles.size());
+    m_.triangles.push_back(t2);
+    m_.patch.push_back(m_.patch[t]);
+    add(t_new);
+    m_.triangles.push_back(u2);
+    m_.patch.push_back(m_.patch[u]);
+    add(t_new + 1);
+    return true;
+  }
+
+  // A point inside one patch moves toward the centroid of its neighbours, in its tangent
+  // plane, when that raises the smallest angle around it and keeps every triangle flat
+  // with its old self.
+  bool try_smooth(Index v) {
+    const auto& tris = vertex_tris_[v];
+    if (tris.size() < 3) return false;
+    const Index patch = m_.patch[tris[0]];
+    Vec3 n{}, centroid{};
+    std::set<Index> ring;
+    for (Index t : tris) {
+      if (m_.patch[t] != patch) return false;
+      n += normal(m_.triangles[t]);
+      for (Index w : m_.triangles[t])
+        if (w != v) ring.insert(w);
+    }
+    for (Index w : ring) centroid += m_.points[w];
+    centroid = centroid / static_cast<double>(ring.size());
+    const double len = geometry::norm(n);
+    if (!(len > 0.0)) return false;
+    n = n / len;
+    const Vec3 old = m_.points[v];
+    const Vec3 step = centroid - old;
+    const Vec3 target = old + (step - geometry::dot(step, n) * n);
+    double before = M_PI;
+    std::vector<Vec3> old_normals;
+    for (Index t : tris) {
+      before = std::min(before, min_angle(m_.triangles[t]));
+      old_normals.push_back(normal(m_.triangles[t]));
+    }
+    m_.points[v] = target;
+    double after = M_PI;
+    bool flat = true;
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      after = std::min(after, min_angle(m_.triangles[tris[i]]));
+      flat = flat && same_side(normal(m_.triangles[tris[i]]), old_normals[i]);
+    }
+    if (flat && after > before + 1e-3) return true;
+    m_.points[v] = old;
+    return false;
+  }
+};
+
+}  // namespace
+
+CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Index, double>& patch_target,
+                                double default_target, double grading, int passes) {
+  CleanupStats stats;
+  Cleaner cleaner(mesh);
+  cleaner.compute_sizes(patch_target, default_target, grading);
+  for (int pass = 0; pass < passes; ++pass) {
+    const std::int64_t refined = cleaner.refine_pass();
+    stats.refinements += refined;
+    const std::int64_t splits = cleaner.split_pass();
+    const std::int64_t flips = cleaner.flip_pass();
+    const std::int64_t moves = cleaner.smooth_pass();
+    stats.splits += splits;
+    stats.flips += flips;
+    stats.moves += moves;
+    if (refined + splits + flips + moves == 0) break;
+  }
+  return stats;
+}
+
+}  // namespace crackmesh::surface
