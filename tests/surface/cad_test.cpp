@@ -191,7 +191,10 @@ TEST(Cad, PrimitivesAreBuiltWithNamedFaces) {
   EXPECT_EQ(count["load_holes"], 2);
   EXPECT_EQ(count["notch"], 3);
   EXPECT_EQ(count["x_min"], 2);  // the front face, cut in two by the notch
-  const geometry::SurfaceMesh mesh = surface::triangulate(s, {.size = 3.0, .remesh = true});
+  surface::TriangulationParams params;
+  params.size = 3.0;
+  params.remesh = true;
+  const geometry::SurfaceMesh mesh = surface::triangulate(s, params);
   std::set<std::string> patch_names;
   for (const auto& [id, name] : mesh.patch_names) patch_names.insert(name);
   EXPECT_TRUE(patch_names.count("load_holes_1") && patch_names.count("load_holes_2") && patch_names.count("notch_3"));
