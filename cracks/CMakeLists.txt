@@ -1,4 +1,6 @@
 crackmesh_library(cracks
   src/crack_spec.cpp
+  src/crack_mesh.cpp
+  src/insert.cpp
 )
-target_link_libraries(cracks PUBLIC geometry surface)
+target_link_libraries(cracks PUBLIC geometry surface PRIVATE CGAL::CGAL)

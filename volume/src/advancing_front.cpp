@@ -225,10 +225,13 @@ void FrontMesher::run() {
 
 }  // namespace detail
 
-geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherParams& params, MesherStats* stats) {
+namespace {
+
+geometry::TetMesh generate_impl(const geometry::SurfaceMesh& boundary, const geometry::CrackedSurface* cracks,
+                                const MesherParams& params, MesherStats* stats) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const std::string problems = check_boundary(boundary);
+  const std::string problems = cracks ? check_boundary(*cracks) : check_boundary(boundary);
   if (!problems.empty())
     throw geometry::Error(geometry::ErrorCode::InvalidMesh, "the boundary cannot be meshed:\n" + problems);
   MesherStats local;
@@ -242,7 +245,7 @@ geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherPa
   const SizeField size(boundary, sp);
   s.octree_cells = static_cast<std::int64_t>(size.nb_cells());
   const auto t1 = Clock::now();
-  detail::FrontMesher mesher(boundary, size, params, s);
+  detail::FrontMesher mesher(boundary, cracks, size, params, s);
   mesher.run();
   geometry::TetMesh mesh = mesher.result(boundary);
   const auto t2 = Clock::now();
@@ -251,6 +254,16 @@ geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherPa
   s.seconds_front = std::chrono::duration<double>(t2 - t1).count();
   s.seconds_total = std::chrono::duration<double>(t2 - t0).count();
   return mesh;
+}
+
+}  // namespace
+
+geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherParams& params, MesherStats* stats) {
+  return generate_impl(boundary, nullptr, params, stats);
+}
+
+geometry::TetMesh generate(const geometry::CrackedSurface& boundary, const MesherParams& params, MesherStats* stats) {
+  return generate_impl(boundary.surface, &boundary, params, stats);
 }
 
 }  // namespace crackmesh::volume

@@ -12,10 +12,29 @@
 
 namespace crackmesh::volume::detail {
 
-FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const SizeField& size, const MesherParams& params,
-                         MesherStats& stats)
+FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::CrackedSurface* cracks,
+                         const SizeField& size, const MesherParams& params, MesherStats& stats)
     : size_(size), params_(params), stats_(stats), nb_input_points_(boundary.nb_points()) {
   points_ = boundary.points;
+  if (cracks && cracks->has_cracks()) {
+    has_cracks_ = true;
+    const Index n = boundary.nb_points();
+    canon_.resize(n);
+    point_side_ = cracks->point_side;
+    for (Index v = 0; v < n; ++v) canon_[v] = cracks->twin[v] == NO_INDEX ? v : std::min(v, cracks->twin[v]);
+    std::vector<Index> count(n + 1, 0);
+    for (std::size_t t = 0; t < boundary.triangles.size(); ++t)
+      if (cracks->side[t] != 0)
+        for (Index v : boundary.triangles[t])
+          if (point_side_[v] == cracks->side[t]) ++count[v + 1];
+    for (Index v = 0; v < n; ++v) count[v + 1] += count[v];
+    crack_adjacency_start_ = count;
+    crack_adjacency_.resize(count[n]);
+    for (std::size_t t = 0; t < boundary.triangles.size(); ++t)
+      if (cracks->side[t] != 0)
+        for (Index v : boundary.triangles[t])
+          if (point_side_[v] == cracks->side[t]) crack_adjacency_[count[v]++] = boundary.triangles[t];
+  }
   const geometry::Box3 box = geometry::bounding_box(points_);
   const Vec3 e = box.extent();
   morton_origin_ = box.min;
@@ -122,9 +141,7 @@ void FrontMesher::wake_gathered() {
   }
 }
 
-Index FrontMesher::find_face(Index a, Index b, Index c) const {
-  return face_index_.find(key_of(a, b, c));
-}
+Index FrontMesher::find_face(Index a, Index b, Index c) const { return face_index_.find(key_of(a, b, c)); }
 
 Index FrontMesher::add_point(const Vec3& p) {
   const Index v = static_cast<Index>(points_.size());
@@ -132,8 +149,6 @@ Index FrontMesher::add_point(const Vec3& p) {
   ++stats_.inserted_points;
   return v;
 }
-
-
 
 // The tet (a, b, c, p) on base face (a, b, c): face 3 is the base, faces 0..2 are new.
 Index FrontMesher::make_tet(Index base, Index p) {
@@ -236,6 +251,8 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
 
   const BoxF fbox = BoxF::outward(box);
   const Index tv[4] = {a, b, c, p};
+  if (has_cracks_ && !on_crack_sides(tv)) return false;
+  const Index ctv[4] = {canon(a), canon(b), canon(c), canon(p)};
   for (const NearFace& f : near_faces_) {
     if (f.id == base || !f.box.overlaps(fbox)) continue;
     const FaceKey k = key_of(f.v[0], f.v[1], f.v[2]);
@@ -255,29 +272,70 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       const auto& lf = geometry::TET_FACES[i];
       const Vec3 &q0 = P[tv[lf[0]]], &q1 = P[tv[lf[1]]], &q2 = P[tv[lf[2]]];
       separated = true;
-      for (Index v : f.v) {
-        if (v == tv[i]) {
+      for (Index fv : f.v) {
+        const Index v = canon(fv);
+        if (v == ctv[i]) {
           separated = false;
           break;
         }
-        if (v == tv[lf[0]] || v == tv[lf[1]] || v == tv[lf[2]]) continue;
-        if (geometry::orient3d(q0, q1, q2, P[v]) <= 0) {
+        if (v == ctv[lf[0]] || v == ctv[lf[1]] || v == ctv[lf[2]]) continue;
+        if (geometry::orient3d(q0, q1, q2, P[fv]) <= 0) {
           separated = false;
           break;
         }
       }
     }
     if (separated) continue;
-    const Triangle other{f.v[0], f.v[1], f.v[2]};
-    for (const Triangle& t : fresh)
-      if (geometry::triangles_cross(P, t, other)) return false;
+    if (!has_cracks_) {
+      const Triangle other{f.v[0], f.v[1], f.v[2]};
+      for (const Triangle& t : fresh)
+        if (geometry::triangles_cross(P, t, other)) return false;
+      continue;
+    }
+    // With cracks, by canonical ids: a face at the same place as a crack face of the other
+    // side (the same canonical triple) only touches it.
+    const Triangle other = canon(Triangle{f.v[0], f.v[1], f.v[2]});
+    auto sorted = [](Triangle t) {
+      std::sort(t.begin(), t.end());
+      return t;
+    };
+    for (const Triangle& t : fresh) {
+      const Triangle ct = canon(t);
+      if (sorted(ct) == sorted(other)) continue;
+      if (geometry::triangles_cross(P, ct, other)) return false;
+    }
   }
   for (const Index q : near_points_) {
     if (q == a || q == b || q == c || q == p) continue;
+    if (has_cracks_) {
+      const Index cq = canon(q);
+      if (cq == ctv[0] || cq == ctv[1] || cq == ctv[2] || cq == ctv[3]) continue;
+    }
     const Vec3& pq = P[q];
     if (pq.x < box.lo.x || pq.x > box.hi.x || pq.y < box.lo.y || pq.y > box.hi.y || pq.z < box.lo.z || pq.z > box.hi.z)
       continue;
     if (geometry::locate_in_tet(P[q], P[a], P[b], P[c], P[p]) != geometry::TetLocation::Outside) return false;
+  }
+  return true;
+}
+
+bool FrontMesher::on_crack_sides(const Index (&tv)[4]) const {
+  int sides = 0;
+  for (Index v : tv) sides |= side(v) > 0 ? 1 : (side(v) < 0 ? 2 : 0);
+  if (sides == 3) return false;  // points of both sides of a crack
+  if (sides == 0) return true;
+  for (Index v : tv) {
+    if (side(v) == 0) continue;
+    for (Index k = crack_adjacency_start_[v]; k < crack_adjacency_start_[v + 1]; ++k) {
+      const Triangle& t = crack_adjacency_[k];
+      const Triangle ct = canon(t);
+      // The material lies on the negative side of an input (outward) crack face.
+      for (Index w : tv) {
+        const Index cw = canon(w);
+        if (cw == ct[0] || cw == ct[1] || cw == ct[2]) continue;
+        if (geometry::orient3d(points_[t[0]], points_[t[1]], points_[t[2]], points_[w]) > 0) return false;
+      }
+    }
   }
   return true;
 }

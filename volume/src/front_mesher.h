@@ -73,8 +73,9 @@ struct HeapEntry {
 
 class FrontMesher {
  public:
-  FrontMesher(const geometry::SurfaceMesh& boundary, const SizeField& size, const MesherParams& params,
-              MesherStats& stats);
+  // `cracks` (may be null) gives the twins and sides of `boundary`'s crack points.
+  FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::CrackedSurface* cracks, const SizeField& size,
+              const MesherParams& params, MesherStats& stats);
   void run();
   geometry::TetMesh result(const geometry::SurfaceMesh& boundary) const;
 
@@ -97,6 +98,14 @@ class FrontMesher {
   // contain every candidate tet tried before the next gather().
   void gather(const Aabb& box);
   bool is_valid_tet(Index base, Index p) const;
+  // Cracks: a tet may not have points of both sides, and it must lie on the material side
+  // of the crack faces around each of its crack points (the paper's side test, exact).
+  bool on_crack_sides(const Index (&tv)[4]) const;
+  // The id that stands for a point and its twin (the smaller), for the tests that decide
+  // what two simplices share: coincident crack points share their position.
+  Index canon(Index v) const { return v < static_cast<Index>(canon_.size()) ? canon_[v] : v; }
+  Triangle canon(const Triangle& t) const { return {canon(t[0]), canon(t[1]), canon(t[2])}; }
+  int side(Index v) const { return v < static_cast<Index>(point_side_.size()) ? point_side_[v] : 0; }
   void wake_gathered();
 
   // ---- Phases (advancing_front.cpp) ----
@@ -118,6 +127,14 @@ class FrontMesher {
   Index nb_input_points_;
 
   std::vector<Vec3> points_;
+
+  // Cracks (empty without): canonical ids and sides of the input points, and for each
+  // crack point the input crack triangles on its side around it (CSR).
+  bool has_cracks_ = false;
+  std::vector<Index> canon_;
+  std::vector<std::int8_t> point_side_;
+  std::vector<Index> crack_adjacency_start_;
+  std::vector<Triangle> crack_adjacency_;
 
   std::vector<FrontFace> faces_;
   std::vector<Index> free_faces_;

@@ -1,6 +1,7 @@
 // The boundary checks run before meshing: closed, manifold, outward, no degenerate or
 // duplicate triangle (geometry::check_closed_surface), every point used, and no two
 // triangles crossing beyond what they share (exact test on the pairs whose boxes touch).
+#include <algorithm>
 #include <sstream>
 
 #include "aabb_tree.h"
@@ -10,7 +11,10 @@
 
 namespace crackmesh::volume {
 
-std::string check_boundary(const geometry::SurfaceMesh& boundary) {
+namespace {
+
+// `canon` (may be empty) maps each point to the id standing for it and its twin.
+std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std::vector<geometry::Index>& canon) {
   const geometry::SurfaceCheck c = geometry::check_closed_surface(boundary);
   if (!c.ok()) return c.describe();
   std::ostringstream out;
@@ -38,7 +42,19 @@ std::string check_boundary(const geometry::SurfaceMesh& boundary) {
     const auto& tri = boundary.triangles[t];
     tree.query(box_of(tri), [&](std::int32_t u) {
       if (static_cast<std::size_t>(u) <= t) return true;
-      if (geometry::triangles_cross(P, tri, boundary.triangles[u])) {
+      geometry::Triangle a = tri, b = boundary.triangles[u];
+      if (!canon.empty()) {
+        // Coincident crack faces of the two sides (one canonical triple) only touch.
+        for (int k = 0; k < 3; ++k) {
+          a[k] = canon[a[k]];
+          b[k] = canon[b[k]];
+        }
+        geometry::Triangle sa = a, sb = b;
+        std::sort(sa.begin(), sa.end());
+        std::sort(sb.begin(), sb.end());
+        if (sa == sb) return true;
+      }
+      if (geometry::triangles_cross(P, a, b)) {
         out << (found ? "\n" : "") << "self-intersection: triangle " << t << " crosses triangle " << u;
         ++found;
       }
@@ -46,6 +62,37 @@ std::string check_boundary(const geometry::SurfaceMesh& boundary) {
     });
   }
   return out.str();
+}
+
+}  // namespace
+
+std::string check_boundary(const geometry::SurfaceMesh& boundary) { return check_boundary_impl(boundary, {}); }
+
+std::string check_boundary(const geometry::CrackedSurface& c) {
+  const geometry::SurfaceMesh& s = c.surface;
+  const std::size_t np = s.points.size(), nt = s.triangles.size();
+  if (c.twin.size() != np || c.point_side.size() != np || c.side.size() != nt || c.crack.size() != nt)
+    return "crack data: twin and point_side need one entry per point, side and crack one per triangle";
+  std::vector<geometry::Index> canon(np);
+  for (std::size_t v = 0; v < np; ++v) {
+    const geometry::Index w = c.twin[v];
+    canon[v] = static_cast<geometry::Index>(v);
+    if (w == geometry::NO_INDEX) {
+      if (c.point_side[v] != 0) return "crack data: point " + std::to_string(v) + " has a side but no twin";
+      continue;
+    }
+    if (w < 0 || static_cast<std::size_t>(w) >= np || c.twin[w] != static_cast<geometry::Index>(v) ||
+        !(s.points[w] == s.points[v]) || c.point_side[v] == 0 || c.point_side[w] != -c.point_side[v])
+      return "crack data: points " + std::to_string(v) + " and " + std::to_string(w) +
+             " are not coincident twins on opposite sides";
+    canon[v] = std::min<geometry::Index>(static_cast<geometry::Index>(v), w);
+  }
+  for (std::size_t t = 0; t < nt; ++t)
+    for (geometry::Index v : s.triangles[t])
+      if (c.point_side[v] != 0 && c.point_side[v] != c.side[t])
+        return "crack data: triangle " + std::to_string(t) + " uses point " + std::to_string(v) +
+               " of the other crack side";
+  return check_boundary_impl(s, canon);
 }
 
 }  // namespace crackmesh::volume

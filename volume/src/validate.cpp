@@ -1,12 +1,12 @@
 #include "crackmesh/volume/validate.h"
 
 #include <algorithm>
-#include <cmath>
 #include <climits>
+#include <cmath>
+#include <limits>
 
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
-#include <limits>
 
 namespace crackmesh::volume {
 namespace {
@@ -153,8 +153,8 @@ ValidationReport validate(const geometry::TetMesh& mesh, const geometry::Surface
     const Index tet = recs[i].tag / 2;
     if (uses > 2 || (uses == 2 && even != 1)) {
       ++r.bad_faces;
-      problem("face " + tri_text(recs[i].key) + " of tet " + std::to_string(tet) + " is used " +
-              std::to_string(uses) + " times" + (uses == 2 ? " in the same direction (overlapping tets)" : ""));
+      problem("face " + tri_text(recs[i].key) + " of tet " + std::to_string(tet) + " is used " + std::to_string(uses) +
+              " times" + (uses == 2 ? " in the same direction (overlapping tets)" : ""));
     } else if (uses == 1 && !std::binary_search(inputs.begin(), inputs.end(), recs[i].key, key_less)) {
       ++r.extra_boundary;
       problem("face " + tri_text(recs[i].key) + " of tet " + std::to_string(tet) +
@@ -178,6 +178,21 @@ ValidationReport validate(const geometry::TetMesh& mesh, const geometry::Surface
   if (!(r.relative_volume_error <= 1e-9))
     problem("the tets' volume " + std::to_string(r.tet_volume) + " differs from the enclosed volume " +
             std::to_string(enclosed) + " (relative error " + std::to_string(r.relative_volume_error) + ")");
+  return r;
+}
+
+ValidationReport validate(const geometry::TetMesh& mesh, const geometry::CrackedSurface& boundary) {
+  ValidationReport r = validate(mesh, boundary.surface);
+  const auto& side = boundary.point_side;
+  for (Index t = 0; t < mesh.nb_tets(); ++t) {
+    int sides = 0;
+    for (Index v : mesh.tets[t])
+      if (v >= 0 && v < static_cast<Index>(side.size())) sides |= side[v] > 0 ? 1 : (side[v] < 0 ? 2 : 0);
+    if (sides == 3) {
+      if (r.two_sided_tets++ < 5)
+        r.problems.push_back(tet_text(t, mesh.tets[t]) + " has points of both sides of a crack");
+    }
+  }
   return r;
 }
 

@@ -76,6 +76,33 @@ struct TetMesh {
   Index nb_boundary_triangles() const { return static_cast<Index>(boundary.size()); }
 };
 
+// A closed boundary with cracks in it (DESIGN.md, "Data"). Each crack face appears twice
+// in `surface`: its upper side (the side its normal points to) with the original points,
+// wound with the normal into the crack (out of the material above it), and its lower side
+// with the twins, wound the other way; points on the crack front are shared by both sides.
+// As a whole, `surface` is a closed, manifold, outward surface whose crack parts enclose
+// no volume.
+//   twin        per point: the coincident point on the other side of its crack, or NO_INDEX
+//   point_side  per point: +1 on an upper crack face (off the front), -1 on a lower one, 0 else
+//   side        per triangle: +1 upper crack face, -1 lower crack face, 0 the body
+//   crack       per triangle: the crack's index in crack_names, NO_INDEX for the body
+//   fronts      per crack: its front, an ordered polyline (closed for an embedded crack)
+struct CrackFront {
+  std::vector<Index> points;
+  bool closed = true;
+};
+struct CrackedSurface {
+  SurfaceMesh surface;
+  std::vector<Index> twin;
+  std::vector<std::int8_t> point_side;
+  std::vector<std::int8_t> side;
+  std::vector<Index> crack;
+  std::vector<std::string> crack_names;
+  std::vector<CrackFront> fronts;
+
+  bool has_cracks() const { return !crack_names.empty(); }
+};
+
 // Bounding box of a point set.
 Box3 bounding_box(const std::vector<Vec3>& points);
 

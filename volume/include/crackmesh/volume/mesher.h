@@ -69,7 +69,17 @@ struct MesherStats {
 geometry::TetMesh generate(const geometry::SurfaceMesh& boundary, const MesherParams& params = {},
                            MesherStats* stats = nullptr);
 
+// Fills a boundary with cracks in it (cracks::insert) the same way. Crack faces are
+// boundary faces like the others: each is bounded by one tet, on its own side, and no tet
+// has points of both sides of a crack (a twin and its original are distinct points at one
+// position; the front's points are shared). Throws like the above; the input checks also
+// refuse inconsistent crack data (twins that are not mutual or not coincident, sides that
+// do not match the triangles').
+geometry::TetMesh generate(const geometry::CrackedSurface& boundary, const MesherParams& params = {},
+                           MesherStats* stats = nullptr);
+
 // The input checks of generate() alone: a description of the first problems, or "".
 std::string check_boundary(const geometry::SurfaceMesh& boundary);
+std::string check_boundary(const geometry::CrackedSurface& boundary);
 
 }  // namespace crackmesh::volume

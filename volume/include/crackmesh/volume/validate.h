@@ -32,6 +32,7 @@ struct ValidationReport {
   std::int64_t moved_points = 0;        // input points whose coordinates changed
   std::int64_t orphan_points = 0;       // points used by no tet
   std::int64_t bad_ids = 0;             // point ids out of range
+  std::int64_t two_sided_tets = 0;      // tets with points of both sides of a crack
   double tet_volume = 0.0;              // sum of tet volumes
   double enclosed_volume = 0.0;         // volume enclosed by the boundary
   double relative_volume_error = 0.0;
@@ -45,6 +46,11 @@ struct ValidationReport {
 // Validates `mesh` against `boundary` (the surface it was generated from: its points are
 // the first points of the mesh, its triangles the mesh's boundary faces).
 ValidationReport validate(const geometry::TetMesh& mesh, const geometry::SurfaceMesh& boundary);
+
+// Validates `mesh` against a boundary with cracks: all of the above, and no tet has points
+// of both sides of a crack (each crack face, a boundary face, is then bounded by a tet on
+// its own side).
+ValidationReport validate(const geometry::TetMesh& mesh, const geometry::CrackedSurface& boundary);
 
 // Validates `mesh` against its own boundary triangles (mesh.boundary).
 ValidationReport validate(const geometry::TetMesh& mesh);

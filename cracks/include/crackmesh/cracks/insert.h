@@ -1,0 +1,42 @@
+// crackmesh::cracks — crack surfaces graded to their fronts, and their insertion into a
+// body's boundary as duplicated, coincident-node faces (DESIGN.md, "Data").
+#pragma once
+
+#include <vector>
+
+#include "crackmesh/cracks/crack_spec.h"
+#include "crackmesh/geometry/mesh.h"
+
+namespace crackmesh::cracks {
+
+struct CrackMeshParams {
+  double growth = 0.3;    // the size grows by at most this per unit distance from the front
+  double far_size = 0.0;  // the largest size on the crack (the body's size); > 0
+};
+
+// A crack surface: an open, manifold triangulation (normal = the crack's normal) and its
+// front, the ordered loop of its border points.
+struct CrackSurface {
+  geometry::SurfaceMesh mesh;  // patch 0
+  geometry::CrackFront front;
+};
+
+// Meshes an embedded planar crack (PennyCrack, EllipticalCrack) with CGAL's constrained
+// Delaunay refinement: the front sampled at the spec's front_size, sizes growing by
+// `growth` per unit distance inward up to `far_size`, angles of at least 20 degrees, no
+// edge joining two front points other than the front's own. Throws geometry::Error:
+// InvalidArgument for an invalid spec (check()) or parameters, UnsupportedFormat for a
+// crack type that this version cannot insert yet.
+CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params);
+
+// Inserts embedded cracks into the closed, outward body surface `body`: each crack's
+// triangles twice (upper side with the original points, lower side with twins, wound
+// against each other), front points shared, two patches per crack named <name>_upper and
+// <name>_lower after the body's patches. Throws geometry::Error{InvalidArgument} naming
+// the crack when a crack is not inside the body (a crack triangle meets the body's
+// boundary, or the crack lies outside it), comes closer to the boundary than its
+// front_size, or meets another crack (naming both).
+geometry::CrackedSurface insert(const geometry::SurfaceMesh& body, const std::vector<CrackSpec>& specs,
+                                const CrackMeshParams& params);
+
+}  // namespace crackmesh::cracks

@@ -1,0 +1,190 @@
+// Insertion of embedded cracks into a body's boundary (see insert.h).
+#include "crackmesh/cracks/insert.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/intersect.h"
+
+namespace crackmesh::cracks {
+namespace {
+
+using geometry::Box3;
+using geometry::Error;
+using geometry::ErrorCode;
+using geometry::Index;
+using geometry::NO_INDEX;
+using geometry::Triangle;
+using geometry::Vec3;
+
+Box3 box_of(const std::vector<Vec3>& p, const Triangle& t) {
+  Box3 b;
+  for (Index v : t) b.extend(p[v]);
+  return b;
+}
+
+bool overlap(const Box3& a, const Box3& b) {
+  return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y && a.min.z <= b.max.z &&
+         b.min.z <= a.max.z;
+}
+
+Box3 grown(Box3 b, double d) {
+  b.min = b.min - Vec3{d, d, d};
+  b.max = b.max + Vec3{d, d, d};
+  return b;
+}
+
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Closest point by regions (a sizing decision: floating point is enough).
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return norm(ap);
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return norm(bp);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return norm(ap - (d1 / (d1 - d3)) * ab);
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return norm(cp);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return norm(ap - (d2 / (d2 - d6)) * ac);
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return norm(bp - ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b));
+  const double denom = 1.0 / (va + vb + vc);
+  return norm(p - (a + (vb * denom) * ab + (vc * denom) * ac));
+}
+
+// The winding number of the closed surface around p (about 1 inside, 0 outside).
+double winding_number(const geometry::SurfaceMesh& s, const Vec3& p) {
+  double total = 0.0;
+  for (const Triangle& t : s.triangles) {
+    const Vec3 a = s.points[t[0]] - p, b = s.points[t[1]] - p, c = s.points[t[2]] - p;
+    const double la = norm(a), lb = norm(b), lc = norm(c);
+    const double num = dot(a, cross(b, c));
+    const double den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+    total += 2.0 * std::atan2(num, den);
+  }
+  return total / (4.0 * M_PI);
+}
+
+}  // namespace
+
+geometry::CrackedSurface insert(const geometry::SurfaceMesh& body, const std::vector<CrackSpec>& specs,
+                                const CrackMeshParams& params) {
+  std::vector<CrackSurface> cracks;
+  for (const CrackSpec& spec : specs) cracks.push_back(mesh_crack(spec, params));
+
+  // Each crack lies inside the body, clear of its boundary.
+  for (std::size_t k = 0; k < cracks.size(); ++k) {
+    const CrackSurface& c = cracks[k];
+    const std::string name = "crack " + specs[k].name;
+    const double clearance = specs[k].front_size;
+    Box3 crack_box;
+    for (const Vec3& p : c.mesh.points) crack_box.extend(p);
+    std::vector<Index> near;  // body triangles near the crack
+    for (Index t = 0; t < body.nb_triangles(); ++t)
+      if (overlap(box_of(body.points, body.triangles[t]), grown(crack_box, clearance))) near.push_back(t);
+    for (const Triangle& ct : c.mesh.triangles) {
+      const Box3 cb = box_of(c.mesh.points, ct);
+      for (Index t : near) {
+        const Triangle& bt = body.triangles[t];
+        if (!overlap(cb, box_of(body.points, bt))) continue;
+        if (geometry::triangle_triangle_intersect(c.mesh.points[ct[0]], c.mesh.points[ct[1]], c.mesh.points[ct[2]],
+                                                  body.points[bt[0]], body.points[bt[1]], body.points[bt[2]]))
+          throw Error(ErrorCode::InvalidArgument,
+                      name + " meets the body's boundary (triangle " + std::to_string(t) +
+                          "): an embedded crack must lie inside the body; a crack that breaks the surface needs a "
+                          "surface-breaking type");
+      }
+    }
+    if (winding_number(body, c.mesh.points[c.front.points.front()]) < 0.5)
+      throw Error(ErrorCode::InvalidArgument, name + " lies outside the body");
+    for (const Vec3& p : c.mesh.points)
+      for (Index t : near) {
+        const Triangle& bt = body.triangles[t];
+        const double d = point_triangle_distance(p, body.points[bt[0]], body.points[bt[1]], body.points[bt[2]]);
+        if (d < clearance)
+          throw Error(ErrorCode::InvalidArgument, name + " comes within " + std::to_string(d) +
+                                                      " of the body's boundary (triangle " + std::to_string(t) +
+                                                      "), closer than its front_size " + std::to_string(clearance));
+      }
+  }
+  // No two cracks meet.
+  for (std::size_t i = 0; i < cracks.size(); ++i)
+    for (std::size_t j = i + 1; j < cracks.size(); ++j) {
+      const auto& a = cracks[i].mesh;
+      const auto& b = cracks[j].mesh;
+      for (const Triangle& ta : a.triangles) {
+        const Box3 ba = grown(box_of(a.points, ta), std::min(specs[i].front_size, specs[j].front_size));
+        for (const Triangle& tb : b.triangles)
+          if (overlap(ba, box_of(b.points, tb)) &&
+              geometry::triangle_triangle_intersect(a.points[ta[0]], a.points[ta[1]], a.points[ta[2]], b.points[tb[0]],
+                                                    b.points[tb[1]], b.points[tb[2]]))
+            throw Error(ErrorCode::InvalidArgument, "cracks " + specs[i].name + " and " + specs[j].name + " meet");
+      }
+    }
+
+  geometry::CrackedSurface out;
+  geometry::SurfaceMesh& s = out.surface;
+  s = body;
+  if (s.patch.empty()) s.patch.assign(s.triangles.size(), 0);
+  out.twin.assign(s.points.size(), NO_INDEX);
+  out.point_side.assign(s.points.size(), 0);
+  out.side.assign(s.triangles.size(), 0);
+  out.crack.assign(s.triangles.size(), NO_INDEX);
+  Index next_patch = 0;
+  for (Index p : s.patch) next_patch = std::max(next_patch, p + 1);
+  for (const auto& [id, name] : s.patch_names) next_patch = std::max(next_patch, id + 1);
+  for (std::size_t k = 0; k < cracks.size(); ++k) {
+    const CrackSurface& c = cracks[k];
+    std::vector<char> on_front(c.mesh.points.size(), 0);
+    for (Index v : c.front.points) on_front[v] = 1;
+    // Upper points (originals), then the twins of those off the front.
+    std::vector<Index> upper(c.mesh.points.size()), lower(c.mesh.points.size());
+    for (std::size_t v = 0; v < c.mesh.points.size(); ++v) {
+      upper[v] = s.nb_points();
+      s.points.push_back(c.mesh.points[v]);
+      out.point_side.push_back(on_front[v] ? 0 : 1);
+      out.twin.push_back(NO_INDEX);
+    }
+    for (std::size_t v = 0; v < c.mesh.points.size(); ++v) {
+      if (on_front[v]) {
+        lower[v] = upper[v];
+        continue;
+      }
+      lower[v] = s.nb_points();
+      s.points.push_back(c.mesh.points[v]);
+      out.point_side.push_back(-1);
+      out.twin.push_back(upper[v]);
+      out.twin[upper[v]] = lower[v];
+    }
+    const Index up_patch = next_patch++, low_patch = next_patch++;
+    s.patch_names[up_patch] = specs[k].name + "_upper";
+    s.patch_names[low_patch] = specs[k].name + "_lower";
+    // The crack mesh's normal is the crack normal: the upper face (material above) is wound
+    // against it, the lower face with it.
+    for (const Triangle& t : c.mesh.triangles) {
+      s.triangles.push_back({upper[t[0]], upper[t[2]], upper[t[1]]});
+      s.patch.push_back(up_patch);
+      out.side.push_back(1);
+      out.crack.push_back(static_cast<Index>(k));
+    }
+    for (const Triangle& t : c.mesh.triangles) {
+      s.triangles.push_back({lower[t[0]], lower[t[1]], lower[t[2]]});
+      s.patch.push_back(low_patch);
+      out.side.push_back(-1);
+      out.crack.push_back(static_cast<Index>(k));
+    }
+    geometry::CrackFront front;
+    for (Index v : c.front.points) front.points.push_back(upper[v]);
+    front.closed = true;
+    out.fronts.push_back(front);
+    out.crack_names.push_back(specs[k].name);
+  }
+  return out;
+}
+
+}  // namespace crackmesh::cracks
