@@ -57,8 +57,9 @@ void add_surface(CLI::App& app, Command& run) {
       const auto t2 = std::chrono::steady_clock::now();
       const geometry::SurfaceCheck check = surface::check(mesh);
       if (!check.ok())
-        throw geometry::Error(geometry::ErrorCode::MeshingFailed,
-                              opt->input + ": the triangulation is not a closed, outward surface:\n" + check.describe());
+        throw geometry::Error(
+            geometry::ErrorCode::MeshingFailed,
+            opt->input + ": the triangulation is not a closed, outward surface:\n" + check.describe());
       geometry::write_surface(mesh, opt->output);
       const double cad_volume = model.info().volume;
       std::printf("crackmesh surface: %s -> %s\n  %d faces, %lld triangles, %lld points\n", opt->input.c_str(),

@@ -22,7 +22,8 @@ void add_convert(CLI::App& app, Command& run) {
   cmd->callback([&run, opt] {
     run = [opt] {
       // .mesh holds either kind: a volume when it has tetrahedra and OUT can hold one.
-      const bool out_surface_only = geometry::is_surface_format(opt->output) && !geometry::is_volume_format(opt->output);
+      const bool out_surface_only =
+          geometry::is_surface_format(opt->output) && !geometry::is_volume_format(opt->output);
       const bool in_volume_only = geometry::is_volume_format(opt->input) && !geometry::is_surface_format(opt->input);
       const bool in_either = geometry::is_volume_format(opt->input) && geometry::is_surface_format(opt->input);
       const bool volume_in = in_volume_only || (in_either && !out_surface_only && geometry::has_tetrahedra(opt->input));

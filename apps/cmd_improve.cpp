@@ -14,8 +14,9 @@ namespace crackmesh::app {
 void print_quality_row(const char* label, const geometry::QualityStats& q);
 
 void add_improve(CLI::App& app, Command& run) {
-  auto* cmd = app.add_subcommand("improve", "Improve a tet mesh: smoothing, flips and local remeshing of bad tets "
-                                            "(boundary points and faces never move)");
+  auto* cmd = app.add_subcommand("improve",
+                                 "Improve a tet mesh: smoothing, flips and local remeshing of bad tets "
+                                 "(boundary points and faces never move)");
   struct Options {
     std::string input, output;
     int rounds = 5;
@@ -24,7 +25,8 @@ void add_improve(CLI::App& app, Command& run) {
   auto opt = std::make_shared<Options>();
   cmd->add_option("MESH", opt->input, "Tet mesh with its boundary triangles (.msh .vtu .inp .mesh)")->required();
   cmd->add_option("-o,--output", opt->output, "Improved mesh (.msh .vtu .inp .mesh)")->required();
-  cmd->add_option("--rounds", opt->rounds, "Smoothing / improvement interleavings (paper: 5)")->check(CLI::Range(1, 50));
+  cmd->add_option("--rounds", opt->rounds, "Smoothing / improvement interleavings (paper: 5)")
+      ->check(CLI::Range(1, 50));
   cmd->add_option("--alpha-target", opt->alpha_target, "Radius ratio below which a tet is bad")
       ->check(CLI::Range(0.0, 0.9));
   cmd->callback([&run, opt] {
@@ -55,11 +57,12 @@ void add_improve(CLI::App& app, Command& run) {
       std::printf("crackmesh improve: %s -> %s\n", opt->input.c_str(), opt->output.c_str());
       print_quality_row("before", before);
       print_quality_row("after", geometry::quality_stats(mesh));
-      std::printf("  %.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, %lld face flips, "
-                  "%lld cavities refilled\n",
-                  stats.seconds, static_cast<long long>(stats.smoothing_moves),
-                  static_cast<long long>(stats.optimisation_moves), static_cast<long long>(stats.edge_removals),
-                  static_cast<long long>(stats.face_flips), static_cast<long long>(stats.cavity_refills));
+      std::printf(
+          "  %.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, %lld face flips, "
+          "%lld cavities refilled\n",
+          stats.seconds, static_cast<long long>(stats.smoothing_moves),
+          static_cast<long long>(stats.optimisation_moves), static_cast<long long>(stats.edge_removals),
+          static_cast<long long>(stats.face_flips), static_cast<long long>(stats.cavity_refills));
       return 0;
     };
   });

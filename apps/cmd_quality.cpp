@@ -1,16 +1,15 @@
 // crackmesh quality MESH [--json]: the paper's Table 1 statistics of a tet mesh.
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "json_out.h"
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/quality.h"
+#include "json_out.h"
 
 namespace crackmesh::app {
 namespace {

@@ -22,8 +22,8 @@ void add_validate(CLI::App& app, Command& run) {
       const geometry::TetMesh mesh = geometry::read_volume(opt->mesh);
       const volume::ValidationReport r =
           opt->surface.empty() ? volume::validate(mesh) : volume::validate(mesh, geometry::read_surface(opt->surface));
-      std::cout << opt->mesh << ": " << r.tets << " tets, volume " << r.tet_volume << " (enclosed "
-                << r.enclosed_volume << ", relative error " << r.relative_volume_error << ")\n";
+      std::cout << opt->mesh << ": " << r.tets << " tets, volume " << r.tet_volume << " (enclosed " << r.enclosed_volume
+                << ", relative error " << r.relative_volume_error << ")\n";
       if (r.ok()) {
         std::cout << "valid\n";
         return 0;

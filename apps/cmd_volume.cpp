@@ -26,10 +26,11 @@ void print_histograms(const geometry::QualityStats& before, const geometry::Qual
 }
 
 void print_quality_row(const char* label, const geometry::QualityStats& q) {
-  std::printf("  %-10s %9lld tets  alpha avg %.4f min %.4f max %.4f  <0.1 %.3f%%  <0.2 %.3f%%  dihedral %.2f-%.2f deg\n",
-              label, static_cast<long long>(q.tets), q.alpha_mean, q.alpha_min, q.alpha_max,
-              100.0 * q.alpha_below_01 / std::max<double>(1, q.tets), 100.0 * q.alpha_below_02 / std::max<double>(1, q.tets),
-              q.dihedral_min, q.dihedral_max);
+  std::printf(
+      "  %-10s %9lld tets  alpha avg %.4f min %.4f max %.4f  <0.1 %.3f%%  <0.2 %.3f%%  dihedral %.2f-%.2f deg\n", label,
+      static_cast<long long>(q.tets), q.alpha_mean, q.alpha_min, q.alpha_max,
+      100.0 * q.alpha_below_01 / std::max<double>(1, q.tets), 100.0 * q.alpha_below_02 / std::max<double>(1, q.tets),
+      q.dihedral_min, q.dihedral_max);
 }
 
 void add_volume(CLI::App& app, Command& run) {
@@ -48,7 +49,8 @@ void add_volume(CLI::App& app, Command& run) {
   cmd->add_option("--max-size", opt->max_size, "Largest edge length inside the volume (model units)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress and no summary");
-  cmd->add_flag("--improve,!--no-improve", opt->improve, "Smooth, flip and remesh bad tets after generation (default on)");
+  cmd->add_flag("--improve,!--no-improve", opt->improve,
+                "Smooth, flip and remesh bad tets after generation (default on)");
   cmd->callback([&run, opt] {
     run = [opt] {
       if (!geometry::is_volume_format(opt->output))
@@ -57,7 +59,8 @@ void add_volume(CLI::App& app, Command& run) {
       const geometry::SurfaceMesh surface = geometry::read_surface(opt->input);
       volume::MesherParams params;
       if (opt->size > 0) params.min_size = params.max_size = opt->size;
-      if (opt->max_size > 0) params.max_size = params.max_size > 0 ? std::min(params.max_size, opt->max_size) : opt->max_size;
+      if (opt->max_size > 0)
+        params.max_size = params.max_size > 0 ? std::min(params.max_size, opt->max_size) : opt->max_size;
       const bool tty = !opt->quiet && isatty(fileno(stderr));
       if (tty)
         params.progress = [](std::int64_t tets, std::int64_t faces) {
@@ -87,7 +90,8 @@ void add_volume(CLI::App& app, Command& run) {
         std::printf("crackmesh volume: %s -> %s\n", opt->input.c_str(), opt->output.c_str());
         std::printf("  %lld tets, %lld points (%lld inserted), %lld regions\n", static_cast<long long>(stats.tets),
                     static_cast<long long>(mesh.points.size()), static_cast<long long>(stats.inserted_points),
-                    static_cast<long long>(mesh.region.empty() ? 0 : *std::max_element(mesh.region.begin(), mesh.region.end()) + 1));
+                    static_cast<long long>(
+                        mesh.region.empty() ? 0 : *std::max_element(mesh.region.begin(), mesh.region.end()) + 1));
         std::printf("  octree %.3f s (%lld cells), front %.3f s: %.0f tets/s\n", stats.seconds_octree,
                     static_cast<long long>(stats.octree_cells), stats.seconds_front,
                     stats.seconds_front > 0 ? static_cast<double>(stats.tets) / stats.seconds_front : 0.0);
@@ -103,17 +107,19 @@ void add_volume(CLI::App& app, Command& run) {
         if (opt->improve) {
           print_quality_row("improved", q);
           print_histograms(before, q);
-          std::printf("  improvement %.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, "
-                      "%lld face flips, %lld cavities refilled\n",
-                      istats.seconds, static_cast<long long>(istats.smoothing_moves),
-                      static_cast<long long>(istats.optimisation_moves), static_cast<long long>(istats.edge_removals),
-                      static_cast<long long>(istats.face_flips), static_cast<long long>(istats.cavity_refills));
+          std::printf(
+              "  improvement %.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, "
+              "%lld face flips, %lld cavities refilled\n",
+              istats.seconds, static_cast<long long>(istats.smoothing_moves),
+              static_cast<long long>(istats.optimisation_moves), static_cast<long long>(istats.edge_removals),
+              static_cast<long long>(istats.face_flips), static_cast<long long>(istats.cavity_refills));
         }
         std::printf("  validated: exact boundary conformity, positive orientation, volume error %.2e\n",
                     report.relative_volume_error);
         const auto ps = geometry::predicate_stats();
         std::printf("  exact predicate fallbacks: orient3d %llu, orient2d %llu\n",
-                    static_cast<unsigned long long>(ps.orient3d_exact), static_cast<unsigned long long>(ps.orient2d_exact));
+                    static_cast<unsigned long long>(ps.orient3d_exact),
+                    static_cast<unsigned long long>(ps.orient2d_exact));
       }
       return 0;
     };

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "crackmesh/cracks/insert.h"
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/surface/cad.h"
@@ -129,6 +130,71 @@ void check_face_names(const Scenario& s, const geometry::SurfaceMesh& surface, c
   for (const SupportSpec& l : s.analysis->supports) check(l.faces, l.where);
 }
 
+// Each crack's front and the mesh around it.
+std::vector<CrackSummary> crack_summaries(const Scenario& s, const geometry::CrackedSurface& c,
+                                          const geometry::TetMesh& mesh) {
+  std::vector<CrackSummary> out;
+  std::vector<int> front_of(mesh.points.size(), -1);
+  for (std::size_t k = 0; k < c.fronts.size(); ++k)
+    for (geometry::Index v : c.fronts[k].points) front_of[v] = static_cast<int>(k);
+  std::vector<double> edge_sum(c.fronts.size(), 0.0);
+  std::vector<std::int64_t> edge_count(c.fronts.size(), 0), tets(c.fronts.size(), 0);
+  for (const geometry::Tet& t : mesh.tets) {
+    std::set<int> touched;
+    for (int i = 0; i < 4; ++i) {
+      const int k = front_of[t[i]];
+      if (k < 0) continue;
+      touched.insert(k);
+      for (int j = 0; j < 4; ++j)
+        if (j != i) {
+          edge_sum[k] += geometry::distance(mesh.points[t[i]], mesh.points[t[j]]);
+          ++edge_count[k];
+        }
+    }
+    for (int k : touched) ++tets[k];
+  }
+  for (std::size_t k = 0; k < c.fronts.size(); ++k) {
+    const cracks::CrackSpec& spec = s.cracks[k];
+    CrackSummary cs;
+    cs.name = spec.name;
+    cs.type = cracks::type_name(spec.shape);
+    if (const auto* p = std::get_if<cracks::PennyCrack>(&spec.shape)) {
+      cs.center = p->center;
+      cs.normal = geometry::normalized(p->normal);
+      cs.extent = p->radius;
+    } else if (const auto* e = std::get_if<cracks::EllipticalCrack>(&spec.shape)) {
+      cs.center = e->center;
+      cs.normal = geometry::normalized(e->normal);
+      cs.extent = std::max(e->a, e->c);
+    }
+    cs.front_size = spec.front_size;
+    const geometry::CrackFront& f = c.fronts[k];
+    cs.front_points = static_cast<std::int64_t>(f.points.size());
+    cs.closed = f.closed;
+    for (std::size_t t = 0; t < c.surface.triangles.size(); ++t)
+      cs.crack_triangles += c.crack[t] == static_cast<geometry::Index>(k) && c.side[t] > 0;
+    std::set<geometry::Index> on_crack;
+    for (std::size_t t = 0; t < c.surface.triangles.size(); ++t)
+      if (c.crack[t] == static_cast<geometry::Index>(k))
+        for (geometry::Index v : c.surface.triangles[t])
+          if (c.twin[v] != geometry::NO_INDEX) on_crack.insert(std::min(v, c.twin[v]));
+    cs.twins = static_cast<std::int64_t>(on_crack.size());
+    const std::size_t n = f.points.size(), edges = f.closed ? n : n - 1;
+    cs.front_edge_min = HUGE_VAL;
+    for (std::size_t i = 0; i < edges; ++i) {
+      const double l = geometry::distance(mesh.points[f.points[i]], mesh.points[f.points[(i + 1) % n]]);
+      cs.front_edges.push_back(l);
+      cs.front_edge_min = std::min(cs.front_edge_min, l);
+      cs.front_edge_max = std::max(cs.front_edge_max, l);
+      cs.front_edge_mean += l / static_cast<double>(edges);
+    }
+    cs.front_tets = tets[k];
+    cs.front_element_size = edge_count[k] ? edge_sum[k] / static_cast<double>(edge_count[k]) : 0.0;
+    out.push_back(cs);
+  }
+  return out;
+}
+
 }  // namespace
 
 RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
@@ -140,10 +206,12 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
   if (s.mesh.order != 1)
     throw Error(ErrorCode::InvalidArgument,
                 s.mesh.where.at() + ".order: quadratic elements (order 2) are not implemented yet; use order: 1");
-  if (!s.cracks.empty())
-    throw Error(ErrorCode::InvalidArgument, s.crack_where.front().at() + ": crack \"" + s.cracks.front().name +
-                                                "\": crack insertion is not implemented yet; remove the cracks "
-                                                "to mesh the uncracked model");
+  for (std::size_t k = 0; k < s.cracks.size(); ++k) {
+    const auto& shape = s.cracks[k].shape;
+    if (!std::holds_alternative<cracks::PennyCrack>(shape) && !std::holds_alternative<cracks::EllipticalCrack>(shape))
+      throw Error(ErrorCode::InvalidArgument, s.crack_where[k].at() + ".type: inserting a " + cracks::type_name(shape) +
+                                                  " crack is not implemented yet (penny and ellipse are)");
+  }
   prepare_outputs(s);
 
   Stages stages(options, sum);
@@ -191,7 +259,25 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
   for (const auto& [id, name] : surface.patch_names) sum.patches.push_back({std::to_string(id), name});
   check_face_names(s, surface, cad ? &*cad : nullptr);
 
-  stages.run("cracks", [&] { return std::string("none"); });
+  geometry::CrackedSurface cracked;
+  stages.run("cracks", [&] {
+    if (s.cracks.empty()) return std::string("none");
+    cracks::CrackMeshParams cp;
+    cp.far_size = s.mesh.size;
+    if (s.mesh.grading > 0) cp.growth = s.mesh.grading;
+    cracked = cracks::insert(surface, s.cracks, cp);
+    std::size_t twins = 0;
+    for (geometry::Index t : cracked.twin) twins += t != geometry::NO_INDEX;
+    return fmt("%zu cracks, %zu crack triangles per side, %zu twin points", s.cracks.size(),
+               (cracked.surface.triangles.size() - surface.triangles.size()) / 2, twins / 2);
+  });
+  const bool has_cracks = cracked.has_cracks();
+  if (has_cracks) {
+    sum.surface_points = cracked.surface.nb_points();
+    sum.surface_triangles = cracked.surface.nb_triangles();
+    sum.patches.clear();
+    for (const auto& [id, name] : cracked.surface.patch_names) sum.patches.push_back({std::to_string(id), name});
+  }
 
   geometry::TetMesh mesh;
   volume::MesherStats ms;
@@ -203,7 +289,7 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
     mp.progress = [&](std::int64_t tets, std::int64_t faces) {
       stages.progress(fmt("%lld tets, %lld front faces", static_cast<long long>(tets), static_cast<long long>(faces)));
     };
-    mesh = volume::generate(surface, mp, &ms);
+    mesh = has_cracks ? volume::generate(cracked, mp, &ms) : volume::generate(surface, mp, &ms);
     return fmt("%lld tets, %lld points; octree %.3f s, front %.3f s (%.0f tets/s)", static_cast<long long>(ms.tets),
                static_cast<long long>(mesh.points.size()), ms.seconds_octree, ms.seconds_front,
                ms.seconds_front > 0 ? static_cast<double>(ms.tets) / ms.seconds_front : 0.0);
@@ -230,12 +316,15 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
   });
 
   stages.run("validate", [&] {
-    const volume::ValidationReport report = volume::validate(mesh, surface);
+    const volume::ValidationReport report =
+        has_cracks ? volume::validate(mesh, cracked) : volume::validate(mesh, surface);
     if (!report.ok())
       throw Error(ErrorCode::MeshingFailed, "the mesh fails validation, nothing written:\n" + report.describe());
     sum.volume_error = report.relative_volume_error;
-    return fmt("boundary kept exactly, all tets positive, volume error %.2e", report.relative_volume_error);
+    return fmt("boundary kept exactly, all tets positive, volume error %.2e%s", report.relative_volume_error,
+               has_cracks ? ", every crack opens (no tet joins its sides)" : "");
   });
+  if (has_cracks) sum.cracks = crack_summaries(s, cracked, mesh);
   sum.points = mesh.nb_points();
   sum.tets = mesh.nb_tets();
   sum.regions = mesh.region.empty() ? 0 : *std::max_element(mesh.region.begin(), mesh.region.end()) + 1;
@@ -287,6 +376,20 @@ std::string summary_json(const RunSummary& s) {
   j["quality"] = {{"generated", quality_json(s.generated)}, {"improved", quality_json(s.improved)}};
   j["improve"] = s.improve;
   j["cracks"] = nlohmann::json::array();
+  for (const CrackSummary& c : s.cracks)
+    j["cracks"].push_back({{"name", c.name},
+                           {"type", c.type},
+                           {"front_size", c.front_size},
+                           {"front",
+                            {{"points", c.front_points},
+                             {"closed", c.closed},
+                             {"edge_min", c.front_edge_min},
+                             {"edge_mean", c.front_edge_mean},
+                             {"edge_max", c.front_edge_max},
+                             {"tets", c.front_tets},
+                             {"element_size", c.front_element_size}}},
+                           {"twins", c.twins},
+                           {"triangles_per_side", c.crack_triangles}});
   j["outputs"] = s.outputs;
   j["report"] = s.report ? nlohmann::json(*s.report) : nlohmann::json(nullptr);
   return j.dump(2) + "\n";

@@ -23,6 +23,19 @@ struct StageTime {
   double seconds = 0.0;
 };
 
+struct CrackSummary {
+  std::string name, type;
+  geometry::Vec3 center, normal;
+  double extent = 0.0;                                            // the largest semi-axis
+  double front_size = 0.0;                                        // asked for
+  std::int64_t front_points = 0, twins = 0, crack_triangles = 0;  // triangles per side
+  bool closed = true;
+  double front_edge_min = 0.0, front_edge_mean = 0.0, front_edge_max = 0.0;
+  std::vector<double> front_edges;  // along the front, in order
+  std::int64_t front_tets = 0;      // tets touching the front
+  double front_element_size = 0.0;  // mean length of the tet edges at front points
+};
+
 struct RunSummary {
   std::string scenario;
   std::string model;  // the file, or "box primitive", ...
@@ -38,6 +51,7 @@ struct RunSummary {
   std::vector<std::string> outputs;
   std::optional<std::string> report;
   std::vector<std::pair<std::string, std::string>> patches;  // (id, name) of the boundary patches
+  std::vector<CrackSummary> cracks;
 };
 
 // Runs `scenario` end to end. Every output is written only after the mesh validated, each

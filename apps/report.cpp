@@ -131,60 +131,156 @@ void stages_svg(std::ostringstream& h, const RunSummary& s) {
   h << "</svg>\n";
 }
 
-// The tets cut by the plane through the box middle across its thinnest direction, each
-// cut polygon filled by the tet's alpha.
-void cut_view_svg(std::ostringstream& h, const geometry::TetMesh& mesh, std::string& caption) {
+// A planar cut of the mesh: the plane through `origin` spanned by the unit vectors u and
+// v (seen along u x v), the window |u| <= wu, |v| <= wv. Each tet the plane cuts is drawn
+// as its cut polygon, filled by the tet's alpha; `highlight` triangles (crack faces) are
+// drawn as red lines where the plane cuts them.
+struct CutPlane {
+  geometry::Vec3 origin, u, v;
+  double wu = 1.0, wv = 1.0;
+};
+
+void cut_view_svg(std::ostringstream& h, const geometry::TetMesh& mesh, const CutPlane& c,
+                  const std::vector<geometry::Triangle>& highlight) {
+  const geometry::Vec3 n = geometry::cross(c.u, c.v);
+  const int W = 800;
+  const double scale = (W - 20) / (2 * c.wu);
+  const int H = static_cast<int>(2 * c.wv * scale) + 20;
+  auto sx = [&](const geometry::Vec3& p) { return 10 + (geometry::dot(p - c.origin, c.u) + c.wu) * scale; };
+  auto sy = [&](const geometry::Vec3& p) { return H - 10 - (geometry::dot(p - c.origin, c.v) + c.wv) * scale; };
+  h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+    << "\" stroke=\"#222\" stroke-width=\"0.3\" stroke-linejoin=\"round\"><rect width=\"100%\" height=\"100%\" "
+       "fill=\"#fff\"/>";
+  static constexpr int EDGES[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  auto cut = [&](const geometry::Vec3* p, int count, const int(*edges)[2], int nedges,
+                 std::vector<geometry::Vec3>& out) {
+    double d[4];
+    bool below = false, above = false;
+    for (int k = 0; k < count; ++k) {
+      d[k] = geometry::dot(p[k] - c.origin, n);
+      below |= d[k] < 0;
+      above |= d[k] > 0;
+    }
+    out.clear();
+    if (!below || !above) return;
+    for (int e = 0; e < nedges; ++e) {
+      const double da = d[edges[e][0]], db = d[edges[e][1]];
+      if ((da < 0) == (db < 0) || da == db) continue;
+      const double s = da / (da - db);
+      out.push_back(p[edges[e][0]] + s * (p[edges[e][1]] - p[edges[e][0]]));
+    }
+  };
+  std::vector<geometry::Vec3> poly;
+  for (const geometry::Tet& t : mesh.tets) {
+    const geometry::Vec3 p[4] = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]};
+    bool inside = false;
+    for (const auto& q : p)
+      inside |=
+          std::fabs(geometry::dot(q - c.origin, c.u)) <= c.wu && std::fabs(geometry::dot(q - c.origin, c.v)) <= c.wv;
+    if (!inside) continue;
+    cut(p, 4, EDGES, 6, poly);
+    if (poly.size() < 3) continue;
+    geometry::Vec3 centre{};
+    for (const auto& q : poly) centre += q / static_cast<double>(poly.size());
+    std::sort(poly.begin(), poly.end(), [&](const geometry::Vec3& a, const geometry::Vec3& b) {
+      return std::atan2(geometry::dot(a - centre, c.v), geometry::dot(a - centre, c.u)) <
+             std::atan2(geometry::dot(b - centre, c.v), geometry::dot(b - centre, c.u));
+    });
+    h << "<polygon fill=\"" << alpha_colour(geometry::radius_ratio(p[0], p[1], p[2], p[3])) << "\" points=\"";
+    for (std::size_t k = 0; k < poly.size(); ++k)
+      h << (k ? " " : "") << num(sx(poly[k]), "%.1f") << "," << num(sy(poly[k]), "%.1f");
+    h << "\"/>";
+  }
+  static constexpr int TRI_EDGES[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+  for (const geometry::Triangle& t : highlight) {
+    const geometry::Vec3 p[3] = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]]};
+    cut(p, 3, TRI_EDGES, 3, poly);
+    if (poly.size() != 2) continue;
+    h << "<line stroke=\"#d00\" stroke-width=\"2\" x1=\"" << num(sx(poly[0]), "%.1f") << "\" y1=\""
+      << num(sy(poly[0]), "%.1f") << "\" x2=\"" << num(sx(poly[1]), "%.1f") << "\" y2=\"" << num(sy(poly[1]), "%.1f")
+      << "\"/>";
+  }
+  h << "</svg>\n";
+}
+
+// The plane through the bounding box's middle across its thinnest direction.
+CutPlane middle_cut(const geometry::TetMesh& mesh, std::string& caption) {
   geometry::Box3 box;
   for (const auto& p : mesh.points) box.extend(p);
   const geometry::Vec3 e = box.extent();
   const int axis = (e.x <= e.y && e.x <= e.z) ? 0 : (e.y <= e.z ? 1 : 2);
   const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  CutPlane c;
+  c.origin = 0.5 * (box.min + box.max);
   // Slightly off the middle, so that structured meshes do not put points on the plane.
-  const double at = 0.5 * (box.min[axis] + box.max[axis]) + 1.234567e-4 * e[axis];
+  c.origin[axis] += 1.234567e-4 * e[axis];
+  c.u[u] = 1.0;
+  c.v[v] = 1.0;
+  c.wu = 0.5 * e[u] * 1.02;
+  c.wv = 0.5 * e[v] * 1.02;
   const char* names = "xyz";
-  caption = std::string("cut at ") + names[axis] + " = " + num(at, "%.6g") + ", seen along " + names[axis] +
+  caption = std::string("cut at ") + names[axis] + " = " + num(c.origin[axis], "%.6g") + ", seen along " + names[axis] +
             "; colour: alpha (red 0, yellow 0.5, green 1)";
-  const int W = 800;
-  const double span_u = std::max(e[u], 1e-300), span_v = std::max(e[v], 1e-300);
-  const double scale = (W - 20) / std::max(span_u, span_v);
-  const int H = static_cast<int>(span_v * scale) + 20;
-  h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
-    << "\" stroke=\"#222\" stroke-width=\"0.3\" stroke-linejoin=\"round\">";
-  static constexpr int EDGES[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  for (const geometry::Tet& t : mesh.tets) {
-    double d[4];
-    bool below = false, above = false;
-    for (int k = 0; k < 4; ++k) {
-      d[k] = mesh.points[t[k]][axis] - at;
-      below |= d[k] < 0;
-      above |= d[k] > 0;
-    }
-    if (!below || !above) continue;
-    std::array<std::pair<double, double>, 4> poly;
-    int n = 0;
-    for (const auto& ed : EDGES) {
-      const double da = d[ed[0]], db = d[ed[1]];
-      if ((da < 0) == (db < 0) || da == db) continue;
-      const double s = da / (da - db);
-      const geometry::Vec3 p = mesh.points[t[ed[0]]] + s * (mesh.points[t[ed[1]]] - mesh.points[t[ed[0]]]);
-      if (n < 4) poly[n++] = {10 + (p[u] - box.min[u]) * scale, H - 10 - (p[v] - box.min[v]) * scale};
-    }
-    if (n < 3) continue;
-    double cx = 0, cy = 0;
-    for (int k = 0; k < n; ++k) {
-      cx += poly[k].first / n;
-      cy += poly[k].second / n;
-    }
-    std::sort(poly.begin(), poly.begin() + n, [&](const auto& a, const auto& b) {
-      return std::atan2(a.second - cy, a.first - cx) < std::atan2(b.second - cy, b.first - cx);
-    });
-    const double alpha =
-        geometry::radius_ratio(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
-    h << "<polygon fill=\"" << alpha_colour(alpha) << "\" points=\"";
-    for (int k = 0; k < n; ++k) h << (k ? " " : "") << num(poly[k].first, "%.1f") << "," << num(poly[k].second, "%.1f");
-    h << "\"/>";
+  return c;
+}
+
+// A direction normal to n (the coordinate axis least aligned with it, made normal).
+geometry::Vec3 normal_to(const geometry::Vec3& n) {
+  const geometry::Vec3 axis =
+      std::fabs(n.x) <= std::fabs(n.y) && std::fabs(n.x) <= std::fabs(n.z)
+          ? geometry::Vec3{1, 0, 0}
+          : (std::fabs(n.y) <= std::fabs(n.z) ? geometry::Vec3{0, 1, 0} : geometry::Vec3{0, 0, 1});
+  return geometry::normalized(axis - geometry::dot(axis, n) * n);
+}
+
+void cracks_section(std::ostringstream& h, const RunSummary& s, const geometry::TetMesh& mesh) {
+  if (s.cracks.empty()) {
+    h << "<p>None in this scenario.</p>\n";
+    return;
   }
-  h << "</svg>\n";
+  h << "<table><tr><th>crack</th><th>type</th><th>front points</th><th>front</th><th>front_size</th>"
+       "<th>front edge min / mean / max</th><th>tets at the front</th><th>element size at the front</th>"
+       "<th>twins</th><th>triangles per side</th></tr>";
+  for (const CrackSummary& c : s.cracks)
+    h << "<tr><td>" << escape(c.name) << "</td><td>" << escape(c.type) << "</td><td>" << c.front_points << "</td><td>"
+      << (c.closed ? "closed" : "open") << "</td><td>" << num(c.front_size) << "</td><td>" << num(c.front_edge_min)
+      << " / " << num(c.front_edge_mean) << " / " << num(c.front_edge_max) << "</td><td>" << c.front_tets << "</td><td>"
+      << num(c.front_element_size) << "</td><td>" << c.twins << "</td><td>" << c.crack_triangles << "</td></tr>";
+  h << "</table>\n";
+  for (const CrackSummary& c : s.cracks) {
+    h << "<h3>" << escape(c.name) << "</h3>\n<p class=\"note\">Front edge length along the front (dashed: front_size "
+      << num(c.front_size) << ").</p>\n";
+    const int W = 640, H = 160, left = 50;
+    double peak = c.front_size;
+    for (double l : c.front_edges) peak = std::max(peak, l);
+    peak *= 1.1;
+    h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-size=\"11\">";
+    auto y = [&](double l) { return H - 20 - (H - 30) * l / peak; };
+    h << "<text x=\"" << left - 6 << "\" y=\"" << y(peak) + 4 << "\" text-anchor=\"end\">" << num(peak) << "</text>"
+      << "<text x=\"" << left - 6 << "\" y=\"" << y(0) + 4 << "\" text-anchor=\"end\">0</text>"
+      << "<line stroke=\"#888\" stroke-dasharray=\"4 3\" x1=\"" << left << "\" x2=\"" << W - 10 << "\" y1=\""
+      << y(c.front_size) << "\" y2=\"" << y(c.front_size) << "\"/><polyline fill=\"none\" stroke=\"#258\" points=\"";
+    for (std::size_t i = 0; i < c.front_edges.size(); ++i)
+      h << (i ? " " : "")
+        << num(left + (W - 10 - left) * (c.front_edges.size() > 1 ? double(i) / (c.front_edges.size() - 1) : 0.0),
+               "%.1f")
+        << "," << num(y(c.front_edges[i]), "%.1f");
+    h << "\"/></svg>\n";
+    // The cut across the crack through its centre: the crack shows as a red line.
+    CutPlane cut;
+    cut.origin = c.center;
+    cut.u = normal_to(c.normal);
+    cut.v = c.normal;
+    cut.wu = 1.6 * c.extent;
+    cut.wv = 0.8 * c.extent;
+    std::vector<geometry::Triangle> faces;
+    for (std::size_t t = 0; t < mesh.boundary.size(); ++t) {
+      const auto it = mesh.patch_names.find(mesh.boundary_patch[t]);
+      if (it != mesh.patch_names.end() && it->second == c.name + "_upper") faces.push_back(mesh.boundary[t]);
+    }
+    h << "<p class=\"note\">Cut through the crack's centre across its plane (crack in red), colour alpha.</p>\n";
+    cut_view_svg(h, mesh, cut, faces);
+  }
 }
 
 }  // namespace
@@ -211,13 +307,14 @@ std::string html_report(const RunSummary& s, const geometry::TetMesh& mesh) {
   table_one(h, s);
   h << "<h2>&alpha; histogram</h2>\n";
   histogram_svg(h, s);
-  h << "<h2>Cracks</h2>\n<p>None in this scenario.</p>\n";
+  h << "<h2>Cracks</h2>\n";
+  cracks_section(h, s, mesh);
   h << "<h2>Stage times</h2>\n";
   stages_svg(h, s);
-  std::ostringstream cut;
   std::string caption;
-  cut_view_svg(cut, mesh, caption);
-  h << "<h2>Cut view</h2>\n<p class=\"note\">" << escape(caption) << "</p>\n" << cut.str();
+  const CutPlane middle = middle_cut(mesh, caption);
+  h << "<h2>Cut view</h2>\n<p class=\"note\">" << escape(caption) << "</p>\n";
+  cut_view_svg(h, mesh, middle, {});
   h << "<h2>Boundary patches</h2>\n<table><tr><th>id</th><th>name</th></tr>";
   for (const auto& [id, name] : s.patches) h << "<tr><td>" << escape(id) << "</td><td>" << escape(name) << "</td></tr>";
   h << "</table>\n<h2>Outputs</h2>\n<ul>";

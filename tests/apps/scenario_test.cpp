@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <tuple>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
@@ -364,6 +367,62 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
     EXPECT_EQ(geometry::read_volume(dir / (stem + ".msh")).nb_tets(), sum.tets);
     EXPECT_TRUE(fs::exists(dir / (stem + ".html")));
   }
+}
+
+}  // namespace
+}  // namespace crackmesh
+
+namespace crackmesh {
+namespace {
+
+// A penny crack in a box, through the whole pipeline: the crack's faces are named sets,
+// the summary reports its front, and the mesh opens along it.
+TEST(Pipeline, PennyCrackScenario) {
+  test::TempDir dir;
+  test::write_text(dir / "s.yaml",
+                   "model: {primitive: box, size: [4, 4, 4]}\nmesh: {size: 0.5}\n"
+                   "cracks:\n  - {name: p1, type: penny, center: [2, 2, 2], normal: [0, 1, 1], radius: 0.5, "
+                   "front_size: 0.05}\n"
+                   "outputs: [out/p.msh]\nreport: out/p.html\n");
+  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  ASSERT_EQ(sum.cracks.size(), 1u);
+  const app::CrackSummary& c = sum.cracks[0];
+  EXPECT_EQ(c.name, "p1");
+  EXPECT_TRUE(c.closed);
+  EXPECT_GT(c.front_points, 60);
+  EXPECT_LE(c.front_edge_max, 0.05 + 1e-9);
+  EXPECT_GT(c.twins, 100);
+  EXPECT_LT(c.front_element_size, 0.1);
+  EXPECT_GT(sum.improved.alpha_min, 0.2);
+  const geometry::TetMesh mesh = geometry::read_volume(dir / "out/p.msh");
+  std::set<std::string> names;
+  for (const auto& [id, name] : mesh.patch_names) names.insert(name);
+  EXPECT_TRUE(names.count("p1_upper") && names.count("p1_lower"));
+  // Twins survive the file: two points at each crack position off the front.
+  std::map<std::tuple<double, double, double>, int> at;
+  for (const auto& p : mesh.points) ++at[{p.x, p.y, p.z}];
+  std::int64_t doubled = 0;
+  for (const auto& [p, n] : at) doubled += n == 2;
+  EXPECT_EQ(doubled, c.twins);
+  EXPECT_NE(test::read_text(dir / "out/p.html").find("Cut through the crack"), std::string::npos);
+}
+
+TEST(Pipeline, UnsupportedCrackTypesAreRefusedBeforeAnyWork) {
+  test::TempDir dir;
+  test::write_text(dir / "s.yaml",
+                   "model: {primitive: plate, size: [10, 5, 1]}\nmesh: {size: 0.5}\n"
+                   "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 2.5, 1], normal: [1, 0, 0], "
+                   "depth_dir: [0, 0, -1], a: 0.3, c: 0.6, front_size: 0.05}\n"
+                   "outputs: [out/p.msh]\n");
+  try {
+    app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+    FAIL() << "no error";
+  } catch (const geometry::Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "s.yaml").string() +
+                                         ":4:5: cracks[0].type: inserting a semi_ellipse crack is not implemented yet "
+                                         "(penny and ellipse are)");
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 }  // namespace

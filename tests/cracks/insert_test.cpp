@@ -60,8 +60,9 @@ TEST(CrackMesh, PennyIsGradedTowardItsFront) {
       ++edges[{a, b}];
     }
   }
-  for (const auto& [e, n] : edges)
+  for (const auto& [e, n] : edges) {
     if (front.count(e.first) && front.count(e.second)) EXPECT_EQ(n, 1) << "chord " << e.first << "-" << e.second;
+  }
 }
 
 TEST(CrackInsert, PennyInACubeMeshesAndOpens) {
@@ -89,5 +90,62 @@ TEST(CrackInsert, PennyInACubeMeshesAndOpens) {
   expect_opens(mesh, cs);
   const auto q = geometry::quality_stats(mesh);
   EXPECT_NEAR(q.volume, 1.0, 1e-12);
-  EXPECT_GT(q.alpha_min, 0.1);
+  EXPECT_GT(q.alpha_min, 0.3);  // 0.42 measured
+  EXPECT_GT(q.alpha_mean, 0.8);
+}
+
+TEST(CrackInsert, InclinedEllipseInACylinderMeshesAndOpens) {
+  const geometry::SurfaceMesh cylinder = samples::cylinder_surface({0, 0, 0}, {0, 0, 1}, 1.0, 4.0, 32);
+  const CrackSpec spec{"ell", cracks::EllipticalCrack{{0.05, -0.03, 2.0}, {0, 1, 1}, {1, 0, 0}, 0.25, 0.5}, 0.02};
+  const geometry::CrackedSurface cs = cracks::insert(cylinder, {spec}, {0.3, 0.12});
+  geometry::TetMesh mesh = volume::generate(cs);
+  expect_opens(mesh, cs);
+  volume::improve(mesh);
+  expect_opens(mesh, cs);
+  const auto q = geometry::quality_stats(mesh);
+  EXPECT_GT(q.alpha_min, 0.2);  // 0.29 measured
+  EXPECT_GT(q.alpha_mean, 0.8);
+}
+
+TEST(CrackInsert, TwoPennyCracksInOneBlock) {
+  const geometry::SurfaceMesh block = samples::box_surface({2, 1, 1}, 16, 8, 8);
+  const geometry::CrackedSurface cs = cracks::insert(
+      block,
+      {penny("left", {0.5, 0.5, 0.5}, {0, 0, 1}, 0.2, 0.02), penny("right", {1.5, 0.5, 0.5}, {1, 0, 1}, 0.2, 0.02)},
+      {0.3, 0.1});
+  ASSERT_EQ(cs.fronts.size(), 2u);
+  EXPECT_EQ(cs.crack_names, (std::vector<std::string>{"left", "right"}));
+  std::set<std::string> names;
+  for (const auto& [id, name] : cs.surface.patch_names) names.insert(name);
+  EXPECT_TRUE(names.count("left_upper") && names.count("left_lower") && names.count("right_upper") &&
+              names.count("right_lower"));
+  geometry::TetMesh mesh = volume::generate(cs);
+  volume::improve(mesh);
+  expect_opens(mesh, cs);
+  EXPECT_NEAR(geometry::quality_stats(mesh).volume, 2.0, 1e-12);
+}
+
+TEST(CrackInsert, BadCracksAreRefusedByName) {
+  const geometry::SurfaceMesh cube = samples::box_surface({1, 1, 1}, 8, 8, 8);
+  auto message = [&](const std::vector<CrackSpec>& specs) {
+    try {
+      cracks::insert(cube, specs, {0.3, 0.1});
+    } catch (const geometry::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message({penny("out", {3, 3, 3}, {0, 0, 1}, 0.2, 0.02)}), "crack out lies outside the body");
+  EXPECT_EQ(
+      message({penny("cut", {0.9, 0.5, 0.5}, {0, 0, 1}, 0.3, 0.02)}).rfind("crack cut meets the body's boundary", 0),
+      0u);
+  EXPECT_EQ(message({penny("near", {0.5, 0.5, 0.5}, {0, 0, 1}, 0.45, 0.1)}).rfind("crack near comes within", 0), 0u);
+  EXPECT_EQ(
+      message({penny("a", {0.5, 0.5, 0.5}, {0, 0, 1}, 0.2, 0.02), penny("b", {0.5, 0.5, 0.5}, {1, 0, 0}, 0.2, 0.02)}),
+      "cracks a and b meet");
+  EXPECT_EQ(
+      message({penny("big", {0.5, 0.5, 0.5}, {0, 0, 1}, 0.2, 0.15)}),
+      "crack big: front_size 0.150000 is too large for a crack of smaller semi-axis 0.200000 (at most half of it)");
+  EXPECT_EQ(message({{"s", cracks::SemiEllipticalCrack{{0.5, 0.5, 1}, {1, 0, 0}, {0, 0, -1}, 0.2, 0.3}, 0.02}}),
+            "crack s: inserting a semi_ellipse crack is not implemented yet (penny and ellipse are)");
 }

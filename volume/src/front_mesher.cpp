@@ -22,6 +22,10 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
     canon_.resize(n);
     point_side_ = cracks->point_side;
     for (Index v = 0; v < n; ++v) canon_[v] = cracks->twin[v] == NO_INDEX ? v : std::min(v, cracks->twin[v]);
+    on_crack_.assign(n, 0);
+    for (std::size_t t = 0; t < boundary.triangles.size(); ++t)
+      if (cracks->side[t] != 0)
+        for (Index v : boundary.triangles[t]) on_crack_[v] = 1;
     std::vector<Index> count(n + 1, 0);
     for (std::size_t t = 0; t < boundary.triangles.size(); ++t)
       if (cracks->side[t] != 0)
@@ -329,10 +333,13 @@ bool FrontMesher::on_crack_sides(const Index (&tv)[4]) const {
     for (Index k = crack_adjacency_start_[v]; k < crack_adjacency_start_[v + 1]; ++k) {
       const Triangle& t = crack_adjacency_[k];
       const Triangle ct = canon(t);
-      // The material lies on the negative side of an input (outward) crack face.
+      // The material lies on the negative side of an input (outward) crack face. Points on
+      // the crack itself are not tested: rounding leaves an inclined crack's points a
+      // little off each other's planes.
       for (Index w : tv) {
         const Index cw = canon(w);
         if (cw == ct[0] || cw == ct[1] || cw == ct[2]) continue;
+        if (w < static_cast<Index>(on_crack_.size()) && on_crack_[w]) continue;
         if (geometry::orient3d(points_[t[0]], points_[t[1]], points_[t[2]], points_[w]) > 0) return false;
       }
     }

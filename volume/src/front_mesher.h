@@ -26,10 +26,10 @@
 #include <vector>
 
 #include "aabb_tree.h"
-#include "face_table.h"
 #include "crackmesh/geometry/mesh.h"
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/size_field.h"
+#include "face_table.h"
 
 namespace crackmesh::volume::detail {
 
@@ -133,6 +133,7 @@ class FrontMesher {
   bool has_cracks_ = false;
   std::vector<Index> canon_;
   std::vector<std::int8_t> point_side_;
+  std::vector<char> on_crack_;  // input points on a crack face (front points included)
   std::vector<Index> crack_adjacency_start_;
   std::vector<Triangle> crack_adjacency_;
 
