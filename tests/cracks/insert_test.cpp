@@ -61,7 +61,9 @@ TEST(CrackMesh, PennyIsGradedTowardItsFront) {
     }
   }
   for (const auto& [e, n] : edges) {
-    if (front.count(e.first) && front.count(e.second)) EXPECT_EQ(n, 1) << "chord " << e.first << "-" << e.second;
+    if (front.count(e.first) && front.count(e.second)) {
+      EXPECT_EQ(n, 1) << "chord " << e.first << "-" << e.second;
+    }
   }
 }
 
