@@ -149,7 +149,7 @@ void cut_view_svg(std::ostringstream& h, const geometry::TetMesh& mesh, const Cu
   auto sx = [&](const geometry::Vec3& p) { return 10 + (geometry::dot(p - c.origin, c.u) + c.wu) * scale; };
   auto sy = [&](const geometry::Vec3& p) { return H - 10 - (geometry::dot(p - c.origin, c.v) + c.wv) * scale; };
   h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
-    << "\" stroke=\"#222\" stroke-width=\"0.3\" stroke-linejoin=\"round\"><rect width=\"100%\" height=\"100%\" "
+    << "\" stroke=\"#222\" stroke-width=\"0.3\" stroke-linejoin=\"round\" overflow=\"hidden\"><rect width=\"100%\" height=\"100%\" "
        "fill=\"#fff\"/>";
   static constexpr int EDGES[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   auto cut = [&](const geometry::Vec3* p, int count, const int(*edges)[2], int nedges,
@@ -173,11 +173,15 @@ void cut_view_svg(std::ostringstream& h, const geometry::TetMesh& mesh, const Cu
   std::vector<geometry::Vec3> poly;
   for (const geometry::Tet& t : mesh.tets) {
     const geometry::Vec3 p[4] = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]};
-    bool inside = false;
-    for (const auto& q : p)
-      inside |=
-          std::fabs(geometry::dot(q - c.origin, c.u)) <= c.wu && std::fabs(geometry::dot(q - c.origin, c.v)) <= c.wv;
-    if (!inside) continue;
+    double lo_u = HUGE_VAL, hi_u = -HUGE_VAL, lo_v = HUGE_VAL, hi_v = -HUGE_VAL;  // the tet's extent in the view
+    for (const auto& q : p) {
+      const double a = geometry::dot(q - c.origin, c.u), b = geometry::dot(q - c.origin, c.v);
+      lo_u = std::min(lo_u, a);
+      hi_u = std::max(hi_u, a);
+      lo_v = std::min(lo_v, b);
+      hi_v = std::max(hi_v, b);
+    }
+    if (hi_u < -c.wu || lo_u > c.wu || hi_v < -c.wv || lo_v > c.wv) continue;
     cut(p, 4, EDGES, 6, poly);
     if (poly.size() < 3) continue;
     geometry::Vec3 centre{};
@@ -209,7 +213,7 @@ CutPlane middle_cut(const geometry::TetMesh& mesh, std::string& caption) {
   for (const auto& p : mesh.points) box.extend(p);
   const geometry::Vec3 e = box.extent();
   const int axis = (e.x <= e.y && e.x <= e.z) ? 0 : (e.y <= e.z ? 1 : 2);
-  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;  // the other two, in xyz order
   CutPlane c;
   c.origin = 0.5 * (box.min + box.max);
   // Slightly off the middle, so that structured meshes do not put points on the plane.
