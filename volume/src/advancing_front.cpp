@@ -170,10 +170,12 @@ void FrontMesher::run() {
     while (!heap_.empty()) {
       const HeapEntry e = heap_.top();
       heap_.pop();
-      FrontFace& face = faces_[e.face];
+      const FrontFace& face = faces_[e.face];
       if (!face.alive || face.stamp != e.stamp || face.waiting) continue;
-      const bool made = face.phase == GEOMETRY ? try_geometry(e.face) : try_topology(e.face);
-      ++(face.phase == GEOMETRY ? stats_.geometry_attempts : stats_.topology_attempts);
+      // (No reference into faces_ survives the attempt: making a tet may grow it.)
+      const bool geometry_phase = face.phase == GEOMETRY;
+      const bool made = geometry_phase ? try_geometry(e.face) : try_topology(e.face);
+      ++(geometry_phase ? stats_.geometry_attempts : stats_.topology_attempts);
       if (made) {
         if (params_.progress && stats_.tets - last_report >= 20000) {
           last_report = stats_.tets;
