@@ -307,7 +307,9 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
       return std::string("off (mesh.improve: false)");
     }
     volume::ImproveStats is;
-    volume::improve(mesh, {}, &is);
+    volume::ImproveParams ip;
+    if (has_cracks) ip.point_side = cracked.point_side;
+    volume::improve(mesh, ip, &is);
     sum.improved = geometry::quality_stats(mesh);
     return fmt("alpha min %.3f -> %.3f, mean %.3f -> %.3f, below 0.1: %lld -> %lld", sum.generated.alpha_min,
                sum.improved.alpha_min, sum.generated.alpha_mean, sum.improved.alpha_mean,

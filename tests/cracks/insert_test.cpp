@@ -30,6 +30,13 @@ void expect_opens(const geometry::TetMesh& mesh, const geometry::CrackedSurface&
   EXPECT_EQ(report.two_sided_tets, 0);
 }
 
+// Improvement told the crack sides, as the pipeline does.
+void improve_cracked(geometry::TetMesh& mesh, const geometry::CrackedSurface& cs) {
+  volume::ImproveParams params;
+  params.point_side = cs.point_side;
+  volume::improve(mesh, params);
+}
+
 }  // namespace
 
 TEST(CrackMesh, PennyIsGradedTowardItsFront) {
@@ -88,7 +95,7 @@ TEST(CrackInsert, PennyInACubeMeshesAndOpens) {
   volume::MesherStats stats;
   geometry::TetMesh mesh = volume::generate(cs, {}, &stats);
   expect_opens(mesh, cs);
-  volume::improve(mesh);
+  improve_cracked(mesh, cs);
   expect_opens(mesh, cs);
   const auto q = geometry::quality_stats(mesh);
   EXPECT_NEAR(q.volume, 1.0, 1e-12);
@@ -102,7 +109,7 @@ TEST(CrackInsert, InclinedEllipseInACylinderMeshesAndOpens) {
   const geometry::CrackedSurface cs = cracks::insert(cylinder, {spec}, {0.3, 0.12});
   geometry::TetMesh mesh = volume::generate(cs);
   expect_opens(mesh, cs);
-  volume::improve(mesh);
+  improve_cracked(mesh, cs);
   expect_opens(mesh, cs);
   const auto q = geometry::quality_stats(mesh);
   EXPECT_GT(q.alpha_min, 0.2);  // 0.29 measured
@@ -122,7 +129,7 @@ TEST(CrackInsert, TwoPennyCracksInOneBlock) {
   EXPECT_TRUE(names.count("left_upper") && names.count("left_lower") && names.count("right_upper") &&
               names.count("right_lower"));
   geometry::TetMesh mesh = volume::generate(cs);
-  volume::improve(mesh);
+  improve_cracked(mesh, cs);
   expect_opens(mesh, cs);
   EXPECT_NEAR(geometry::quality_stats(mesh).volume, 2.0, 1e-12);
 }

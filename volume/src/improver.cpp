@@ -49,6 +49,13 @@ bool Improver::is_bad(Index t) const {
 
 bool Improver::positive(const Tet& t) const {
   const auto& P = mesh_.points;
+  if (!params_.point_side.empty()) {
+    int sides = 0;
+    for (Index v : t)
+      if (v < static_cast<Index>(params_.point_side.size()))
+        sides |= params_.point_side[v] > 0 ? 1 : (params_.point_side[v] < 0 ? 2 : 0);
+    if (sides == 3) return false;  // it would join the two sides of a crack
+  }
   return geometry::orient3d(P[t[0]], P[t[1]], P[t[2]], P[t[3]]) > 0;
 }
 

@@ -31,6 +31,7 @@ class Improver {
   // ---- Records (improver.cpp) ----
   double quality(const Tet& t) const;
   bool is_bad(Index t) const;
+  // Positively oriented (exact), and not joining the two sides of a crack.
   bool positive(const Tet& t) const;
   Index add_tet(const Tet& t, Index region);
   void kill_tet(Index t);

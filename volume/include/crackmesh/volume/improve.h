@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "crackmesh/geometry/mesh.h"
 
@@ -29,6 +30,9 @@ struct ImproveParams {
   double gamma_low = 5.0;       // paper's bad range for gamma = S_rms^3 / V
   double gamma_high = 8.48528137423857 * 30.0;
   double alpha_target = 0.5;    // tets below this radius ratio are bad too (beyond the paper)
+  // Cracks (CrackedSurface::point_side, by point id; empty without cracks): no operation
+  // makes a tet with points of both sides of a crack.
+  std::vector<std::int8_t> point_side;
 };
 
 struct ImproveStats {
