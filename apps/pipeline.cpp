@@ -167,6 +167,25 @@ std::vector<CrackSummary> crack_summaries(const Scenario& s, const geometry::Cra
       cs.normal = geometry::normalized(e->normal);
       cs.extent = std::max(e->a, e->c);
     }
+    if (std::holds_alternative<cracks::SurfaceCrack>(spec.shape)) {
+      // From the surface: its centroid, area-weighted normal and reach.
+      geometry::Vec3 centre{}, normal{};
+      std::size_t count = 0;
+      for (std::size_t t = 0; t < c.surface.triangles.size(); ++t) {
+        if (c.crack[t] != static_cast<geometry::Index>(k) || c.side[t] < 0) continue;
+        const auto& f = c.surface.triangles[t];
+        const auto& P = c.surface.points;
+        normal -= geometry::cross(P[f[1]] - P[f[0]], P[f[2]] - P[f[0]]);  // upper faces face away from the normal
+        for (geometry::Index v : f) centre += P[v];
+        count += 3;
+      }
+      cs.center = centre / static_cast<double>(std::max<std::size_t>(count, 1));
+      cs.normal = geometry::normalized(normal);
+      for (std::size_t t = 0; t < c.surface.triangles.size(); ++t)
+        if (c.crack[t] == static_cast<geometry::Index>(k))
+          for (geometry::Index v : c.surface.triangles[t])
+            cs.extent = std::max(cs.extent, geometry::distance(c.surface.points[v], cs.center));
+    }
     cs.front_size = spec.front_size;
     const geometry::CrackFront& f = c.fronts[k];
     cs.front_points = static_cast<std::int64_t>(f.points.size());
@@ -208,9 +227,10 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
                 s.mesh.where.at() + ".order: quadratic elements (order 2) are not implemented yet; use order: 1");
   for (std::size_t k = 0; k < s.cracks.size(); ++k) {
     const auto& shape = s.cracks[k].shape;
-    if (!std::holds_alternative<cracks::PennyCrack>(shape) && !std::holds_alternative<cracks::EllipticalCrack>(shape))
+    if (!std::holds_alternative<cracks::PennyCrack>(shape) && !std::holds_alternative<cracks::EllipticalCrack>(shape) &&
+        !std::holds_alternative<cracks::SurfaceCrack>(shape))
       throw Error(ErrorCode::InvalidArgument, s.crack_where[k].at() + ".type: inserting a " + cracks::type_name(shape) +
-                                                  " crack is not implemented yet (penny and ellipse are)");
+                                                  " crack is not implemented yet (penny, ellipse and surface are)");
   }
   prepare_outputs(s);
 

@@ -16,6 +16,7 @@
 #include "crack_frame.h"
 #include "crackmesh/cracks/insert.h"
 #include "crackmesh/geometry/error.h"
+#include "surface_crack.h"
 
 namespace crackmesh::cracks {
 namespace {
@@ -116,10 +117,11 @@ CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params) {
   if (!problems.empty()) throw Error(ErrorCode::InvalidArgument, problems.front());
   if (!(std::isfinite(params.growth) && params.growth > 0) || !(std::isfinite(params.far_size) && params.far_size > 0))
     throw Error(ErrorCode::InvalidArgument, "crack " + spec.name + ": growth and far size must be positive");
+  if (const auto* file = std::get_if<SurfaceCrack>(&spec.shape)) return read_crack_surface(spec.name, file->file);
   const std::optional<PlanarFrame> frame = planar_frame(spec);
   if (!frame)
     throw Error(ErrorCode::UnsupportedFormat, "crack " + spec.name + ": inserting a " + type_name(spec.shape) +
-                                                  " crack is not implemented yet (penny and ellipse are)");
+                                                  " crack is not implemented yet (penny, ellipse and surface are)");
   const double a = frame->a, c = frame->c, hf = spec.front_size;
   if (hf > 0.5 * std::min(a, c))
     throw Error(ErrorCode::InvalidArgument, "crack " + spec.name + ": front_size " + std::to_string(hf) +

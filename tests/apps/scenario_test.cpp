@@ -420,7 +420,7 @@ TEST(Pipeline, UnsupportedCrackTypesAreRefusedBeforeAnyWork) {
   } catch (const geometry::Error& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "s.yaml").string() +
                                          ":4:5: cracks[0].type: inserting a semi_ellipse crack is not implemented yet "
-                                         "(penny and ellipse are)");
+                                         "(penny, ellipse and surface are)");
   }
   EXPECT_FALSE(fs::exists(dir / "out"));
 }

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -156,5 +158,77 @@ TEST(CrackInsert, BadCracksAreRefusedByName) {
       message({penny("big", {0.5, 0.5, 0.5}, {0, 0, 1}, 0.2, 0.15)}),
       "crack big: front_size 0.150000 is too large for a crack of smaller semi-axis 0.200000 (at most half of it)");
   EXPECT_EQ(message({{"s", cracks::SemiEllipticalCrack{{0.5, 0.5, 1}, {1, 0, 0}, {0, 0, -1}, 0.2, 0.3}, 0.02}}),
-            "crack s: inserting a semi_ellipse crack is not implemented yet (penny and ellipse are)");
+            "crack s: inserting a semi_ellipse crack is not implemented yet (penny, ellipse and surface are)");
+}
+
+namespace {
+// A part-cylindrical crack (radius 2, 60 degrees, 0.6 high) through (2, 2, 2), as OBJ.
+std::string curved_crack_obj() {
+  std::string s;
+  const int nt = 24, nz = 12;
+  for (int j = 0; j <= nz; ++j)
+    for (int i = 0; i <= nt; ++i) {
+      const double t = (-30.0 + 60.0 * i / nt) * M_PI / 180.0, z = 2.0 - 0.3 + 0.6 * j / nz;
+      s += "v " + std::to_string(2.0 + 2.0 * std::cos(t) - 2.0) + " " + std::to_string(2.0 + 2.0 * std::sin(t)) + " " +
+           std::to_string(z) + "\n";
+    }
+  auto id = [&](int i, int j) { return std::to_string(j * (nt + 1) + i + 1); };
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nt; ++i) {
+      s += "f " + id(i, j) + " " + id(i + 1, j) + " " + id(i + 1, j + 1) + "\n";
+      s += "f " + id(i, j) + " " + id(i + 1, j + 1) + " " + id(i, j + 1) + "\n";
+    }
+  return s;
+}
+}  // namespace
+
+TEST(CrackInsert, CurvedCrackFromAFileMeshesAndOpens) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "crackmesh_curved_crack.obj";
+  {
+    std::ofstream out(file);
+    out << curved_crack_obj();
+  }
+  const geometry::SurfaceMesh block = samples::box_surface({4, 4, 4}, 16, 16, 16);
+  const CrackSpec spec{"curved", cracks::SurfaceCrack{file.string()}, 0.05};
+  const geometry::CrackedSurface cs = cracks::insert(block, {spec}, {0.3, 0.25});
+  std::filesystem::remove(file);
+  ASSERT_EQ(cs.fronts.size(), 1u);
+  EXPECT_EQ(cs.fronts[0].points.size(), 2u * (24 + 12));  // the grid's border, corners split off by no chord
+  geometry::TetMesh mesh = volume::generate(cs);
+  expect_opens(mesh, cs);
+  improve_cracked(mesh, cs);
+  expect_opens(mesh, cs);
+  EXPECT_NEAR(geometry::quality_stats(mesh).volume, 64.0, 1e-11);
+  EXPECT_GT(geometry::quality_stats(mesh).alpha_min, 0.1);
+}
+
+TEST(CrackInsert, BadCrackSurfacesAreRefused) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const geometry::SurfaceMesh block = samples::box_surface({4, 4, 4}, 8, 8, 8);
+  auto message = [&](const std::string& obj) {
+    const std::filesystem::path file = dir / "crackmesh_bad_crack.obj";
+    {
+      std::ofstream out(file);
+      out << obj;
+    }
+    try {
+      cracks::insert(block, {{"c", cracks::SurfaceCrack{file.string()}, 0.05}}, {0.3, 0.5});
+    } catch (const geometry::Error& e) {
+      std::filesystem::remove(file);
+      return std::string(e.what());
+    }
+    std::filesystem::remove(file);
+    return std::string();
+  };
+  const std::string f = (dir / "crackmesh_bad_crack.obj").string();
+  // Two triangles with opposite orientations across their shared edge.
+  EXPECT_EQ(
+      message("v 1 1 2\nv 3 1 2\nv 3 3 2\nv 1 3 2\nf 1 2 3\nf 1 4 3\n"),
+      "crack c (" + f + "): edge (2, 0) is used twice in one direction (non-manifold or inconsistently oriented)");
+  // Two separate squares: two border loops.
+  EXPECT_EQ(message("v 1 1 2\nv 1.5 1 2\nv 1.5 1.5 2\nv 2.5 2.5 2\nv 3 2.5 2\nv 3 3 2\nf 1 2 3\nf 4 5 6\n"),
+            "crack c (" + f + "): its border has several loops; an embedded crack has one front");
+  EXPECT_EQ(message("v 1 1 2\nv 1 1 2\nv 3 3 2\nf 1 2 3\n").rfind("crack c (" + f + "): triangle 0 is degenerate", 0),
+            0u);
+  EXPECT_EQ(message("v 1 1 2\n").rfind("crack c: ", 0), 0u);
 }

@@ -24,9 +24,12 @@ struct CrackSurface {
 // Meshes an embedded planar crack (PennyCrack, EllipticalCrack) with CGAL's constrained
 // Delaunay refinement: the front sampled at the spec's front_size, sizes growing by
 // `growth` per unit distance inward up to `far_size`, angles of at least 20 degrees, no
-// edge joining two front points other than the front's own. Throws geometry::Error:
-// InvalidArgument for an invalid spec (check()) or parameters, UnsupportedFormat for a
-// crack type that this version cannot insert yet.
+// edge joining two front points other than the front's own. A SurfaceCrack is read from
+// its file as it is (an open, manifold, consistently oriented surface with one border
+// loop, its normal side the upper side; edges joining two border points are split).
+// Throws geometry::Error: InvalidArgument for an invalid spec (check()) or parameters,
+// InvalidMesh (naming the file) for a crack surface that is not as above,
+// UnsupportedFormat for a crack type that this version cannot insert yet.
 CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params);
 
 // Inserts embedded cracks into the closed, outward body surface `body`: each crack's
