@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/surface/cad.h"
 #include "crackmesh/volume/improve.h"
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/validate.h"
@@ -231,4 +233,37 @@ TEST(CrackInsert, BadCrackSurfacesAreRefused) {
   EXPECT_EQ(message("v 1 1 2\nv 1 1 2\nv 3 3 2\nf 1 2 3\n").rfind("crack c (" + f + "): triangle 0 is degenerate", 0),
             0u);
   EXPECT_EQ(message("v 1 1 2\n").rfind("crack c: ", 0), 0u);
+}
+
+// A penny crack in a real CAD part (skipped without ../shared/corpus): placed at the first
+// point of a grid over the part's box that lies inside it, clear of its boundary by twice
+// the radius.
+TEST(CrackInsert, PennyCrackInACorpusPart) {
+  const std::filesystem::path part = std::filesystem::path(CRACKMESH_SHARED_DIR) / "corpus/occt_xr1-tc-blt.stp";
+  if (!std::filesystem::exists(part)) GTEST_SKIP() << "no " << part;
+  const surface::CadModel model = surface::import_cad(part);
+  surface::TriangulationParams tp;
+  tp.remesh = true;
+  const geometry::SurfaceMesh body = surface::triangulate(model, tp);
+  const geometry::Box3 box = model.info().box;
+  const geometry::Vec3 e = box.extent();
+  const double radius = 0.06 * std::min({e.x, e.y, e.z});
+  std::optional<geometry::Vec3> centre;
+  for (int i = 1; i < 8 && !centre; ++i)
+    for (int j = 1; j < 8 && !centre; ++j)
+      for (int k = 1; k < 8 && !centre; ++k) {
+        const geometry::Vec3 c{box.min.x + e.x * i / 8, box.min.y + e.y * j / 8, box.min.z + e.z * k / 8};
+        try {
+          cracks::insert(body, {penny("probe", c, {0, 0, 1}, 2 * radius, 0.4 * radius)}, {0.3, 2 * radius});
+          centre = c;
+        } catch (const geometry::Error&) {
+        }
+      }
+  ASSERT_TRUE(centre) << "no room for a crack in " << part;
+  const geometry::CrackedSurface cs =
+      cracks::insert(body, {penny("p", *centre, {0, 0, 1}, radius, 0.1 * radius)}, {0.3, box.diagonal() / 25.0});
+  geometry::TetMesh mesh = volume::generate(cs);
+  improve_cracked(mesh, cs);
+  expect_opens(mesh, cs);
+  EXPECT_GT(geometry::quality_stats(mesh).alpha_min, 0.05);
 }
