@@ -1,6 +1,8 @@
 // crackmesh: tetrahedral meshes of cracked solids. Parses the command line and runs one
 // subcommand; library errors become "crackmesh: error: ..." and exit code 1, usage
 // errors exit code 2.
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -10,6 +12,11 @@
 #include "version.h"
 
 int main(int argc, char** argv) {
+  // Large arrays (tets, front records, octree levels) come and go by the hundred megabytes;
+  // with glibc's adaptive threshold they end up in the heap and the freed ones stay
+  // resident, so peak memory grows by half again. A fixed threshold maps them and gives
+  // them back when freed.
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   CLI::App app{"crackmesh " CRACKMESH_VERSION " - tetrahedral meshes of cracked solids for fracture mechanics",
                "crackmesh"};
   app.set_version_flag("--version", "crackmesh " CRACKMESH_VERSION);
