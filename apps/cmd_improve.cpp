@@ -11,8 +11,6 @@
 
 namespace crackmesh::app {
 
-void print_quality_row(const char* label, const geometry::QualityStats& q);
-
 void add_improve(CLI::App& app, Command& run) {
   auto* cmd = app.add_subcommand("improve",
                                  "Improve a tet mesh: smoothing, flips and local remeshing of bad tets "
@@ -57,12 +55,7 @@ void add_improve(CLI::App& app, Command& run) {
       std::printf("crackmesh improve: %s -> %s\n", opt->input.c_str(), opt->output.c_str());
       print_quality_row("before", before);
       print_quality_row("after", geometry::quality_stats(mesh));
-      std::printf(
-          "  %.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, %lld face flips, "
-          "%lld cavities refilled\n",
-          stats.seconds, static_cast<long long>(stats.smoothing_moves),
-          static_cast<long long>(stats.optimisation_moves), static_cast<long long>(stats.edge_removals),
-          static_cast<long long>(stats.face_flips), static_cast<long long>(stats.cavity_refills));
+      print_improve_stats("", stats);
       return 0;
     };
   });

@@ -12,8 +12,6 @@
 
 namespace crackmesh::app {
 
-void print_quality_row(const char* label, const geometry::QualityStats& q);  // cmd_volume.cpp
-
 void add_run(CLI::App& app, Command& run) {
   auto* cmd = app.add_subcommand("run",
                                  "Run a scenario file end to end: import, triangulate, cracks, volume, improve, "

@@ -33,6 +33,15 @@ void print_quality_row(const char* label, const geometry::QualityStats& q) {
       q.dihedral_min, q.dihedral_max);
 }
 
+void print_improve_stats(const char* prefix, const volume::ImproveStats& s) {
+  std::printf(
+      "  %s%.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, %lld face flips, "
+      "%lld cavities refilled\n",
+      prefix, s.seconds, static_cast<long long>(s.smoothing_moves), static_cast<long long>(s.optimisation_moves),
+      static_cast<long long>(s.edge_removals), static_cast<long long>(s.face_flips),
+      static_cast<long long>(s.cavity_refills));
+}
+
 void add_volume(CLI::App& app, Command& run) {
   auto* cmd = app.add_subcommand("volume", "Fill a closed surface mesh with tetrahedra (advancing front)");
   struct Options {
@@ -107,12 +116,7 @@ void add_volume(CLI::App& app, Command& run) {
         if (opt->improve) {
           print_quality_row("improved", q);
           print_histograms(before, q);
-          std::printf(
-              "  improvement %.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, "
-              "%lld face flips, %lld cavities refilled\n",
-              istats.seconds, static_cast<long long>(istats.smoothing_moves),
-              static_cast<long long>(istats.optimisation_moves), static_cast<long long>(istats.edge_removals),
-              static_cast<long long>(istats.face_flips), static_cast<long long>(istats.cavity_refills));
+          print_improve_stats("improvement ", istats);
         }
         std::printf("  validated: exact boundary conformity, positive orientation, volume error %.2e\n",
                     report.relative_volume_error);

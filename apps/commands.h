@@ -5,9 +5,17 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "crackmesh/geometry/quality.h"
+#include "crackmesh/volume/improve.h"
+
 namespace crackmesh::app {
 
 using Command = std::function<int()>;  // returns the exit code
+
+// Summary lines shared by the subcommands (cmd_volume.cpp).
+void print_quality_row(const char* label, const geometry::QualityStats& q);
+void print_histograms(const geometry::QualityStats& before, const geometry::QualityStats& after);
+void print_improve_stats(const char* prefix, const volume::ImproveStats& s);
 
 void add_quality(CLI::App& app, Command& run);
 void add_convert(CLI::App& app, Command& run);

@@ -36,27 +36,6 @@ Box3 grown(Box3 b, double d) {
   return b;
 }
 
-double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  // Closest point by regions (a sizing decision: floating point is enough).
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return norm(ap);
-  const Vec3 bp = p - b;
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return norm(bp);
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return norm(ap - (d1 / (d1 - d3)) * ab);
-  const Vec3 cp = p - c;
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return norm(cp);
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return norm(ap - (d2 / (d2 - d6)) * ac);
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return norm(bp - ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b));
-  const double denom = 1.0 / (va + vb + vc);
-  return norm(p - (a + (vb * denom) * ab + (vc * denom) * ac));
-}
-
 // The winding number of the closed surface around p (about 1 inside, 0 outside).
 double winding_number(const geometry::SurfaceMesh& s, const Vec3& p) {
   double total = 0.0;
@@ -105,7 +84,8 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& body, const std::ve
     for (const Vec3& p : c.mesh.points)
       for (Index t : near) {
         const Triangle& bt = body.triangles[t];
-        const double d = point_triangle_distance(p, body.points[bt[0]], body.points[bt[1]], body.points[bt[2]]);
+        const double d = std::sqrt(
+            geometry::squared_distance_to_triangle(p, body.points[bt[0]], body.points[bt[1]], body.points[bt[2]]));
         if (d < clearance)
           throw Error(ErrorCode::InvalidArgument, name + " comes within " + std::to_string(d) +
                                                       " of the body's boundary (triangle " + std::to_string(t) +

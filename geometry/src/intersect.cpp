@@ -112,8 +112,8 @@ bool segment_triangle_intersect(const Vec3& p, const Vec3& q, const Vec3& a, con
   return (s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0);
 }
 
-bool triangle_triangle_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
-                                 const Vec3& b1, const Vec3& b2) {
+bool triangle_triangle_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
+                                 const Vec3& b2) {
   if (strictly_one_side(a0, a1, a2, b0, b1, b2)) return false;
   if (strictly_one_side(b0, b1, b2, a0, a1, a2)) return false;
   // Two closed triangles meet iff an edge of one meets the other: the intersection is
@@ -148,8 +148,7 @@ bool triangles_cross(std::span<const Vec3> points, const Triangle& t1, const Tri
   }
   const int shared = count_shared(t1, t2);
   if (shared == 3) return true;
-  if (shared == 0)
-    return triangle_triangle_intersect(P[t1[0]], P[t1[1]], P[t1[2]], P[t2[0]], P[t2[1]], P[t2[2]]);
+  if (shared == 0) return triangle_triangle_intersect(P[t1[0]], P[t1[1]], P[t1[2]], P[t2[0]], P[t2[1]], P[t2[2]]);
 
   // Rotate both triangles so that the shared vertex (or the shared edge) comes first.
   auto rotate_to = [](const Triangle& t, Index v) {
@@ -188,6 +187,29 @@ bool triangles_cross(std::span<const Vec3> points, const Triangle& t1, const Tri
          segment_from_shared_vertex_enters(S, e, b, c) || segment_from_shared_vertex_enters(S, f, b, c);
 }
 
+double squared_distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Closest point on a triangle by regions (floating point; a sizing decision only).
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return squared_norm(ap);
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return squared_norm(bp);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return squared_norm(ap - (d1 / (d1 - d3)) * ab);
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return squared_norm(cp);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return squared_norm(ap - (d2 / (d2 - d6)) * ac);
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return squared_norm(bp - ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b));
+  const double denom = 1.0 / (va + vb + vc);
+  const Vec3 q = a + (vb * denom) * ab + (vc * denom) * ac;
+  return squared_norm(p - q);
+}
+
 TetLocation locate_in_tet(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3* v[4] = {&a, &b, &c, &d};
   int zeros = 0;
@@ -197,10 +219,14 @@ TetLocation locate_in_tet(const Vec3& p, const Vec3& a, const Vec3& b, const Vec
     zeros += (o == 0);
   }
   switch (zeros) {
-    case 0: return TetLocation::Interior;
-    case 1: return TetLocation::OnFace;
-    case 2: return TetLocation::OnEdge;
-    default: return TetLocation::OnVertex;
+    case 0:
+      return TetLocation::Interior;
+    case 1:
+      return TetLocation::OnFace;
+    case 2:
+      return TetLocation::OnEdge;
+    default:
+      return TetLocation::OnVertex;
   }
 }
 

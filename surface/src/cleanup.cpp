@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <queue>
 #include <set>
 #include <unordered_map>
@@ -46,14 +47,6 @@ class Cleaner {
           ++changes;
           break;
         }
-    return changes;
-  }
-
-  std::int64_t split_pass() {
-    std::int64_t changes = 0;
-    const Index n = static_cast<Index>(m_.triangles.size());
-    for (Index t = 0; t < n; ++t)
-      if (try_split_cap(t)) ++changes;
     return changes;
   }
 
@@ -186,21 +179,29 @@ class Cleaner {
     return m_.patch[it->second[0]] != m_.patch[it->second[1]];
   }
 
+  // The other triangle on edge (a, b) of t and its vertex off that edge; nullopt unless the
+  // edge has exactly two triangles.
+  std::optional<std::pair<Index, Index>> across(Index t, Index a, Index b) const {
+    const auto it = edge_tris_.find(edge_key(a, b));
+    if (it == edge_tris_.end() || it->second.size() != 2) return std::nullopt;
+    const Index u = it->second[0] == t ? it->second[1] : it->second[0];
+    for (Index v : m_.triangles[u])
+      if (v != a && v != b) return std::pair{u, v};
+    return std::nullopt;
+  }
+
   // Flips edge k of t (from corner k to k+1) when both triangles lie in one patch, are
   // flat together, and the flip raises the smaller minimum angle.
   bool try_flip(Index t, int k) {
     const Triangle f = m_.triangles[t];
     const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
-    const auto it = edge_tris_.find(edge_key(a, b));
-    if (it == edge_tris_.end() || it->second.size() != 2) return false;
-    const Index u = it->second[0] == t ? it->second[1] : it->second[0];
+    const auto other = across(t, a, b);
+    if (!other) return false;
+    const auto [u, d] = *other;
     if (m_.patch[u] != m_.patch[t]) return false;
     const Triangle g = m_.triangles[u];
-    Index d = geometry::NO_INDEX;
-    for (Index v : g)
-      if (v != a && v != b) d = v;
     const auto cd = edge_tris_.find(edge_key(c, d));
-    if (d == geometry::NO_INDEX || d == c || (cd != edge_tris_.end() && !cd->second.empty())) return false;
+    if (d == c || (cd != edge_tris_.end() && !cd->second.empty())) return false;
     const Triangle t1{a, d, c}, t2{b, c, d};
     const Vec3 n_old = normal(f) + normal(g);
     if (!same_side(normal(f), normal(g)) || !same_side(normal(t1), n_old) || !same_side(normal(t2), n_old) ||
@@ -218,13 +219,9 @@ class Cleaner {
   bool split_interior_edge(Index t, int k) {
     const Triangle f = m_.triangles[t];
     const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
-    const auto it = edge_tris_.find(edge_key(a, b));
-    if (it == edge_tris_.end() || it->second.size() != 2) return false;
-    const Index u = it->second[0] == t ? it->second[1] : it->second[0];
-    const Triangle g = m_.triangles[u];
-    Index d = geometry::NO_INDEX;
-    for (Index v : g)
-      if (v != a && v != b) d = v;
+    const auto other = across(t, a, b);
+    if (!other) return false;
+    const auto [u, d] = *other;
     const Index m = static_cast<Index>(m_.points.size());
     m_.points.push_back(0.5 * (m_.points[a] + m_.points[b]));
     size_.push_back(0.5 * (size_[a] + size_[b]));
@@ -237,61 +234,6 @@ class Cleaner {
     m_.patch.push_back(m_.patch[t]);
     add(t_new);
     m_.triangles.push_back({m, a, d});
-    m_.patch.push_back(m_.patch[u]);
-    add(t_new + 1);
-    return true;
-  }
-
-  // A cap (an angle above 120 degrees) whose long edge is a patch border: split the border
-  // edge at the foot of the apex, in both triangles along it.
-  bool try_split_cap(Index t) {
-    const Triangle f = m_.triangles[t];
-    int k = -1;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 &p = m_.points[f[i]], &q = m_.points[f[(i + 1) % 3]], &r = m_.points[f[(i + 2) % 3]];
-      if (corner_angle(p, q, r) > 2.0 * M_PI / 3.0) k = i;
-    }
-    if (k < 0) return false;
-    const Index c = f[k], a = f[(k + 1) % 3], b = f[(k + 2) % 3];  // the long edge a-b opposite the apex c
-    if (!is_border(a, b)) return false;
-    const auto it = edge_tris_.find(edge_key(a, b));
-    if (it == edge_tris_.end() || it->second.size() != 2) return false;
-    const Index u = it->second[0] == t ? it->second[1] : it->second[0];
-    const Triangle g = m_.triangles[u];
-    Index d = geometry::NO_INDEX;
-    for (Index v : g)
-      if (v != a && v != b) d = v;
-    const Vec3 &pa = m_.points[a], &pb = m_.points[b];
-    const double s =
-        std::clamp(geometry::dot(m_.points[c] - pa, pb - pa) / geometry::squared_norm(pb - pa), 0.25, 0.75);
-    const Vec3 mid = pa + s * (pb - pa);
-    // t = (c, a, b) in its winding; u holds b -> a.
-    const Index mnew = static_cast<Index>(m_.points.size());
-    const Triangle t1{c, a, mnew}, t2{c, mnew, b};
-    Triangle u1{}, u2{};
-    for (int i = 0; i < 3; ++i)
-      if (g[i] == b && g[(i + 1) % 3] == a) {
-        u1 = {b, mnew, d};
-        u2 = {mnew, a, d};
-      }
-    if (u1[0] == u1[1]) return false;
-    m_.points.push_back(mid);
-    const double before = std::min(min_angle(f), min_angle(g));
-    const double after = std::min({min_angle(t1), min_angle(t2), min_angle(u1), min_angle(u2)});
-    const bool flat = same_side(normal(t1), normal(f)) && same_side(normal(t2), normal(f)) &&
-                      same_side(normal(u1), normal(g)) && same_side(normal(u2), normal(g));
-    if (!(after > before + 1e-3) || !flat) {
-      m_.points.pop_back();
-      return false;
-    }
-    vertex_tris_.resize(m_.points.size());
-    replace(t, t1);
-    replace(u, u1);
-    const Index t_new = static_cast<Index>(m_.triangles.size());
-    m_.triangles.push_back(t2);
-    m_.patch.push_back(m_.patch[t]);
-    add(t_new);
-    m_.triangles.push_back(u2);
     m_.patch.push_back(m_.patch[u]);
     add(t_new + 1);
     return true;
@@ -349,13 +291,11 @@ CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Inde
   for (int pass = 0; pass < passes; ++pass) {
     const std::int64_t refined = cleaner.refine_pass();
     stats.refinements += refined;
-    const std::int64_t splits = cleaner.split_pass();
     const std::int64_t flips = cleaner.flip_pass();
     const std::int64_t moves = cleaner.smooth_pass();
-    stats.splits += splits;
     stats.flips += flips;
     stats.moves += moves;
-    if (refined + splits + flips + moves == 0) break;
+    if (refined + flips + moves == 0) break;
   }
   return stats;
 }

@@ -9,17 +9,15 @@
 namespace crackmesh::surface {
 
 struct CleanupStats {
-  std::int64_t refinements = 0, splits = 0, flips = 0, moves = 0;
+  std::int64_t refinements = 0, flips = 0, moves = 0;
 };
 
 // Grades and cleans up `mesh`: edges inside a patch are split until no longer than 4/3 of
 // the size wanted at their ends (the patch's target from `patch_target`, else
 // `default_target`, limited near the patch's borders to the border edges' length growing
 // by `grading` per unit distance: remeshing to a uniform target leaves short border edges
-// beside long ones). Then raises the smallest angles without leaving the surface: caps whose long edge
-// is a patch border get that edge split at the apex's foot (the new point lies on the
-// border, for project_onto_cad to put on the CAD edge); edges inside one patch are
-// flipped when both triangles are flat together and the flip raises their minimum angle;
+// beside long ones). Then raises the smallest angles without leaving the surface: edges
+// inside one patch are flipped when both triangles are flat together and the flip raises their minimum angle;
 // points inside one patch move toward their neighbours' centroid in their tangent plane
 // when that raises the minimum angle around them. Every change must raise the minimum
 // angle of the triangles it touches and keep them within ~14 degrees of the triangles

@@ -12,6 +12,7 @@
 #include <cstdio>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/intersect.h"
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
 #include "crackmesh/volume/mesher.h"
@@ -22,29 +23,6 @@ namespace detail {
 namespace {
 
 constexpr double IDEAL_HEIGHT = 1.0;  // paper 2.2.1: the ideal point lies one octree size above the centroid
-
-double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  // Closest point on a triangle by regions (floating point; a sizing decision only).
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return squared_norm(ap);
-  const Vec3 bp = p - b;
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return squared_norm(bp);
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return squared_norm(ap - (d1 / (d1 - d3)) * ab);
-  const Vec3 cp = p - c;
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return squared_norm(cp);
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return squared_norm(ap - (d2 / (d2 - d6)) * ac);
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return squared_norm(bp - ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b));
-  const double denom = 1.0 / (va + vb + vc);
-  const Vec3 q = a + (vb * denom) * ab + (vc * denom) * ac;
-  return squared_norm(p - q);
-}
 
 Aabb box_around(const Vec3& c, double r) { return {c - Vec3{r, r, r}, c + Vec3{r, r, r}}; }
 
@@ -104,7 +82,7 @@ bool FrontMesher::try_geometry(Index f) {
     const BoxF clear_box = BoxF::outward(box_around(ideal, 0.5 * height));
     for (const NearFace& o : near_faces_) {
       if (o.id == f || !o.box.overlaps(clear_box)) continue;
-      if (point_triangle_distance2(ideal, points_[o.v[0]], points_[o.v[1]], points_[o.v[2]]) < clear2) {
+      if (geometry::squared_distance_to_triangle(ideal, points_[o.v[0]], points_[o.v[1]], points_[o.v[2]]) < clear2) {
         may_insert = false;
         break;
       }

@@ -24,8 +24,8 @@ namespace crackmesh::geometry {
 bool segment_triangle_intersect(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c);
 
 // Closed triangles (a0, a1, a2) and (b0, b1, b2).
-bool triangle_triangle_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
-                                 const Vec3& b1, const Vec3& b2);
+bool triangle_triangle_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
+                                 const Vec3& b2);
 
 // Segment (p, q) against triangle t, points given by id into `points`: false when the
 // segment is an edge of t; with one shared endpoint, true only if the segment enters the
@@ -35,6 +35,10 @@ bool segment_crosses_triangle(std::span<const Vec3> points, Index p, Index q, co
 // Triangles t1 and t2 by id: true when they intersect in more than their shared
 // vertices or shared edge. Identical id triples count as crossing (they overlap).
 bool triangles_cross(std::span<const Vec3> points, const Triangle& t1, const Triangle& t2);
+
+// The squared distance from p to the closed triangle (a, b, c), in floating point (for
+// sizing decisions, never for validity ones).
+double squared_distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 enum class TetLocation { Outside, Interior, OnFace, OnEdge, OnVertex };
 
