@@ -4,11 +4,22 @@
 //                 inner edge and two 10 mm bolt holes through the base
 //   housing.step  a flanged housing: a tube (outer radius 20, bore 14, height 40) on a flange
 //                 (radius 35, 8 thick) with four 6 mm bolt holes on a 27.5 mm circle
+//   gear.step     a gear portion: a 60 degree sector of a rim (radii 40 to 50, 12 thick) with
+//                 three trapezoidal teeth (8 high, 7 wide at the root, 3 at the tip, a 1 mm
+//                 fillet at each tooth root), where tooth-root cracks start
+//   hub.step      a hub portion: a half hub (radius 25, bore 10, 30 long) with a keyway
+//                 (6 wide, 3 deep) in the bore and a half flange (radius 45, 8 thick) with two
+//                 8 mm holes
+#include <BRepAdaptor_Curve.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
+#include <GeomAbs_CurveType.hxx>
 #include <Interface_Static.hxx>
 #include <STEPControl_Writer.hxx>
 #include <Standard_Failure.hxx>
@@ -16,13 +27,13 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
-#include <BRepAdaptor_Curve.hxx>
-#include <gp_Ax2.hxx>
-
 #include <cmath>
 #include <filesystem>
+#include <gp_Ax2.hxx>
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -60,6 +71,59 @@ TopoDS_Shape housing() {
   return body;
 }
 
+// A prism of height h along z over the polygon (x, y) pairs, base at z = z0.
+TopoDS_Shape prism(const std::vector<std::pair<double, double>>& polygon, double z0, double h) {
+  BRepBuilderAPI_MakePolygon wire;
+  for (const auto& [x, y] : polygon) wire.Add(gp_Pnt(x, y, z0));
+  wire.Close();
+  const TopoDS_Face face = BRepBuilderAPI_MakeFace(wire.Wire()).Face();
+  return BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, h)).Shape();
+}
+
+TopoDS_Shape gear() {
+  const double r_in = 40, r_root = 50, thick = 12, sector = M_PI / 3;
+  // The rim sector: the annulus cut by two half-planes.
+  TopoDS_Shape rim = BRepAlgoAPI_Cut(cylinder(0, 0, 0, r_root, thick), cylinder(0, 0, -1, r_in, thick + 2)).Shape();
+  const double big = 200;
+  rim = BRepAlgoAPI_Cut(rim, prism({{-big, -big}, {big, -big}, {big, 0}, {-big, 0}}, -1, thick + 2)).Shape();
+  rim = BRepAlgoAPI_Cut(rim, prism({{0, 0}, {big * std::cos(sector), big * std::sin(sector)}, {-big, big}, {-big, 0}},
+                                   -1, thick + 2))
+            .Shape();
+  // Three teeth on the rim, centred at 10, 30 and 50 degrees.
+  for (int k = 0; k < 3; ++k) {
+    const double t = (10.0 + 20.0 * k) * M_PI / 180.0;
+    const double c = std::cos(t), s = std::sin(t);
+    auto at = [&](double radial, double tangential) {
+      return std::pair{radial * c - tangential * s, radial * s + tangential * c};
+    };
+    const TopoDS_Shape tooth =
+        prism({at(r_root - 1, -3.5), at(r_root - 1, 3.5), at(r_root + 8, 1.5), at(r_root + 8, -1.5)}, 0, thick);
+    rim = BRepAlgoAPI_Fuse(rim, tooth).Shape();
+  }
+  // Fillets at the tooth roots: the straight edges along z on the root circle.
+  BRepFilletAPI_MakeFillet fillet(rim);
+  for (TopExp_Explorer ex(rim, TopAbs_EDGE); ex.More(); ex.Next()) {
+    const TopoDS_Edge& e = TopoDS::Edge(ex.Current());
+    BRepAdaptor_Curve curve(e);
+    const gp_Pnt a = curve.Value(curve.FirstParameter()), b = curve.Value(curve.LastParameter());
+    const double ra = std::hypot(a.X(), a.Y()), rb = std::hypot(b.X(), b.Y());
+    if (curve.GetType() == GeomAbs_Line && std::fabs(ra - r_root) < 1e-6 && std::fabs(rb - r_root) < 1e-6 &&
+        std::fabs(std::fabs(a.Z() - b.Z()) - thick) < 1e-6)
+      fillet.Add(1.0, e);
+  }
+  return fillet.Shape();
+}
+
+TopoDS_Shape hub() {
+  TopoDS_Shape body = BRepAlgoAPI_Fuse(cylinder(0, 0, 0, 45, 8), cylinder(0, 0, 0, 25, 30)).Shape();
+  body = BRepAlgoAPI_Cut(body, cylinder(0, 0, -1, 10, 32)).Shape();
+  // The keyway: 6 wide, from the bore 3 deep, along the whole length.
+  body = BRepAlgoAPI_Cut(body, BRepPrimAPI_MakeBox(gp_Pnt(-3, 9, -1), 6, 4, 32).Shape()).Shape();
+  for (double x : {-35.0, 35.0}) body = BRepAlgoAPI_Cut(body, cylinder(x, 20, -1, 4, 10)).Shape();
+  // The half with y >= 0 (the keyway and both holes in it).
+  return BRepAlgoAPI_Cut(body, BRepPrimAPI_MakeBox(gp_Pnt(-100, -100, -10), 200, 100, 60).Shape()).Shape();
+}
+
 bool write(const TopoDS_Shape& shape, const std::filesystem::path& path) {
   STEPControl_Writer writer;
   Interface_Static::SetCVal("write.step.unit", "MM");
@@ -77,7 +141,8 @@ int main(int argc, char** argv) {
   const std::filesystem::path dir = argv[1];
   std::filesystem::create_directories(dir);
   try {
-    if (!write(bracket(), dir / "bracket.step") || !write(housing(), dir / "housing.step")) {
+    if (!write(bracket(), dir / "bracket.step") || !write(housing(), dir / "housing.step") ||
+        !write(gear(), dir / "gear.step") || !write(hub(), dir / "hub.step")) {
       std::cerr << "make_cad_samples: writing STEP failed\n";
       return 1;
     }
@@ -85,6 +150,6 @@ int main(int argc, char** argv) {
     std::cerr << "make_cad_samples: OpenCASCADE failed: " << e.GetMessageString() << '\n';
     return 1;
   }
-  std::cout << "wrote " << (dir / "bracket.step").string() << " and " << (dir / "housing.step").string() << '\n';
+  std::cout << "wrote bracket.step, housing.step, gear.step and hub.step in " << dir.string() << '\n';
   return 0;
 }

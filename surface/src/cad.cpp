@@ -1,21 +1,19 @@
 // CAD import (STEP / IGES / BREP) and BRepMesh triangulation, stitched along CAD edges.
 #include "crackmesh/surface/cad.h"
 
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
+#include <GProp_GProps.hxx>
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_Surface.hxx>
-#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
-#include <TopTools_ListOfShape.hxx>
-#include <Bnd_Box.hxx>
-#include <BRepBndLib.hxx>
-#include <GProp_GProps.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
@@ -27,24 +25,25 @@
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
-#include <TopoDS_Vertex.hxx>
 #include <TopoDS_Shape.hxx>
-
+#include <TopoDS_Vertex.hxx>
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <map>
 #include <set>
 
 #include "cad_impl.h"
 #include "cleanup.h"
-#include "remesh.h"
 #include "crackmesh/geometry/error.h"
+#include "remesh.h"
 
 namespace crackmesh::surface {
 
@@ -87,52 +86,52 @@ double solid_volume(const TopoDS_Shape& s) {
 void adopt_shape(CadModel& model, TopoDS_Shape shape) {
   CadInfo& info = model.impl().info;
   const std::string& p = info.path;
-    // Heal; when there is no solid, sew the faces and try to close them into one.
-    Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
-    fix->Perform();
-    shape = fix->Shape();
-    TopTools_IndexedMapOfShape solids;
+  // Heal; when there is no solid, sew the faces and try to close them into one.
+  Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
+  fix->Perform();
+  shape = fix->Shape();
+  TopTools_IndexedMapOfShape solids;
+  TopExp::MapShapes(shape, TopAbs_SOLID, solids);
+  if (solids.Extent() == 0) {
+    TopTools_IndexedMapOfShape faces;
+    TopExp::MapShapes(shape, TopAbs_FACE, faces);
+    if (faces.Extent() == 0) throw Error(ErrorCode::FileFormat, p + ": the file holds no solid and no face");
+    BRepBuilderAPI_Sewing sewing;
+    sewing.Add(shape);
+    sewing.Perform();
+    Handle(ShapeFix_Shape) close = new ShapeFix_Shape(sewing.SewedShape());
+    close->Perform();
+    shape = close->Shape();
     TopExp::MapShapes(shape, TopAbs_SOLID, solids);
-    if (solids.Extent() == 0) {
-      TopTools_IndexedMapOfShape faces;
-      TopExp::MapShapes(shape, TopAbs_FACE, faces);
-      if (faces.Extent() == 0) throw Error(ErrorCode::FileFormat, p + ": the file holds no solid and no face");
-      BRepBuilderAPI_Sewing sewing;
-      sewing.Add(shape);
-      sewing.Perform();
-      Handle(ShapeFix_Shape) close = new ShapeFix_Shape(sewing.SewedShape());
-      close->Perform();
-      shape = close->Shape();
-      TopExp::MapShapes(shape, TopAbs_SOLID, solids);
-      if (solids.Extent() == 0)
-        throw Error(ErrorCode::FileFormat, p + ": the file holds no solid, and its " +
-                                               std::to_string(faces.Extent()) + " faces do not close into one");
-    }
-    TopoDS_Compound compound;
-    BRep_Builder builder;
-    builder.MakeCompound(compound);
-    for (int i = 1; i <= solids.Extent(); ++i) {
-      const double v = solid_volume(solids(i));
-      if (!(std::fabs(v) > 0.0))
-        throw Error(ErrorCode::FileFormat, p + ": solid " + std::to_string(i) + " has zero volume");
-      builder.Add(compound, solids(i));
-      info.volume += std::fabs(v);
-    }
-    model.impl().shape = compound;
-    TopTools_IndexedMapOfShape shells, faces, edges;
-    TopExp::MapShapes(compound, TopAbs_SHELL, shells);
-    TopExp::MapShapes(compound, TopAbs_FACE, faces);
-    TopExp::MapShapes(compound, TopAbs_EDGE, edges);
-    info.solids = solids.Extent();
-    info.shells = shells.Extent();
-    info.faces = faces.Extent();
-    info.edges = edges.Extent();
-    Bnd_Box box;
-    BRepBndLib::Add(compound, box);
-    double x0, y0, z0, x1, y1, z1;
-    box.Get(x0, y0, z0, x1, y1, z1);
-    info.box.extend({x0, y0, z0});
-    info.box.extend({x1, y1, z1});
+    if (solids.Extent() == 0)
+      throw Error(ErrorCode::FileFormat, p + ": the file holds no solid, and its " + std::to_string(faces.Extent()) +
+                                             " faces do not close into one");
+  }
+  TopoDS_Compound compound;
+  BRep_Builder builder;
+  builder.MakeCompound(compound);
+  for (int i = 1; i <= solids.Extent(); ++i) {
+    const double v = solid_volume(solids(i));
+    if (!(std::fabs(v) > 0.0))
+      throw Error(ErrorCode::FileFormat, p + ": solid " + std::to_string(i) + " has zero volume");
+    builder.Add(compound, solids(i));
+    info.volume += std::fabs(v);
+  }
+  model.impl().shape = compound;
+  TopTools_IndexedMapOfShape shells, faces, edges;
+  TopExp::MapShapes(compound, TopAbs_SHELL, shells);
+  TopExp::MapShapes(compound, TopAbs_FACE, faces);
+  TopExp::MapShapes(compound, TopAbs_EDGE, edges);
+  info.solids = solids.Extent();
+  info.shells = shells.Extent();
+  info.faces = faces.Extent();
+  info.edges = edges.Extent();
+  Bnd_Box box;
+  BRepBndLib::Add(compound, box);
+  double x0, y0, z0, x1, y1, z1;
+  box.Get(x0, y0, z0, x1, y1, z1);
+  info.box.extend({x0, y0, z0});
+  info.box.extend({x1, y1, z1});
 }
 
 CadModel import_cad(const std::filesystem::path& path) {
@@ -171,8 +170,8 @@ CadModel import_cad(const std::filesystem::path& path) {
       if (!BRepTools::Read(shape, p.c_str(), builder))
         throw Error(ErrorCode::FileFormat, p + ": not a readable BREP file");
     } else {
-      throw Error(ErrorCode::UnsupportedFormat,
-                  p + ": unknown CAD format \"" + path.extension().string() + "\" (expected .step, .stp, .igs, .iges or .brep)");
+      throw Error(ErrorCode::UnsupportedFormat, p + ": unknown CAD format \"" + path.extension().string() +
+                                                    "\" (expected .step, .stp, .igs, .iges or .brep)");
     }
     if (shape.IsNull()) throw Error(ErrorCode::FileFormat, p + ": the file holds no shape");
     adopt_shape(model, shape);
@@ -194,7 +193,8 @@ void project_onto_cad(const CadModel& model, geometry::SurfaceMesh& mesh) {
   std::map<std::pair<int, int>, std::vector<TopoDS_Edge>> shared_edges;
   for (int i = 1; i <= edge_faces.Extent(); ++i) {
     std::set<int> ids;
-    for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next()) ids.insert(faces_map.FindIndex(it.Value()));
+    for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next())
+      ids.insert(faces_map.FindIndex(it.Value()));
     if (ids.size() == 2) shared_edges[{*ids.begin(), *ids.rbegin()}].push_back(TopoDS::Edge(edge_faces.FindKey(i)));
   }
   std::vector<std::set<int>> around(mesh.points.size());
@@ -208,7 +208,19 @@ void project_onto_cad(const CadModel& model, geometry::SurfaceMesh& mesh) {
         TopLoc_Location loc;
         const Handle(Geom_Surface) surface = BRep_Tool::Surface(face, loc);
         GeomAPI_ProjectPointOnSurf proj(q.Transformed(loc.Transformation().Inverted()), surface);
-        if (proj.NbPoints() > 0) q = proj.NearestPoint().Transformed(loc.Transformation());
+        if (proj.NbPoints() > 0) {
+          // A projection clamped to the surface's parameter bounds lands on the face's
+          // border, on top of the border points (flat or doubled triangles): keep the
+          // remeshed position then (it lies on the BRepMesh facets, within the deflection).
+          double u, v, u0, u1, v0, v1;
+          proj.LowerDistanceParameters(u, v);
+          surface->Bounds(u0, u1, v0, v1);
+          auto at_bound = [](double x, double lo, double hi) {
+            const double tol = 1e-9 * std::max(1.0, std::fabs(hi - lo));
+            return (std::isfinite(lo) && std::fabs(x - lo) <= tol) || (std::isfinite(hi) && std::fabs(x - hi) <= tol);
+          };
+          if (!at_bound(u, u0, u1) && !at_bound(v, v0, v1)) q = proj.NearestPoint().Transformed(loc.Transformation());
+        }
       } else if (around[v].size() == 2) {
         const auto it = shared_edges.find({*around[v].begin(), *around[v].rbegin()});
         double best = HUGE_VAL;
@@ -306,8 +318,8 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           }
         }
         if (static_cast<int>(ids.size()) != n)
-          throw Error(ErrorCode::MeshingFailed, info.path + ": CAD edge " + std::to_string(ei) +
-                                                    " is discretised differently on its two faces");
+          throw Error(ErrorCode::MeshingFailed,
+                      info.path + ": CAD edge " + std::to_string(ei) + " is discretised differently on its two faces");
         for (int k = 0; k < n; ++k) local[nodes(nodes.Lower() + k)] = ids[k];
       }
       for (int i = 1; i <= tri->NbNodes(); ++i)

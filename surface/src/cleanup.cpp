@@ -41,12 +41,26 @@ class Cleaner {
   // Returns the number of changes.
   std::int64_t flip_pass() {
     std::int64_t changes = 0;
-    for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t)
+    for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t) {
+      // An ear on a patch border (two border edges): its third edge joins two points of
+      // one CAD edge, and projection would make it flat on a straight one. Flip it away.
+      int border = 0, inner = -1;
+      for (int k = 0; k < 3; ++k) {
+        if (is_border(m_.triangles[t][k], m_.triangles[t][(k + 1) % 3]))
+          ++border;
+        else
+          inner = k;
+      }
+      if (border == 2 && try_flip(t, inner, true)) {
+        ++changes;
+        continue;
+      }
       for (int k = 0; k < 3; ++k)
-        if (try_flip(t, k)) {
+        if (try_flip(t, k, false)) {
           ++changes;
           break;
         }
+    }
     return changes;
   }
 
@@ -75,6 +89,8 @@ class Cleaner {
       const double target = it != patch_target.end() ? it->second : default_target;
       for (Index v : m_.triangles[t]) cap[v] = std::min(cap[v], target);
     }
+    on_border_.assign(n, 0);
+    for (Index v = 0; v < n; ++v) on_border_[v] = border_count[v] > 0;
     using Item = std::pair<double, Index>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
     for (Index v = 0; v < n; ++v) {
@@ -111,7 +127,10 @@ class Cleaner {
       for (int k = 0; k < 3; ++k) {
         const Index a = f[k], b = f[(k + 1) % 3];
         const double l = geometry::distance(m_.points[a], m_.points[b]);
-        if (l > best && l > (4.0 / 3.0) * 0.5 * (size_[a] + size_[b]) && !is_border(a, b)) {
+        // Not a chord between two points of one patch border: its midpoint would lie on
+        // their CAD edge (flat triangles once projected onto a straight one).
+        if (l > best && l > (4.0 / 3.0) * 0.5 * (size_[a] + size_[b]) && !is_border(a, b) &&
+            !(on_border_[a] && on_border_[b] && share_border(a, b))) {
           best = l;
           longest = k;
         }
@@ -131,7 +150,8 @@ class Cleaner {
  private:
   geometry::SurfaceMesh& m_;
   std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris_;
-  std::vector<double> size_;  // compute_sizes(), by point
+  std::vector<double> size_;     // compute_sizes(), by point
+  std::vector<char> on_border_;  // compute_sizes(): the point is on a patch border
   std::vector<std::vector<Index>> vertex_tris_;
 
   void rebuild() {
@@ -192,7 +212,9 @@ class Cleaner {
 
   // Flips edge k of t (from corner k to k+1) when both triangles lie in one patch, are
   // flat together, and the flip raises the smaller minimum angle.
-  bool try_flip(Index t, int k) {
+  // `ear`: t is an ear on a patch border (above); the flip is taken whatever the angles,
+  // when the new triangles face as its neighbour does.
+  bool try_flip(Index t, int k, bool ear) {
     const Triangle f = m_.triangles[t];
     const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
     const auto other = across(t, a, b);
@@ -203,6 +225,23 @@ class Cleaner {
     const auto cd = edge_tris_.find(edge_key(c, d));
     if (d == c || (cd != edge_tris_.end() && !cd->second.empty())) return false;
     const Triangle t1{a, d, c}, t2{b, c, d};
+    // A flat triangle (its points on one line) has no normal: its neighbour's stands in.
+    const double longest2 = std::max({geometry::squared_distance(m_.points[a], m_.points[b]),
+                                      geometry::squared_distance(m_.points[b], m_.points[c]),
+                                      geometry::squared_distance(m_.points[c], m_.points[a])});
+    if (!ear && geometry::norm(normal(f)) <= 1e-9 * longest2) {
+      if (!same_side(normal(t1), normal(g)) || !same_side(normal(t2), normal(g))) return false;
+      if (!(std::min(min_angle(t1), min_angle(t2)) > min_angle(f) + 1e-3)) return false;
+      replace(t, t1);
+      replace(u, t2);
+      return true;
+    }
+    if (ear) {
+      if (!same_side(normal(t1), normal(g)) || !same_side(normal(t2), normal(g))) return false;
+      replace(t, t1);
+      replace(u, t2);
+      return true;
+    }
     const Vec3 n_old = normal(f) + normal(g);
     if (!same_side(normal(f), normal(g)) || !same_side(normal(t1), n_old) || !same_side(normal(t2), n_old) ||
         !same_side(normal(t1), normal(t2)))
@@ -215,6 +254,16 @@ class Cleaner {
     return true;
   }
 
+  // Whether border points a and b lie on the border between the same two patches.
+  bool share_border(Index a, Index b) const {
+    std::set<Index> pa, pb;
+    for (Index t : vertex_tris_[a]) pa.insert(m_.patch[t]);
+    for (Index t : vertex_tris_[b]) pb.insert(m_.patch[t]);
+    int common = 0;
+    for (Index p : pa) common += pb.count(p) > 0;
+    return common >= 2;
+  }
+
   // Splits edge k of t (inside one patch) at its midpoint, in both triangles along it.
   bool split_interior_edge(Index t, int k) {
     const Triangle f = m_.triangles[t];
@@ -225,6 +274,7 @@ class Cleaner {
     const Index m = static_cast<Index>(m_.points.size());
     m_.points.push_back(0.5 * (m_.points[a] + m_.points[b]));
     size_.push_back(0.5 * (size_[a] + size_[b]));
+    on_border_.push_back(0);
     vertex_tris_.resize(m_.points.size());
     // t = (a, b, c); u holds b -> a, so u = (b, a, d) up to rotation.
     replace(t, {a, m, c});
@@ -264,6 +314,8 @@ class Cleaner {
     const Vec3 target = old + (step - geometry::dot(step, n) * n);
     double before = M_PI;
     std::vector<Vec3> old_normals;
+    double max_edge2 = 0.0;
+    for (Index w : ring) max_edge2 = std::max(max_edge2, geometry::squared_distance(m_.points[w], old));
     for (Index t : tris) {
       before = std::min(before, min_angle(m_.triangles[t]));
       old_normals.push_back(normal(m_.triangles[t]));
@@ -273,7 +325,10 @@ class Cleaner {
     bool flat = true;
     for (std::size_t i = 0; i < tris.size(); ++i) {
       after = std::min(after, min_angle(m_.triangles[tris[i]]));
-      flat = flat && same_side(normal(m_.triangles[tris[i]]), old_normals[i]);
+      // A triangle that was flat (its points on one line) has no normal of its own: the
+      // point's mean normal stands in for it.
+      const Vec3& reference = geometry::norm(old_normals[i]) > 1e-9 * max_edge2 ? old_normals[i] : n;
+      flat = flat && same_side(normal(m_.triangles[tris[i]]), reference);
     }
     if (flat && after > before + 1e-3) return true;
     m_.points[v] = old;
