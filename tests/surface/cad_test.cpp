@@ -91,7 +91,8 @@ TEST(Cad, BadInput) {
 TEST(Cad, SampleParts) {
   const fs::path dir = fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts";
   for (const auto& [name, faces, volume] :
-       {std::tuple{"bracket.step", 17, 50738.23032}, std::tuple{"housing.step", 11, 45465.12888}}) {
+       {std::tuple{"bracket.step", 17, 50738.23032}, std::tuple{"housing.step", 11, 45465.12888},
+        std::tuple{"gear.step", 38, 7041.554036}, std::tuple{"hub.step", 15, 40961.33653}}) {
     SCOPED_TRACE(name);
     const surface::CadModel model = surface::import_cad(dir / name);
     EXPECT_EQ(model.info().solids, 1);
