@@ -33,6 +33,7 @@ void add_surface(CLI::App& app, Command& run) {
   struct Options {
     std::string input, output;
     surface::TriangulationParams params;
+    double curvature = 0.0;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("MODEL", opt->input, "CAD model (.step .stp .igs .iges .brep)")->required();
@@ -43,8 +44,16 @@ void add_surface(CLI::App& app, Command& run) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--angle", opt->params.angle_deg, "Largest angle between neighbouring normals (degrees)")
       ->check(CLI::Range(1.0, 90.0));
+  cmd->add_option("--min-size", opt->params.min_size, "With --remesh: no face finer than this (model units)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-size", opt->params.max_size, "With --remesh: no face coarser than this (model units)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--curvature", opt->curvature,
+                  "Largest chord deviation as a fraction of the size on curved faces (sets --deflection)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--remesh", opt->params.remesh,
-                "Remesh isotropically to --size with CGAL, CAD borders kept, points back on the CAD (experimental)");
+                "Remesh isotropically to --size with CGAL, faces graded from their borders, CAD borders kept, "
+                "points back on the CAD");
   cmd->callback([&run, opt] {
     run = [opt] {
       if (!geometry::is_surface_format(opt->output))
@@ -52,6 +61,10 @@ void add_surface(CLI::App& app, Command& run) {
                               opt->output + ": the output must be .stl, .obj, .off or .mesh");
       const auto t0 = std::chrono::steady_clock::now();
       const surface::CadModel model = surface::import_cad(opt->input);
+      if (opt->curvature > 0) {
+        const double size = opt->params.size > 0 ? opt->params.size : model.info().box.diagonal() / 25.0;
+        opt->params.deflection = opt->curvature * size;
+      }
       const auto t1 = std::chrono::steady_clock::now();
       const geometry::SurfaceMesh mesh = surface::triangulate(model, opt->params);
       const auto t2 = std::chrono::steady_clock::now();

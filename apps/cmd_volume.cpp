@@ -10,6 +10,7 @@
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/surface/cad.h"
 #include "crackmesh/volume/improve.h"
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/validate.h"
@@ -51,7 +52,10 @@ void add_volume(CLI::App& app, Command& run) {
     bool improve = true;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("SURFACE", opt->input, "Closed surface (.stl .obj .off .mesh), normals out of the solid")->required();
+  cmd->add_option("SURFACE", opt->input,
+                  "Closed surface (.stl .obj .off .mesh), normals out of the solid, or a CAD model (.step .stp .igs "
+                  ".iges .brep), triangulated and remeshed to --size first")
+      ->required();
   cmd->add_option("-o,--output", opt->output, "Tet mesh to write (.msh .vtu .inp .mesh)")->required();
   cmd->add_option("--size", opt->size, "Target edge length inside the volume (model units)")
       ->check(CLI::PositiveNumber);
@@ -65,7 +69,17 @@ void add_volume(CLI::App& app, Command& run) {
       if (!geometry::is_volume_format(opt->output))
         throw geometry::Error(geometry::ErrorCode::UnsupportedFormat,
                               opt->output + ": the output must be .msh, .vtu, .inp or .mesh");
-      const geometry::SurfaceMesh surface = geometry::read_surface(opt->input);
+      // A CAD model is triangulated first (remeshed to --size, as `crackmesh surface --remesh`).
+      geometry::SurfaceMesh surface;
+      if (surface::is_cad_file(opt->input)) {
+        surface::TriangulationParams tp;
+        tp.size = opt->size;
+        tp.max_size = opt->max_size;
+        tp.remesh = true;
+        surface = surface::triangulate(surface::import_cad(opt->input), tp);
+      } else {
+        surface = geometry::read_surface(opt->input);
+      }
       volume::MesherParams params;
       if (opt->size > 0) params.min_size = params.max_size = opt->size;
       if (opt->max_size > 0)

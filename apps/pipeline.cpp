@@ -82,12 +82,6 @@ std::string fmt(const char* format, auto... args) {
   return buffer;
 }
 
-bool is_cad(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e == ".step" || e == ".stp" || e == ".igs" || e == ".iges" || e == ".brep";
-}
-
 // Every output's folder exists (made when missing) and takes a file, before any work.
 void prepare_outputs(const Scenario& s) {
   std::vector<std::pair<std::filesystem::path, std::string>> files;
@@ -241,7 +235,7 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
     if (s.model.primitive) {
       cad = surface::make_primitive(*s.model.primitive);
       sum.model = s.model.primitive_name + " primitive";
-    } else if (is_cad(s.model.file)) {
+    } else if (surface::is_cad_file(s.model.file)) {
       cad = surface::import_cad(s.model.file);
       sum.model = s.model.file.string();
     } else {
@@ -269,8 +263,8 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
     tp.deflection = s.mesh.curvature > 0 ? s.mesh.curvature * s.mesh.size : 0.0;
     tp.remesh = true;  // the scenario's sizes are edge lengths, which only remeshing controls
     tp.face_sizes = s.mesh.face_sizes;
-    if (s.mesh.min_size > 0)
-      for (auto& [id, h] : tp.face_sizes) h = std::max(h, s.mesh.min_size);
+    tp.min_size = s.mesh.min_size;
+    tp.max_size = s.mesh.max_size;
     surface = surface::triangulate(*cad, tp);
     return fmt("%zu points, %zu triangles (size %g)", surface.points.size(), surface.triangles.size(), s.mesh.size);
   });

@@ -134,6 +134,11 @@ void adopt_shape(CadModel& model, TopoDS_Shape shape) {
   info.box.extend({x1, y1, z1});
 }
 
+bool is_cad_file(const std::filesystem::path& path) {
+  const std::string e = lower_extension(path);
+  return e == ".step" || e == ".stp" || e == ".igs" || e == ".iges" || e == ".brep";
+}
+
 CadModel import_cad(const std::filesystem::path& path) {
   silence_occt();
   const std::string p = path.string();
@@ -250,7 +255,9 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   silence_occt();
   const CadInfo& info = model.info();
   const TopoDS_Shape& shape = model.impl().shape;
-  const double size = params.size > 0 ? params.size : info.box.diagonal() / 25.0;
+  double size = params.size > 0 ? params.size : info.box.diagonal() / 25.0;
+  if (params.max_size > 0) size = std::min(size, params.max_size);
+  if (params.min_size > 0) size = std::max(size, params.min_size);
   const double deflection = params.deflection > 0 ? params.deflection : size / 10.0;
   for (const auto& [id, h] : params.face_sizes) {
     if (id < 1 || id > info.faces)
@@ -381,8 +388,11 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     const double limit = patch_size.count(id) ? patch_size[id] : HUGE_VAL;
     patch_size[id] = std::min(h, limit);
   }
-  for (auto& [id, h] : patch_size)
+  for (auto& [id, h] : patch_size) {
     if (!params.face_sizes.count(id)) h = std::min(h, size);
+    if (params.min_size > 0) h = std::max(h, params.min_size);
+    if (params.max_size > 0) h = std::min(h, params.max_size);
+  }
   geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
   clean_up_triangles(remeshed, patch_size, size);
   project_onto_cad(model, remeshed);

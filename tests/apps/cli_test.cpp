@@ -1,7 +1,9 @@
 // The crackmesh command: exit codes, messages, JSON output, no partial files, and
 // agreement of `crackmesh quality` with the independent checker shared/tools/meshcheck.py.
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/quality.h"
@@ -25,8 +27,9 @@ geometry::TetMesh box_with_slivers() {
   geometry::TetMesh m = samples::structured_box(p);
   // Append bad elements so every statistic is exercised: a sliver, a needle, an inverted tet.
   const geometry::Index n = m.nb_points();
-  m.points.insert(m.points.end(), {{0, 0, 2}, {1, 0, 2.01}, {1, 1, 2}, {0, 1, 2.01}, {0.5, 0.5, 2.3}, {0.5, 0.5, 4},
-                                    {0.02, 0, 2}, {0, 0.02, 2}});
+  m.points.insert(
+      m.points.end(),
+      {{0, 0, 2}, {1, 0, 2.01}, {1, 1, 2}, {0, 1, 2.01}, {0.5, 0.5, 2.3}, {0.5, 0.5, 4}, {0.02, 0, 2}, {0, 0.02, 2}});
   m.tets.push_back({n, n + 1, n + 2, n + 3});
   m.tets.push_back({n, n + 6, n + 7, n + 5});
   m.tets.push_back({n, n + 2, n + 1, n + 4});
@@ -123,7 +126,7 @@ TEST(Cli, ConvertWritesNothingOnFailure) {
   geometry::write_volume(m, d / "inverted.mesh");
   auto r = run_command(BIN + " convert " + (d / "inverted.mesh").string() + " " + (d / "out.msh").string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("tet 0 (") , std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tet 0 ("), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(d / "out.msh"));
   r = run_command(BIN + " convert " + (d / "inverted.mesh").string() + " " + (d / "no" / "out.msh").string());
   EXPECT_EQ(r.exit_code, 1);
@@ -158,6 +161,24 @@ TEST(Cli, VolumeMeshesValidatesAndWrites) {
   // improve on an existing mesh keeps it valid
   const auto i = run_command(BIN + " improve " + out + " -o " + (d / "again.vtu").string());
   EXPECT_EQ(i.exit_code, 0) << i.output;
+}
+
+// A CAD model goes straight to `crackmesh volume` (triangulated and remeshed first), and
+// `crackmesh surface` takes the size bounds and the curvature ratio.
+TEST(Cli, VolumeAndSurfaceTakeCadModels) {
+  TempDir d;
+  const std::string hub = std::string(CRACKMESH_SOURCE_DIR) + "/samples/parts/hub.step";
+  const auto r = run_command(BIN + " volume " + hub + " -o " + (d / "hub.msh").string() + " --size 4");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto mesh = geometry::read_volume(d / "hub.msh");
+  EXPECT_NEAR(geometry::quality_stats(mesh).volume, 40961.33653, 0.01 * 40961.33653);
+  std::set<std::string> names;
+  for (const auto& [id, name] : mesh.patch_names) names.insert(name);
+  EXPECT_EQ(names.size(), 15u);  // one per CAD face
+  const auto s = run_command(BIN + " surface " + hub + " -o " + (d / "hub.off").string() +
+                             " --remesh --size 4 --min-size 2 --max-size 5 --curvature 0.05");
+  EXPECT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_EQ(run_command(BIN + " surface " + hub + " -o x.off --min-size -1").exit_code, 2);
 }
 
 TEST(Cli, VolumeRefusesABadSurfaceAndWritesNothing) {

@@ -20,10 +20,10 @@ namespace crackmesh::surface {
 
 struct CadInfo {
   std::string path;
-  std::string units;        // the file's length unit as it declares it ("mm" when unknown)
+  std::string units;  // the file's length unit as it declares it ("mm" when unknown)
   int solids = 0, shells = 0, faces = 0, edges = 0;
-  geometry::Box3 box;       // model units
-  double volume = 0.0;      // sum of the solids' volumes (BRepGProp), model units^3
+  geometry::Box3 box;   // model units
+  double volume = 0.0;  // sum of the solids' volumes (BRepGProp), model units^3
   // Names of CAD faces by id (primitives name theirs: x_min, top, load_holes, ...); a face
   // without a name is "face_<id>" in meshes. Several faces may share a name.
   std::map<int, std::string> face_names;
@@ -46,6 +46,9 @@ class CadModel {
   std::unique_ptr<Impl> impl_;
 };
 
+// True when the extension names a CAD format import_cad reads.
+bool is_cad_file(const std::filesystem::path& path);
+
 // Throws geometry::Error: FileNotFound, UnsupportedFormat (extension), FileFormat (the
 // reader fails, or the file holds no solid and sewing cannot close its faces into one,
 // or a solid has zero volume), naming the file.
@@ -55,8 +58,8 @@ CadModel import_cad(const std::filesystem::path& path);
 struct Primitive {
   enum class Kind { Box, Cylinder, CtSpecimen };
   Kind kind = Kind::Box;
-  geometry::Vec3 size;         // Box: edge lengths along x, y, z; corner at the origin
-  double radius = 0.0;         // Cylinder: axis z, base centred at the origin
+  geometry::Vec3 size;  // Box: edge lengths along x, y, z; corner at the origin
+  double radius = 0.0;  // Cylinder: axis z, base centred at the origin
   double height = 0.0;
   // CtSpecimen (ASTM E399 compact tension, proportions of width W): body 1.25W (x) by
   // 1.2W (y) by the thickness B (z), load line at x = 0, the back face at x = W, two load
@@ -78,6 +81,8 @@ struct TriangulationParams {
   double size = 0.0;        // target edge length (model units); 0: bounding-box diagonal / 25
   double deflection = 0.0;  // largest chord deviation (model units); 0: size / 10
   double angle_deg = 20.0;  // largest angle between neighbouring normals on curved faces
+  // With remesh: bounds on every face's size (curvature-limited, per-face or global); 0: none.
+  double min_size = 0.0, max_size = 0.0;
   // Isotropic remeshing to `size` (per face no coarser than the curvature allows, CAD
   // borders kept), points put back on the CAD faces and edges. Experimental: on some parts
   // the projection leaves self-intersections, hence off by default.
