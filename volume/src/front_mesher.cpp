@@ -259,10 +259,13 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   const Index ctv[4] = {canon(a), canon(b), canon(c), canon(p)};
   for (const NearFace& f : near_faces_) {
     if (f.id == base || !f.box.overlaps(fbox)) continue;
-    const FaceKey k = key_of(f.v[0], f.v[1], f.v[2]);
+    // Only a face through p can be one the tet closes (all three new faces hold p).
     int closing = -1;
-    for (int i = 0; i < 3; ++i)
-      if (k == fresh_key[i]) closing = i;
+    if (f.v[0] == p || f.v[1] == p || f.v[2] == p) {
+      const FaceKey k = key_of(f.v[0], f.v[1], f.v[2]);
+      for (int i = 0; i < 3; ++i)
+        if (k == fresh_key[i]) closing = i;
+    }
     if (closing >= 0) {
       // A face the tet would close: the tet must lie on its open side.
       if (geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[opposite[closing]]) <= 0) return false;
