@@ -7,6 +7,7 @@
 // faces are never removed; an operation never mixes regions.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <unordered_set>
 #include <vector>
@@ -39,12 +40,12 @@ class Improver {
   bool is_boundary_face(Index a, Index b, Index c) const;
 
   // ---- Operations (one file each) ----
-  bool smooth_laplacian(Index v);        // smoothing.cpp
-  bool smooth_optimise(Index v);         // smoothing.cpp
-  bool remove_edge(Index a, Index b);    // edge_removal.cpp
-  bool flip_face(Index t, int local);    // edge_removal.cpp
-  bool refill_cavity(Index t);           // cavity_refill.cpp
-  double ball_min_quality(Index v, const Vec3& at, bool& valid) const;
+  bool smooth_laplacian(Index v);      // smoothing.cpp
+  bool smooth_optimise(Index v);       // smoothing.cpp
+  bool remove_edge(Index a, Index b);  // edge_removal.cpp
+  bool flip_face(Index t, int local);  // edge_removal.cpp
+  bool refill_cavity(Index t);         // cavity_refill.cpp
+  double ball_min_quality(Index v, const Vec3& at, bool& valid, double stop_below = -HUGE_VAL) const;
   double ball_min_cached(Index v) const;
   void move_point(Index v, const Vec3& to);
 
@@ -53,7 +54,10 @@ class Improver {
   ImproveStats& stats_;
   Index nb_original_points_;  // points kept whatever happens (inserted ones may go)
   std::vector<char> alive_;
-  std::vector<float> tet_quality_;  // radius ratio of each tet, kept current
+  std::vector<float> tet_quality_;                  // radius ratio of each tet, kept current
+  mutable std::vector<float> ball_quality_;         // ball_min_quality(): the last complete evaluation,
+  mutable Index ball_vertex_ = geometry::NO_INDEX;  // of this point
+  mutable Vec3 ball_at_;                            // moved here
   std::vector<std::vector<Index>> point_tets_;
   std::vector<char> fixed_;
   struct TripleHash {

@@ -10,11 +10,16 @@
 namespace crackmesh::volume::detail {
 
 // The worst radius ratio of v's tets with v moved to `at`; valid is false when one of
-// them would not be positively oriented (exact test).
-double Improver::ball_min_quality(Index v, const Vec3& at, bool& valid) const {
+// them would not be positively oriented (exact test). Stops early, returning a value
+// below `stop_below`, as soon as one tet is that bad (the caller then rejects the move);
+// a complete evaluation leaves each tet's quality in ball_quality_, in point_tets_ order.
+double Improver::ball_min_quality(Index v, const Vec3& at, bool& valid, double stop_below) const {
   const auto& P = mesh_.points;
   double worst = HUGE_VAL;
   valid = true;
+  ball_quality_.clear();
+  ball_vertex_ = v;
+  ball_at_ = at;
   for (Index t : point_tets_[v]) {
     Vec3 q[4];
     for (int i = 0; i < 4; ++i) q[i] = mesh_.tets[t][i] == v ? at : P[mesh_.tets[t][i]];
@@ -22,7 +27,13 @@ double Improver::ball_min_quality(Index v, const Vec3& at, bool& valid) const {
       valid = false;
       return 0.0;
     }
-    worst = std::min(worst, geometry::radius_ratio(q[0], q[1], q[2], q[3]));
+    const double alpha = geometry::radius_ratio(q[0], q[1], q[2], q[3]);
+    ball_quality_.push_back(static_cast<float>(alpha));
+    worst = std::min(worst, alpha);
+    if (worst < stop_below) {
+      ball_quality_.clear();
+      return worst;
+    }
   }
   return worst;
 }
@@ -33,9 +44,13 @@ double Improver::ball_min_cached(Index v) const {
   return worst;
 }
 
+// Moves v to `to`, just evaluated completely by ball_min_quality (its qualities are reused).
 void Improver::move_point(Index v, const Vec3& to) {
   mesh_.points[v] = to;
-  for (Index t : point_tets_[v]) tet_quality_[t] = static_cast<float>(quality(mesh_.tets[t]));
+  const auto& tets = point_tets_[v];
+  const bool cached = ball_vertex_ == v && ball_at_ == to && ball_quality_.size() == tets.size();
+  for (std::size_t k = 0; k < tets.size(); ++k)
+    tet_quality_[tets[k]] = cached ? ball_quality_[k] : static_cast<float>(quality(mesh_.tets[tets[k]]));
 }
 
 bool Improver::smooth_laplacian(Index v) {
@@ -55,8 +70,9 @@ bool Improver::smooth_laplacian(Index v) {
   if (count == 0) return false;
   const Vec3 target = P[v] + params_.phi * (sum / static_cast<double>(count) - P[v]);
   bool valid;
-  const double after = ball_min_quality(v, target, valid);
-  if (!valid || after < std::min(before, params_.floor_alpha)) return false;
+  const double floor = std::min(before, params_.floor_alpha);
+  const double after = ball_min_quality(v, target, valid, floor);
+  if (!valid || after < floor) return false;
   move_point(v, target);
   return true;
 }
@@ -83,7 +99,7 @@ bool Improver::smooth_optimise(Index v) {
     bool improved = false;
     for (const Vec3& d : dirs) {
       const Vec3 trial = best + step * d;
-      const double q = ball_min_quality(v, trial, valid);
+      const double q = ball_min_quality(v, trial, valid, std::nextafter(best_q, HUGE_VAL));
       if (valid && q > best_q) {
         best_q = q;
         best = trial;
@@ -93,6 +109,7 @@ bool Improver::smooth_optimise(Index v) {
     if (!improved) step *= 0.5;
   }
   if (best_q <= start_q) return false;
+  ball_min_quality(v, best, valid);  // complete, for move_point
   move_point(v, best);
   ++stats_.optimisation_moves;
   return true;
