@@ -51,7 +51,10 @@ class Cleaner {
         else
           inner = k;
       }
-      if (border == 2 && try_flip(t, inner, true)) {
+      // Only when the ear's middle point lies inside one CAD edge (two patches around it):
+      // then its two border edges are pieces of that edge.
+      const Index middle = m_.triangles[t][(inner + 2) % 3];
+      if (border == 2 && patches_around(middle) == 2 && try_flip(t, inner, true)) {
         ++changes;
         continue;
       }
@@ -252,6 +255,12 @@ class Cleaner {
     replace(t, t1);
     replace(u, t2);
     return true;
+  }
+
+  int patches_around(Index v) const {
+    std::set<Index> p;
+    for (Index t : vertex_tris_[v]) p.insert(m_.patch[t]);
+    return static_cast<int>(p.size());
   }
 
   // Whether border points a and b lie on the border between the same two patches.
