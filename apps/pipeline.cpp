@@ -340,7 +340,12 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
     return fmt("boundary kept exactly, all tets positive, volume error %.2e%s", report.relative_volume_error,
                has_cracks ? ", every crack opens (no tet joins its sides)" : "");
   });
-  if (has_cracks) sum.cracks = crack_summaries(s, cracked, mesh);
+  if (has_cracks) {
+    sum.cracks = crack_summaries(s, cracked, mesh);
+    // Each front as a named polyline (a curve in .msh, an ordered node set in .inp).
+    for (std::size_t k = 0; k < cracked.fronts.size(); ++k)
+      mesh.lines.push_back({cracked.crack_names[k] + "_front", cracked.fronts[k].points, cracked.fronts[k].closed});
+  }
   sum.points = mesh.nb_points();
   sum.tets = mesh.nb_tets();
   sum.regions = mesh.region.empty() ? 0 : *std::max_element(mesh.region.begin(), mesh.region.end()) + 1;

@@ -1,5 +1,6 @@
 // Abaqus / CalculiX input deck (.inp): *NODE, *ELEMENT TYPE=C3D4 with an ELSET per
-// region, an NSET per region and per patch, and a *SURFACE TYPE=ELEMENT per patch
+// region, an NSET per region and per patch, a *SURFACE TYPE=ELEMENT per patch, and an
+// ordered NSET per polyline (crack front), marked "** crackmesh line closed|open"
 // (element, face label). Comment lines "** crackmesh region <id>" and
 // "** crackmesh patch <id>" before a set carry the ids back to the reader.
 //
@@ -122,8 +123,8 @@ void write_inp(const TetMesh& mesh, const std::filesystem::path& path) {
       }
     }
     if (!found)
-      throw Error(ErrorCode::InvalidMesh, path.string() + ": boundary triangle " + std::to_string(b) +
-                                              " is not an outward face of any tet");
+      throw Error(ErrorCode::InvalidMesh,
+                  path.string() + ": boundary triangle " + std::to_string(b) + " is not an outward face of any tet");
     for (Index v : tri) patch_nodes[mesh.boundary_patch[b]].push_back(v);
   }
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
@@ -168,6 +169,11 @@ void write_inp(const TetMesh& mesh, const std::filesystem::path& path) {
     out << "*SURFACE, NAME=" << name << ", TYPE=ELEMENT\n";
     for (const auto& [t, f] : list) out << t + 1 << ", S" << LABEL_OF_FACE[f] << '\n';
   }
+  for (const PolyLine& line : mesh.lines) {
+    out << "** crackmesh line " << (line.closed ? "closed" : "open") << '\n';
+    out << "*NSET, NSET=" << line.name << '\n';
+    write_id_list(out, line.points);
+  }
   out.commit();
 }
 
@@ -196,7 +202,8 @@ TetMesh read_inp(const std::filesystem::path& path) {
     return v;
   };
 
-  enum class Block { None, Node, Element, Surface, Elset, Skip };
+  enum class Block { None, Node, Element, Surface, Elset, Line, Skip };
+  std::optional<bool> pending_line;  // "** crackmesh line closed|open" before its *NSET
   Block block = Block::None;
   std::vector<std::pair<std::int64_t, Vec3>> nodes;
   struct RawTet {
@@ -213,6 +220,8 @@ TetMesh read_inp(const std::filesystem::path& path) {
     int line;
   };
   std::vector<RawFace> surface_faces;
+  std::vector<PolyLine> mesh_lines;
+  std::vector<std::vector<std::pair<std::int64_t, int>>> line_nodes;  // (node id, line number) per line
   std::map<std::string, std::vector<std::int64_t>> elsets;
   std::string current_elset;
   io_detail::LabelIds region_ids("region"), patch_ids("patch");
@@ -231,9 +240,11 @@ TetMesh read_inp(const std::filesystem::path& path) {
     if (line.empty()) continue;
     if (line.substr(0, 2) == "**") {
       const std::string_view c = trim(line.substr(2));
+      if (c.substr(0, 15) == "crackmesh line ") pending_line = trim(c.substr(15)) == "closed";
       for (const auto& [prefix, slot] : {std::pair{std::string_view("crackmesh region "), &pending_region},
                                          std::pair{std::string_view("crackmesh patch "), &pending_patch}}) {
-        if (c.substr(0, prefix.size()) == prefix) *slot = static_cast<Index>(parse_int(trim(c.substr(prefix.size())), "the id"));
+        if (c.substr(0, prefix.size()) == prefix)
+          *slot = static_cast<Index>(parse_int(trim(c.substr(prefix.size())), "the id"));
       }
       continue;
     }
@@ -252,9 +263,8 @@ TetMesh read_inp(const std::filesystem::path& path) {
       } else if (keyword == "ELEMENT") {
         const std::string type = upper(options["TYPE"]);
         if (type != "C3D4") {
-          throw Error(ErrorCode::UnsupportedFormat,
-                      p + ":" + std::to_string(line_no) + ": element type " + io_detail::quoted(type) +
-                          " is not supported (only C3D4)");
+          throw Error(ErrorCode::UnsupportedFormat, p + ":" + std::to_string(line_no) + ": element type " +
+                                                        io_detail::quoted(type) + " is not supported (only C3D4)");
         }
         block = Block::Element;
         current_elset = options["ELSET"];
@@ -275,6 +285,12 @@ TetMesh read_inp(const std::filesystem::path& path) {
             patch_names[*pending_patch] = name;
         }
       }
+      if (keyword == "NSET" && pending_line) {
+        block = Block::Line;
+        mesh_lines.push_back({options["NSET"], {}, *pending_line});
+        line_nodes.emplace_back();
+      }
+      pending_line.reset();
       pending_region.reset();
       if (keyword != "NSET") pending_patch.reset();
       continue;
@@ -316,8 +332,15 @@ TetMesh read_inp(const std::filesystem::path& path) {
         surface_faces.push_back({std::string(fields[0]), label[1] - '1', current_patch, line_no});
         break;
       }
-      case Block::None: fail("data line before any keyword");
-      case Block::Skip: break;
+      case Block::None:
+        fail("data line before any keyword");
+      case Block::Line: {
+        for (std::string_view f : fields)
+          if (!f.empty()) line_nodes.back().push_back({parse_int(f, "a node id"), line_no});
+        break;
+      }
+      case Block::Skip:
+        break;
     }
   }
 
@@ -369,6 +392,17 @@ TetMesh read_inp(const std::filesystem::path& path) {
       mesh.boundary_patch.push_back(f.patch);
     }
   }
+  for (std::size_t l = 0; l < mesh_lines.size(); ++l) {
+    for (const auto& [node, at] : line_nodes[l]) {
+      const auto it = node_index.find(node);
+      if (it == node_index.end()) {
+        line_no = at;
+        fail("line " + mesh_lines[l].name + " uses node " + std::to_string(node) + ", which is not defined");
+      }
+      mesh_lines[l].points.push_back(it->second);
+    }
+  }
+  mesh.lines = std::move(mesh_lines);
   mesh.region_names = std::move(region_names);
   mesh.patch_names = std::move(patch_names);
   return mesh;

@@ -2,6 +2,8 @@
 // the volume entity and physical group r + 1 (physical tags must be positive). Nodes are
 // classified on the entity of their first boundary triangle, else of their first tet.
 // Element blocks follow runs of equal patch / region, so element order is kept exactly.
+// Polylines (TetMesh::lines) are curve entities and dimension-1 physical groups of line
+// elements, after the tets.
 #include <algorithm>
 #include <map>
 #include <unordered_map>
@@ -82,11 +84,20 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path) {
 
   io_detail::FileWriter out(path);
   out << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
-  out << "$PhysicalNames\n" << patches.size() + regions.size() << '\n';
+  const std::size_t nb_lines = mesh.lines.size();
+  out << "$PhysicalNames\n" << nb_lines + patches.size() + regions.size() << '\n';
+  for (std::size_t l = 0; l < nb_lines; ++l) out << "1 " << l + 1 << " \"" << mesh.lines[l].name << "\"\n";
   for (Index p : patches) out << "2 " << p + 1 << " \"" << patch_name(mesh.patch_names, p, "patch") << "\"\n";
   for (Index r : regions) out << "3 " << r + 1 << " \"" << patch_name(mesh.region_names, r, "region") << "\"\n";
   out << "$EndPhysicalNames\n";
-  out << "$Entities\n0 0 " << patches.size() << ' ' << regions.size() << '\n';
+  out << "$Entities\n0 " << nb_lines << ' ' << patches.size() << ' ' << regions.size() << '\n';
+  for (std::size_t l = 0; l < nb_lines; ++l) {
+    Box3 box;
+    for (Index v : mesh.lines[l].points) box.extend(P[v]);
+    out << l + 1 << ' ';
+    write_bbox(out, box);
+    out << " 1 " << l + 1 << " 0\n";
+  }
   for (Index p : patches) {
     out << p + 1 << ' ';
     write_bbox(out, boxes[{2, p + 1}]);
@@ -121,8 +132,14 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path) {
     tet_runs.push_back({t, e});
     t = e;
   }
-  const std::size_t nb_elements = mesh.boundary.size() + mesh.tets.size();
-  out << "$Elements\n" << tri_runs.size() + tet_runs.size() << ' ' << nb_elements << " 1 " << nb_elements << '\n';
+  std::size_t nb_segments = 0;
+  auto segments = [](const PolyLine& l) {
+    return l.points.size() < 2 ? std::size_t{0} : l.points.size() - (l.closed ? 0 : 1);
+  };
+  for (const PolyLine& l : mesh.lines) nb_segments += segments(l);
+  const std::size_t nb_elements = mesh.boundary.size() + mesh.tets.size() + nb_segments;
+  out << "$Elements\n"
+      << tri_runs.size() + tet_runs.size() + nb_lines << ' ' << nb_elements << " 1 " << nb_elements << '\n';
   std::int64_t tag = 1;
   for (const auto& [b, e] : tri_runs) {
     out << "2 " << mesh.boundary_patch[b] + 1 << " 2 " << e - b << '\n';
@@ -138,6 +155,13 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path) {
       out << tag++ << ' ' << k[0] + 1 << ' ' << k[1] + 1 << ' ' << k[2] + 1 << ' ' << k[3] + 1 << '\n';
     }
   }
+  for (std::size_t l = 0; l < nb_lines; ++l) {
+    const PolyLine& line = mesh.lines[l];
+    const std::size_t n = segments(line);
+    out << "1 " << l + 1 << " 1 " << n << '\n';
+    for (std::size_t k = 0; k < n; ++k)
+      out << tag++ << ' ' << line.points[k] + 1 << ' ' << line.points[(k + 1) % line.points.size()] + 1 << '\n';
+  }
   out << "$EndElements\n";
   out.commit();
 }
@@ -147,9 +171,10 @@ TetMesh read_msh(const std::filesystem::path& path) {
   if (text.empty()) throw Error(ErrorCode::FileFormat, path.string() + ": empty file");
   TextReader in(path, std::move(text), '\0');
   TetMesh mesh;
-  std::map<std::pair<int, Index>, std::string> physical_names;  // (dim, tag) -> name
-  std::map<EntityKey, Index> entity_physical;                    // entity -> first physical tag
-  std::unordered_map<std::int64_t, Index> node_index;            // node tag -> point id
+  std::map<std::pair<int, Index>, std::string> physical_names;       // (dim, tag) -> name
+  std::map<EntityKey, Index> entity_physical;                        // entity -> first physical tag
+  std::unordered_map<std::int64_t, Index> node_index;                // node tag -> point id
+  std::map<Index, std::vector<std::array<Index, 2>>> line_segments;  // curve id -> its segments, in order
   bool have_format = false, have_nodes = false;
 
   auto id_of_entity = [&](int dim, Index tag) {
@@ -166,8 +191,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
       const std::int64_t file_type = in.expect_int("the file type");
       in.expect_int("the data size");
       if (version != "4.1")
-        throw Error(ErrorCode::UnsupportedFormat, path.string() + ":" + std::to_string(in.line()) +
-                                                      ": MSH version " + std::string(version) +
+        throw Error(ErrorCode::UnsupportedFormat, path.string() + ":" + std::to_string(in.line()) + ": MSH version " +
+                                                      std::string(version) +
                                                       " is not supported (only 4.1; gmsh -format msh41 converts)");
       if (file_type != 0)
         throw Error(ErrorCode::UnsupportedFormat,
@@ -230,7 +255,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
                 std::to_string(nodes.size()));
       std::stable_sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       for (const auto& [tag, p] : nodes) {
-        if (!node_index.emplace(tag, mesh.nb_points()).second) in.fail("node tag " + std::to_string(tag) + " appears twice");
+        if (!node_index.emplace(tag, mesh.nb_points()).second)
+          in.fail("node tag " + std::to_string(tag) + " appears twice");
         mesh.points.push_back(p);
       }
       expect_end(in, section);
@@ -249,10 +275,18 @@ TetMesh read_msh(const std::filesystem::path& path) {
         const std::int64_t n = in.expect_int_in("the block element count", 0, total);
         int nodes_per;
         switch (type) {
-          case 15: nodes_per = 1; break;  // point
-          case 1: nodes_per = 2; break;   // line
-          case 2: nodes_per = 3; break;   // triangle
-          case 4: nodes_per = 4; break;   // tetrahedron
+          case 15:
+            nodes_per = 1;
+            break;  // point
+          case 1:
+            nodes_per = 2;
+            break;  // line
+          case 2:
+            nodes_per = 3;
+            break;  // triangle
+          case 4:
+            nodes_per = 4;
+            break;  // tetrahedron
           default:
             in.fail("element type " + std::to_string(type) +
                     " is not supported (points, lines, 3-node triangles and 4-node tetrahedra are)");
@@ -264,10 +298,13 @@ TetMesh read_msh(const std::filesystem::path& path) {
           for (int j = 0; j < nodes_per; ++j) {
             const std::int64_t tag = in.expect_int("a node tag");
             const auto it = node_index.find(tag);
-            if (it == node_index.end()) in.fail("element uses node " + std::to_string(tag) + ", which $Nodes does not define");
+            if (it == node_index.end())
+              in.fail("element uses node " + std::to_string(tag) + ", which $Nodes does not define");
             ids[j] = it->second;
           }
-          if (type == 2) {
+          if (type == 1 && dim == 1) {
+            line_segments[id].push_back({ids[0], ids[1]});
+          } else if (type == 2) {
             mesh.boundary.push_back({ids[0], ids[1], ids[2]});
             mesh.boundary_patch.push_back(id);
           } else if (type == 4) {
@@ -278,7 +315,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
         seen += n;
       }
       if (seen != total)
-        in.fail("$Elements declares " + std::to_string(total) + " elements but its blocks hold " + std::to_string(seen));
+        in.fail("$Elements declares " + std::to_string(total) + " elements but its blocks hold " +
+                std::to_string(seen));
       expect_end(in, section);
     } else {
       skip_section(in, section);
@@ -286,6 +324,24 @@ TetMesh read_msh(const std::filesystem::path& path) {
   }
   if (!have_format) throw Error(ErrorCode::FileFormat, path.string() + ": no $MeshFormat section");
   if (mesh.tets.empty()) throw Error(ErrorCode::FileFormat, path.string() + ": contains no tetrahedra");
+  // Curves: polylines from consecutive segments (closed when the last ends at the first).
+  for (const auto& [id, segs] : line_segments) {
+    PolyLine line;
+    const auto it = physical_names.find({1, id + 1});
+    line.name = it != physical_names.end() ? it->second : "line_" + std::to_string(id);
+    line.points.push_back(segs.front()[0]);
+    for (std::size_t k = 0; k < segs.size(); ++k) {
+      if (segs[k][0] != line.points.back())
+        throw Error(ErrorCode::FileFormat,
+                    path.string() + ": the line elements of curve " + line.name + " do not follow each other");
+      line.points.push_back(segs[k][1]);
+    }
+    if (line.points.size() > 2 && line.points.back() == line.points.front()) {
+      line.points.pop_back();
+      line.closed = true;
+    }
+    mesh.lines.push_back(std::move(line));
+  }
   for (const auto& [key, name] : physical_names) {
     const auto [dim, tag] = key;
     if (dim == 2 && name != "patch_" + std::to_string(tag - 1)) mesh.patch_names[tag - 1] = name;

@@ -398,6 +398,11 @@ TEST(Pipeline, PennyCrackScenario) {
   std::set<std::string> names;
   for (const auto& [id, name] : mesh.patch_names) names.insert(name);
   EXPECT_TRUE(names.count("p1_upper") && names.count("p1_lower"));
+  // The front is a closed curve named p1_front through as many points as the summary says.
+  ASSERT_EQ(mesh.lines.size(), 1u);
+  EXPECT_EQ(mesh.lines[0].name, "p1_front");
+  EXPECT_TRUE(mesh.lines[0].closed);
+  EXPECT_EQ(static_cast<std::int64_t>(mesh.lines[0].points.size()), c.front_points);
   // Twins survive the file: two points at each crack position off the front.
   std::map<std::tuple<double, double, double>, int> at;
   for (const auto& p : mesh.points) ++at[{p.x, p.y, p.z}];

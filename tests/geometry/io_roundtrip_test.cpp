@@ -26,6 +26,9 @@ TetMesh jittered_box() {
   for (std::size_t t = 0; t < m.tets.size(); ++t) m.region[t] = (t / 7) % 2;
   m.patch_names = {{0, "x_min"}, {5, "z_max"}};
   m.region_names = {{1, "inclusion"}};
+  // Polylines (crack fronts): a closed one and an open one, through boundary points.
+  m.lines = {{"front_a", {m.boundary[0][0], m.boundary[0][1], m.boundary[0][2], m.boundary[3][1]}, true},
+             {"front_b", {m.boundary[5][2], m.boundary[7][0], m.boundary[9][1]}, false}};
   return m;
 }
 
@@ -68,6 +71,7 @@ TEST(VolumeRoundTrip, Msh) {
   expect_same_volume(m, r, true);
   EXPECT_EQ(r.patch_names, m.patch_names);
   EXPECT_EQ(r.region_names, m.region_names);
+  EXPECT_EQ(r.lines, m.lines);
 }
 
 TEST(VolumeRoundTrip, Vtu) {
@@ -85,6 +89,7 @@ TEST(VolumeRoundTrip, Inp) {
   expect_same_volume(m, r, false);
   EXPECT_EQ(r.patch_names, m.patch_names);
   EXPECT_EQ(r.region_names, m.region_names);
+  EXPECT_EQ(r.lines, m.lines);
 }
 
 TEST(VolumeRoundTrip, Medit) {

@@ -55,6 +55,15 @@ struct SurfaceMesh {
   Index nb_triangles() const { return static_cast<Index>(triangles.size()); }
 };
 
+// A named polyline through mesh points (a crack front): its points in order, closed when
+// the last joins the first.
+struct PolyLine {
+  std::string name;
+  std::vector<Index> points;
+  bool closed = false;
+  bool operator==(const PolyLine&) const = default;
+};
+
 // A tetrahedral mesh with the boundary triangles it conforms to.
 //   points         n by 3 coordinates
 //   tets           k by 4 point ids, positive orientation (see the diagram above)
@@ -62,6 +71,8 @@ struct SurfaceMesh {
 //   boundary       m by 3 point ids, outward wound, the input surface's triangles
 //   boundary_patch m patch ids >= 0
 //   patch_names, region_names  optional names, used for physical groups and sets
+//   lines          optional named polylines (crack fronts): curves with line elements in
+//                  .msh, ordered node sets in .inp; .vtu and .mesh do not carry them
 struct TetMesh {
   std::vector<Vec3> points;
   std::vector<Tet> tets;
@@ -70,6 +81,7 @@ struct TetMesh {
   std::vector<Index> boundary_patch;
   std::map<Index, std::string> patch_names;
   std::map<Index, std::string> region_names;
+  std::vector<PolyLine> lines;
 
   Index nb_points() const { return static_cast<Index>(points.size()); }
   Index nb_tets() const { return static_cast<Index>(tets.size()); }
