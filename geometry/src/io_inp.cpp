@@ -203,7 +203,7 @@ TetMesh read_inp(const std::filesystem::path& path) {
   };
 
   enum class Block { None, Node, Element, Surface, Elset, Line, Skip };
-  std::optional<bool> pending_line;  // "** crackmesh line closed|open" before its *NSET
+  int pending_line = -1;  // "** crackmesh line closed|open" before its *NSET: 1 closed, 0 open, -1 none
   Block block = Block::None;
   std::vector<std::pair<std::int64_t, Vec3>> nodes;
   struct RawTet {
@@ -240,7 +240,7 @@ TetMesh read_inp(const std::filesystem::path& path) {
     if (line.empty()) continue;
     if (line.substr(0, 2) == "**") {
       const std::string_view c = trim(line.substr(2));
-      if (c.substr(0, 15) == "crackmesh line ") pending_line = trim(c.substr(15)) == "closed";
+      if (c.substr(0, 15) == "crackmesh line ") pending_line = trim(c.substr(15)) == "closed" ? 1 : 0;
       for (const auto& [prefix, slot] : {std::pair{std::string_view("crackmesh region "), &pending_region},
                                          std::pair{std::string_view("crackmesh patch "), &pending_patch}}) {
         if (c.substr(0, prefix.size()) == prefix)
@@ -285,12 +285,12 @@ TetMesh read_inp(const std::filesystem::path& path) {
             patch_names[*pending_patch] = name;
         }
       }
-      if (keyword == "NSET" && pending_line) {
+      if (keyword == "NSET" && pending_line >= 0) {
         block = Block::Line;
-        mesh_lines.push_back({options["NSET"], {}, *pending_line});
+        mesh_lines.push_back({options["NSET"], {}, pending_line == 1});
         line_nodes.emplace_back();
       }
-      pending_line.reset();
+      pending_line = -1;
       pending_region.reset();
       if (keyword != "NSET") pending_patch.reset();
       continue;
@@ -332,13 +332,13 @@ TetMesh read_inp(const std::filesystem::path& path) {
         surface_faces.push_back({std::string(fields[0]), label[1] - '1', current_patch, line_no});
         break;
       }
-      case Block::None:
-        fail("data line before any keyword");
       case Block::Line: {
         for (std::string_view f : fields)
           if (!f.empty()) line_nodes.back().push_back({parse_int(f, "a node id"), line_no});
         break;
       }
+      case Block::None:
+        fail("data line before any keyword");
       case Block::Skip:
         break;
     }
