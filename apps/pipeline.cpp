@@ -161,37 +161,35 @@ std::vector<CrackSummary> crack_summaries(const Scenario& s, const geometry::Cra
       cs.normal = geometry::normalized(e->normal);
       cs.extent = std::max(e->a, e->c);
     }
+    // The crack's upper faces (the lower ones are at the same place).
+    std::vector<std::size_t> upper;
+    for (std::size_t t = 0; t < c.surface.triangles.size(); ++t)
+      if (c.crack[t] == static_cast<geometry::Index>(k) && c.side[t] > 0) upper.push_back(t);
+    const auto& P = c.surface.points;
     if (std::holds_alternative<cracks::SurfaceCrack>(spec.shape)) {
       // From the surface: its centroid, area-weighted normal and reach.
       geometry::Vec3 centre{}, normal{};
-      std::size_t count = 0;
-      for (std::size_t t = 0; t < c.surface.triangles.size(); ++t) {
-        if (c.crack[t] != static_cast<geometry::Index>(k) || c.side[t] < 0) continue;
-        const auto& f = c.surface.triangles[t];
-        const auto& P = c.surface.points;
-        normal -= geometry::cross(P[f[1]] - P[f[0]], P[f[2]] - P[f[0]]);  // upper faces face away from the normal
-        for (geometry::Index v : f) centre += P[v];
-        count += 3;
+      for (std::size_t t : upper) {
+        const auto& tri = c.surface.triangles[t];
+        normal -= geometry::cross(P[tri[1]] - P[tri[0]], P[tri[2]] - P[tri[0]]);  // upper faces face away from it
+        for (geometry::Index v : tri) centre += P[v];
       }
-      cs.center = centre / static_cast<double>(std::max<std::size_t>(count, 1));
+      cs.center = centre / static_cast<double>(std::max<std::size_t>(3 * upper.size(), 1));
       cs.normal = geometry::normalized(normal);
-      for (std::size_t t = 0; t < c.surface.triangles.size(); ++t)
-        if (c.crack[t] == static_cast<geometry::Index>(k))
-          for (geometry::Index v : c.surface.triangles[t])
-            cs.extent = std::max(cs.extent, geometry::distance(c.surface.points[v], cs.center));
+      for (std::size_t t : upper)
+        for (geometry::Index v : c.surface.triangles[t])
+          cs.extent = std::max(cs.extent, geometry::distance(P[v], cs.center));
     }
     cs.front_size = spec.front_size;
     const geometry::CrackFront& f = c.fronts[k];
     cs.front_points = static_cast<std::int64_t>(f.points.size());
     cs.closed = f.closed;
-    for (std::size_t t = 0; t < c.surface.triangles.size(); ++t)
-      cs.crack_triangles += c.crack[t] == static_cast<geometry::Index>(k) && c.side[t] > 0;
-    std::set<geometry::Index> on_crack;
-    for (std::size_t t = 0; t < c.surface.triangles.size(); ++t)
-      if (c.crack[t] == static_cast<geometry::Index>(k))
-        for (geometry::Index v : c.surface.triangles[t])
-          if (c.twin[v] != geometry::NO_INDEX) on_crack.insert(std::min(v, c.twin[v]));
-    cs.twins = static_cast<std::int64_t>(on_crack.size());
+    cs.crack_triangles = static_cast<std::int64_t>(upper.size());
+    std::set<geometry::Index> twinned;  // upper points off the front
+    for (std::size_t t : upper)
+      for (geometry::Index v : c.surface.triangles[t])
+        if (c.twin[v] != geometry::NO_INDEX) twinned.insert(v);
+    cs.twins = static_cast<std::int64_t>(twinned.size());
     const std::size_t n = f.points.size(), edges = f.closed ? n : n - 1;
     cs.front_edge_min = HUGE_VAL;
     for (std::size_t i = 0; i < edges; ++i) {

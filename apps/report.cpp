@@ -149,7 +149,8 @@ void cut_view_svg(std::ostringstream& h, const geometry::TetMesh& mesh, const Cu
   auto sx = [&](const geometry::Vec3& p) { return 10 + (geometry::dot(p - c.origin, c.u) + c.wu) * scale; };
   auto sy = [&](const geometry::Vec3& p) { return H - 10 - (geometry::dot(p - c.origin, c.v) + c.wv) * scale; };
   h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
-    << "\" stroke=\"#222\" stroke-width=\"0.3\" stroke-linejoin=\"round\" overflow=\"hidden\"><rect width=\"100%\" height=\"100%\" "
+    << "\" stroke=\"#222\" stroke-width=\"0.3\" stroke-linejoin=\"round\" overflow=\"hidden\"><rect width=\"100%\" "
+       "height=\"100%\" "
        "fill=\"#fff\"/>";
   static constexpr int EDGES[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   auto cut = [&](const geometry::Vec3* p, int count, const int(*edges)[2], int nedges,
@@ -228,15 +229,6 @@ CutPlane middle_cut(const geometry::TetMesh& mesh, std::string& caption) {
   return c;
 }
 
-// A direction normal to n (the coordinate axis least aligned with it, made normal).
-geometry::Vec3 normal_to(const geometry::Vec3& n) {
-  const geometry::Vec3 axis =
-      std::fabs(n.x) <= std::fabs(n.y) && std::fabs(n.x) <= std::fabs(n.z)
-          ? geometry::Vec3{1, 0, 0}
-          : (std::fabs(n.y) <= std::fabs(n.z) ? geometry::Vec3{0, 1, 0} : geometry::Vec3{0, 0, 1});
-  return geometry::normalized(axis - geometry::dot(axis, n) * n);
-}
-
 void cracks_section(std::ostringstream& h, const RunSummary& s, const geometry::TetMesh& mesh) {
   if (s.cracks.empty()) {
     h << "<p>None in this scenario.</p>\n";
@@ -273,7 +265,7 @@ void cracks_section(std::ostringstream& h, const RunSummary& s, const geometry::
     // The cut across the crack through its centre: the crack shows as a red line.
     CutPlane cut;
     cut.origin = c.center;
-    cut.u = normal_to(c.normal);
+    cut.u = geometry::any_normal_to(c.normal);
     cut.v = c.normal;
     cut.wu = 1.6 * c.extent;
     cut.wv = 0.8 * c.extent;

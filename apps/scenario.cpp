@@ -282,7 +282,7 @@ void read_model(Checker& c, const YAML::Node& node, ModelSpec& model) {
   if (node.IsScalar()) {
     model.file = c.file(node, "model");
     if (model.file.empty()) return;
-    if (!has_extension(model.file, {".step", ".stp", ".igs", ".iges", ".brep", ".stl", ".obj", ".off", ".mesh"})) {
+    if (!surface::is_cad_file(model.file) && !geometry::is_surface_format(model.file)) {
       c.fail(node, "model",
              "unknown model format \"" + model.file.extension().string() +
                  "\" (expected .step .stp .igs .iges .brep .stl .obj .off .mesh)");

@@ -22,11 +22,7 @@ inline std::optional<PlanarFrame> planar_frame(const CrackSpec& spec) {
   if (const auto* p = std::get_if<PennyCrack>(&spec.shape)) {
     f.center = p->center;
     f.n = geometry::normalized(p->normal);
-    // Any direction in the plane; the coordinate axis least aligned with n, made normal to it.
-    const Vec3 axis = std::fabs(f.n.x) <= std::fabs(f.n.y) && std::fabs(f.n.x) <= std::fabs(f.n.z)
-                          ? Vec3{1, 0, 0}
-                          : (std::fabs(f.n.y) <= std::fabs(f.n.z) ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
-    f.e1 = geometry::normalized(axis - geometry::dot(axis, f.n) * f.n);
+    f.e1 = geometry::any_normal_to(f.n);  // any direction in the plane
     f.a = f.c = p->radius;
   } else if (const auto* e = std::get_if<EllipticalCrack>(&spec.shape)) {
     f.center = e->center;

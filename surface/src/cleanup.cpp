@@ -54,7 +54,7 @@ class Cleaner {
       // Only when the ear's middle point lies inside one CAD edge (two patches around it):
       // then its two border edges are pieces of that edge.
       const Index middle = m_.triangles[t][(inner + 2) % 3];
-      if (border == 2 && patches_around(middle) == 2 && try_flip(t, inner, true)) {
+      if (border == 2 && patches_of(middle).size() == 2 && try_flip(t, inner, true)) {
         ++changes;
         continue;
       }
@@ -257,17 +257,15 @@ class Cleaner {
     return true;
   }
 
-  int patches_around(Index v) const {
+  std::set<Index> patches_of(Index v) const {
     std::set<Index> p;
     for (Index t : vertex_tris_[v]) p.insert(m_.patch[t]);
-    return static_cast<int>(p.size());
+    return p;
   }
 
   // Whether border points a and b lie on the border between the same two patches.
   bool share_border(Index a, Index b) const {
-    std::set<Index> pa, pb;
-    for (Index t : vertex_tris_[a]) pa.insert(m_.patch[t]);
-    for (Index t : vertex_tris_[b]) pb.insert(m_.patch[t]);
+    const std::set<Index> pa = patches_of(a), pb = patches_of(b);
     int common = 0;
     for (Index p : pa) common += pb.count(p) > 0;
     return common >= 2;

@@ -40,6 +40,14 @@ inline Vec3 normalized(const Vec3& a) {
   return n > 0.0 ? a / n : Vec3{};
 }
 constexpr double squared_distance(const Vec3& a, const Vec3& b) { return squared_norm(a - b); }
+// A unit direction normal to the unit vector n: the coordinate axis least aligned with
+// n, made normal to it (deterministic).
+inline Vec3 any_normal_to(const Vec3& n) {
+  const Vec3 axis = std::fabs(n.x) <= std::fabs(n.y) && std::fabs(n.x) <= std::fabs(n.z)
+                        ? Vec3{1, 0, 0}
+                        : (std::fabs(n.y) <= std::fabs(n.z) ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
+  return normalized(axis - dot(axis, n) * n);
+}
 inline double distance(const Vec3& a, const Vec3& b) { return norm(a - b); }
 inline bool is_finite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 
