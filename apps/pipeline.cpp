@@ -166,8 +166,9 @@ std::vector<CrackSummary> crack_summaries(const Scenario& s, const geometry::Cra
     for (std::size_t t = 0; t < c.surface.triangles.size(); ++t)
       if (c.crack[t] == static_cast<geometry::Index>(k) && c.side[t] > 0) upper.push_back(t);
     const auto& P = c.surface.points;
-    if (std::holds_alternative<cracks::SurfaceCrack>(spec.shape)) {
-      // From the surface: its centroid, area-weighted normal and reach.
+    if (cs.extent == 0.0) {
+      // From the surface (read from a file, or clipped by the body): its centroid,
+      // area-weighted normal and reach.
       geometry::Vec3 centre{}, normal{};
       for (std::size_t t : upper) {
         const auto& tri = c.surface.triangles[t];
@@ -217,13 +218,6 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
   if (s.mesh.order != 1)
     throw Error(ErrorCode::InvalidArgument,
                 s.mesh.where.at() + ".order: quadratic elements (order 2) are not implemented yet; use order: 1");
-  for (std::size_t k = 0; k < s.cracks.size(); ++k) {
-    const auto& shape = s.cracks[k].shape;
-    if (!std::holds_alternative<cracks::PennyCrack>(shape) && !std::holds_alternative<cracks::EllipticalCrack>(shape) &&
-        !std::holds_alternative<cracks::SurfaceCrack>(shape))
-      throw Error(ErrorCode::InvalidArgument, s.crack_where[k].at() + ".type: inserting a " + cracks::type_name(shape) +
-                                                  " crack is not implemented yet (penny, ellipse and surface are)");
-  }
   prepare_outputs(s);
 
   Stages stages(options, sum);
@@ -280,8 +274,10 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
     cracked = cracks::insert(surface, s.cracks, cp);
     std::size_t twins = 0;
     for (geometry::Index t : cracked.twin) twins += t != geometry::NO_INDEX;
-    return fmt("%zu cracks, %zu crack triangles per side, %zu twin points", s.cracks.size(),
-               (cracked.surface.triangles.size() - surface.triangles.size()) / 2, twins / 2);
+    std::size_t crack_triangles = 0;
+    for (std::int8_t side : cracked.side) crack_triangles += side > 0;
+    return fmt("%zu cracks, %zu crack triangles per side, %zu twin points", s.cracks.size(), crack_triangles,
+               twins / 2);
   });
   const bool has_cracks = cracked.has_cracks();
   if (has_cracks) {

@@ -1,12 +1,5 @@
 // Planar embedded crack surfaces meshed with CGAL's constrained Delaunay refinement,
 // graded toward the front (see insert.h).
-#include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Delaunay_mesh_face_base_2.h>
-#include <CGAL/Delaunay_mesh_vertex_base_2.h>
-#include <CGAL/Delaunay_mesher_2.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Mesh_2/Face_badness.h>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -14,6 +7,7 @@
 #include <string>
 
 #include "crack_frame.h"
+#include "mesh_2d.h"
 #include "crackmesh/cracks/insert.h"
 #include "crackmesh/geometry/error.h"
 #include "surface_crack.h"
@@ -21,71 +15,9 @@
 namespace crackmesh::cracks {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Delaunay_mesh_vertex_base_2<K>;
-using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
-using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds>;
-using Point2 = CDT::Point;
-
-// Refinement criteria: a face is imperatively bad when its longest edge exceeds the local
-// size, or when one of its unconstrained edges joins two front points (such a chord would
-// be shared by both crack sides); bad when its smallest angle is below ~20.7 degrees.
-class GradedCriteria {
- public:
-  using Face_handle = CDT::Face_handle;
-  struct Quality : std::pair<double, double> {  // (squared minimum sine, size ratio)
-    Quality() = default;
-    Quality(double sine, double size) : std::pair<double, double>(sine, size) {}
-    double sine() const { return first; }
-    double size() const { return second; }
-    // q1 < q2: q1 is refined first.
-    bool operator<(const Quality& q) const {
-      if (size() > 1) return q.size() > 1 ? size() > q.size() : true;
-      if (q.size() > 1) return false;
-      return sine() < q.sine();
-    }
-  };
-
-  GradedCriteria(const CDT& cdt, std::function<double(const Point2&)> size) : cdt_(&cdt), size_(std::move(size)) {}
-
-  class Is_bad {
-   public:
-    Is_bad(const CDT* cdt, const std::function<double(const Point2&)>* size) : cdt_(cdt), size_(size) {}
-    CGAL::Mesh_2::Face_badness operator()(const Quality& q) const {
-      if (q.size() > 1) return CGAL::Mesh_2::IMPERATIVELY_BAD;
-      return q.sine() < B ? CGAL::Mesh_2::BAD : CGAL::Mesh_2::NOT_BAD;
-    }
-    CGAL::Mesh_2::Face_badness operator()(const Face_handle& f, Quality& q) const {
-      const Point2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
-      double l[3] = {CGAL::to_double(CGAL::squared_distance(b, c)), CGAL::to_double(CGAL::squared_distance(c, a)),
-                     CGAL::to_double(CGAL::squared_distance(a, b))};
-      std::sort(l, l + 3);
-      const double area = CGAL::to_double(CGAL::area(a, b, c));
-      const double sine = l[1] * l[2] > 0 ? 4.0 * area * area / (l[1] * l[2]) : 0.0;
-      const Point2 centre = CGAL::centroid(a, b, c);
-      const double h = (*size_)(centre);
-      double size = l[2] / (h * h);
-      for (int i = 0; i < 3; ++i)
-        if (!f->is_constrained(i) && cdt_->are_there_incident_constraints(f->vertex(CDT::cw(i))) &&
-            cdt_->are_there_incident_constraints(f->vertex(CDT::ccw(i))))
-          size = std::max(size, 2.0);
-      q = Quality(sine, size);
-      return operator()(q);
-    }
-
-   private:
-    static constexpr double B = 0.125;  // squared sine of 20.7 degrees
-    const CDT* cdt_;
-    const std::function<double(const Point2&)>* size_;
-  };
-
-  Is_bad is_bad_object() const { return Is_bad(cdt_, &size_); }
-
- private:
-  const CDT* cdt_;
-  std::function<double(const Point2&)> size_;
-};
+using detail::CDT;
+using detail::GradedCriteria;
+using detail::Point2;
 
 // Points along the ellipse (c cos t, a sin t) about `spacing` apart by arc length.
 std::vector<Point2> sample_ellipse(double a, double c, double spacing) {
@@ -138,7 +70,9 @@ CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params) {
   std::vector<CDT::Vertex_handle> handles;
   for (const Point2& p : ring) handles.push_back(cdt.insert(p));
   for (std::size_t k = 0; k < handles.size(); ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
-  CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, GradedCriteria(cdt, size));
+  // Every constrained point lies on the front: no chord may join two of them.
+  CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(
+      cdt, GradedCriteria(cdt, size, [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; }));
   mesher.refine_mesh();
 
   CrackSurface out;

@@ -7,6 +7,7 @@
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/intersect.h"
+#include "breaking.h"
 
 namespace crackmesh::cracks {
 namespace {
@@ -51,8 +52,15 @@ double winding_number(const geometry::SurfaceMesh& s, const Vec3& p) {
 
 }  // namespace
 
-geometry::CrackedSurface insert(const geometry::SurfaceMesh& body, const std::vector<CrackSpec>& specs,
+geometry::CrackedSurface insert(const geometry::SurfaceMesh& input_body, const std::vector<CrackSpec>& all_specs,
                                 const CrackMeshParams& params) {
+  // Surface-breaking cracks first: their mouths change the body's triangulation.
+  std::vector<CrackSpec> breaking, specs;
+  for (const CrackSpec& spec : all_specs) (detail::is_surface_breaking(spec.shape) ? breaking : specs).push_back(spec);
+  geometry::SurfaceMesh body = input_body;
+  if (body.patch.empty()) body.patch.assign(body.triangles.size(), 0);
+  const std::vector<detail::BrokenCrack> broken = detail::cut_mouths(body, breaking, params);
+
   std::vector<CrackSurface> cracks;
   for (const CrackSpec& spec : specs) cracks.push_back(mesh_crack(spec, params));
 
@@ -92,25 +100,48 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& body, const std::ve
                                                       "), closer than its front_size " + std::to_string(clearance));
       }
   }
+  // Every crack in the scenario's order, embedded or surface-breaking.
+  struct Placed {
+    const CrackSpec* spec;
+    const std::vector<Vec3>* points;
+    const std::vector<Triangle>* triangles;
+    const std::vector<Index>* body_id;  // surface-breaking: the body points among its points
+    const std::vector<Index>* front;
+    bool closed;
+  };
+  std::vector<Placed> placed;
+  {
+    std::size_t e = 0, k = 0;
+    for (const CrackSpec& spec : all_specs) {
+      if (detail::is_surface_breaking(spec.shape)) {
+        const detail::BrokenCrack& c = broken[k++];
+        placed.push_back({&spec, &c.points, &c.triangles, &c.body_id, &c.front, false});
+      } else {
+        const CrackSurface& c = cracks[e++];
+        placed.push_back({&spec, &c.mesh.points, &c.mesh.triangles, nullptr, &c.front.points, true});
+      }
+    }
+  }
   // No two cracks meet.
-  for (std::size_t i = 0; i < cracks.size(); ++i)
-    for (std::size_t j = i + 1; j < cracks.size(); ++j) {
-      const auto& a = cracks[i].mesh;
-      const auto& b = cracks[j].mesh;
-      for (const Triangle& ta : a.triangles) {
-        const Box3 ba = grown(box_of(a.points, ta), std::min(specs[i].front_size, specs[j].front_size));
-        for (const Triangle& tb : b.triangles)
-          if (overlap(ba, box_of(b.points, tb)) &&
-              geometry::triangle_triangle_intersect(a.points[ta[0]], a.points[ta[1]], a.points[ta[2]], b.points[tb[0]],
-                                                    b.points[tb[1]], b.points[tb[2]]))
-            throw Error(ErrorCode::InvalidArgument, "cracks " + specs[i].name + " and " + specs[j].name + " meet");
+  for (std::size_t i = 0; i < placed.size(); ++i)
+    for (std::size_t j = i + 1; j < placed.size(); ++j) {
+      const auto& pa = *placed[i].points;
+      const auto& pb = *placed[j].points;
+      const double gap = std::min(placed[i].spec->front_size, placed[j].spec->front_size);
+      for (const Triangle& ta : *placed[i].triangles) {
+        const Box3 ba = grown(box_of(pa, ta), gap);
+        for (const Triangle& tb : *placed[j].triangles)
+          if (overlap(ba, box_of(pb, tb)) &&
+              geometry::triangle_triangle_intersect(pa[ta[0]], pa[ta[1]], pa[ta[2]], pb[tb[0]], pb[tb[1]], pb[tb[2]]))
+            throw Error(ErrorCode::InvalidArgument,
+                        "cracks " + placed[i].spec->name + " and " + placed[j].spec->name + " meet");
       }
     }
 
   geometry::CrackedSurface out;
   geometry::SurfaceMesh& s = out.surface;
   s = body;
-  if (s.patch.empty()) s.patch.assign(s.triangles.size(), 0);
+  const Index nb_body_triangles = s.nb_triangles();
   out.twin.assign(s.points.size(), NO_INDEX);
   out.point_side.assign(s.points.size(), 0);
   out.side.assign(s.triangles.size(), 0);
@@ -118,51 +149,76 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& body, const std::ve
   Index next_patch = 0;
   for (Index p : s.patch) next_patch = std::max(next_patch, p + 1);
   for (const auto& [id, name] : s.patch_names) next_patch = std::max(next_patch, id + 1);
-  for (std::size_t k = 0; k < cracks.size(); ++k) {
-    const CrackSurface& c = cracks[k];
-    std::vector<char> on_front(c.mesh.points.size(), 0);
-    for (Index v : c.front.points) on_front[v] = 1;
-    // Upper points (originals), then the twins of those off the front.
-    std::vector<Index> upper(c.mesh.points.size()), lower(c.mesh.points.size());
-    for (std::size_t v = 0; v < c.mesh.points.size(); ++v) {
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    const Placed& c = placed[k];
+    const std::vector<Vec3>& points = *c.points;
+    std::vector<char> on_front(points.size(), 0);
+    for (Index v : *c.front) on_front[v] = 1;
+    // Upper points (originals, or the body's own on a mouth), then the twins of those off
+    // the front.
+    std::vector<Index> upper(points.size()), lower(points.size());
+    for (std::size_t v = 0; v < points.size(); ++v) {
+      const Index b = c.body_id ? (*c.body_id)[v] : NO_INDEX;
+      if (b != NO_INDEX) {
+        upper[v] = b;
+        out.point_side[b] = on_front[v] ? 0 : 1;
+        continue;
+      }
       upper[v] = s.nb_points();
-      s.points.push_back(c.mesh.points[v]);
+      s.points.push_back(points[v]);
       out.point_side.push_back(on_front[v] ? 0 : 1);
       out.twin.push_back(NO_INDEX);
     }
-    for (std::size_t v = 0; v < c.mesh.points.size(); ++v) {
+    for (std::size_t v = 0; v < points.size(); ++v) {
       if (on_front[v]) {
         lower[v] = upper[v];
         continue;
       }
       lower[v] = s.nb_points();
-      s.points.push_back(c.mesh.points[v]);
+      s.points.push_back(points[v]);
       out.point_side.push_back(-1);
       out.twin.push_back(upper[v]);
       out.twin[upper[v]] = lower[v];
     }
+    if (c.body_id) {
+      // Body triangles below the crack plane take the mouth's twins: the mouth opens.
+      const detail::BrokenCrack& b = broken[std::count_if(placed.begin(), placed.begin() + k, [](const Placed& q) {
+        return q.body_id != nullptr;
+      })];
+      std::vector<char> mouth(s.points.size(), 0);
+      for (std::size_t v = 0; v < points.size(); ++v)
+        if ((*c.body_id)[v] != NO_INDEX && !on_front[v]) mouth[(*c.body_id)[v]] = 1;
+      for (Index t = 0; t < nb_body_triangles; ++t) {
+        Triangle& f = s.triangles[t];
+        if (!(mouth[f[0]] || mouth[f[1]] || mouth[f[2]])) continue;
+        const Vec3 centre = (s.points[f[0]] + s.points[f[1]] + s.points[f[2]]) / 3.0;
+        if (geometry::dot(centre - b.origin, b.normal) >= 0.0) continue;
+        for (Index& v : f)
+          if (mouth[v]) v = out.twin[v];
+      }
+    }
     const Index up_patch = next_patch++, low_patch = next_patch++;
-    s.patch_names[up_patch] = specs[k].name + "_upper";
-    s.patch_names[low_patch] = specs[k].name + "_lower";
+    s.patch_names[up_patch] = c.spec->name + "_upper";
+    s.patch_names[low_patch] = c.spec->name + "_lower";
     // The crack mesh's normal is the crack normal: the upper face (material above) is wound
     // against it, the lower face with it.
-    for (const Triangle& t : c.mesh.triangles) {
+    for (const Triangle& t : *c.triangles) {
       s.triangles.push_back({upper[t[0]], upper[t[2]], upper[t[1]]});
       s.patch.push_back(up_patch);
       out.side.push_back(1);
       out.crack.push_back(static_cast<Index>(k));
     }
-    for (const Triangle& t : c.mesh.triangles) {
+    for (const Triangle& t : *c.triangles) {
       s.triangles.push_back({lower[t[0]], lower[t[1]], lower[t[2]]});
       s.patch.push_back(low_patch);
       out.side.push_back(-1);
       out.crack.push_back(static_cast<Index>(k));
     }
     geometry::CrackFront front;
-    for (Index v : c.front.points) front.points.push_back(upper[v]);
-    front.closed = true;
+    for (Index v : *c.front) front.points.push_back(upper[v]);
+    front.closed = c.closed;
     out.fronts.push_back(front);
-    out.crack_names.push_back(specs[k].name);
+    out.crack_names.push_back(c.spec->name);
   }
   return out;
 }

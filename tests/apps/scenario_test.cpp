@@ -412,22 +412,49 @@ TEST(Pipeline, PennyCrackScenario) {
   EXPECT_NE(test::read_text(dir / "out/p.html").find("Cut through the crack"), std::string::npos);
 }
 
-TEST(Pipeline, UnsupportedCrackTypesAreRefusedBeforeAnyWork) {
+TEST(Pipeline, SemiEllipticalCrackScenario) {
   test::TempDir dir;
   test::write_text(dir / "s.yaml",
-                   "model: {primitive: plate, size: [10, 5, 1]}\nmesh: {size: 0.5}\n"
-                   "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 2.5, 1], normal: [1, 0, 0], "
-                   "depth_dir: [0, 0, -1], a: 0.3, c: 0.6, front_size: 0.05}\n"
+                   "model: {primitive: plate, size: [10, 5, 2]}\nmesh: {size: 0.5}\n"
+                   "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 2.5, 2], normal: [1, 0, 0], "
+                   "depth_dir: [0, 0, -1], a: 0.6, c: 0.9, front_size: 0.06}\n"
+                   "outputs: [out/p.msh]\n");
+  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  ASSERT_EQ(sum.cracks.size(), 1u);
+  const app::CrackSummary& c = sum.cracks[0];
+  EXPECT_EQ(c.type, "semi_ellipse");
+  EXPECT_FALSE(c.closed);
+  EXPECT_GE(c.front_points, 40);  // half the perimeter, 2.4, at 0.06
+  EXPECT_LE(c.front_edge_max, 0.06 + 1e-9);
+  EXPECT_GT(sum.improved.alpha_min, 0.2);
+  EXPECT_EQ(sum.improved.alpha_below_01, 0);
+  const geometry::TetMesh mesh = geometry::read_volume(dir / "out/p.msh");
+  ASSERT_EQ(mesh.lines.size(), 1u);
+  EXPECT_FALSE(mesh.lines[0].closed);
+  // The mouth opens on the top face: its points off the front ends are there twice.
+  std::map<std::pair<double, double>, int> at;
+  for (const auto& p : mesh.points)
+    if (p.z == 2.0 && p.x == 5.0) ++at[{p.x, p.y}];
+  int doubled = 0;
+  for (const auto& [p, n] : at) doubled += n == 2;
+  EXPECT_GE(doubled, 10);
+}
+
+TEST(Pipeline, MouthOnACurvedFaceIsRefusedByStage) {
+  test::TempDir dir;
+  test::write_text(dir / "s.yaml",
+                   "model: {primitive: cylinder, radius: 5, height: 10}\nmesh: {size: 1}\n"
+                   "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 0, 5], normal: [0, 0, 1], "
+                   "depth_dir: [-1, 0, 0], a: 1, c: 1.5, front_size: 0.1}\n"
                    "outputs: [out/p.msh]\n");
   try {
     app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
     FAIL() << "no error";
   } catch (const geometry::Error& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "s.yaml").string() +
-                                         ":4:5: cracks[0].type: inserting a semi_ellipse crack is not implemented yet "
-                                         "(penny, ellipse and surface are)");
+    EXPECT_EQ(std::string(e.what()), "cracks: crack s1: its mouth crosses the face \"side\", which is not planar; "
+                                     "this version cuts mouths into planar faces only");
   }
-  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_FALSE(fs::exists(dir / "out/p.msh"));
 }
 
 }  // namespace

@@ -159,8 +159,154 @@ TEST(CrackInsert, BadCracksAreRefusedByName) {
   EXPECT_EQ(
       message({penny("big", {0.5, 0.5, 0.5}, {0, 0, 1}, 0.2, 0.15)}),
       "crack big: front_size 0.150000 is too large for a crack of smaller semi-axis 0.200000 (at most half of it)");
-  EXPECT_EQ(message({{"s", cracks::SemiEllipticalCrack{{0.5, 0.5, 1}, {1, 0, 0}, {0, 0, -1}, 0.2, 0.3}, 0.02}}),
-            "crack s: inserting a semi_ellipse crack is not implemented yet (penny, ellipse and surface are)");
+}
+
+namespace {
+
+// The invariants of a surface-breaking crack's insertion: an open front whose two ends
+// are body points, every crack point off the front twinned, the mouth's body points
+// twinned (the body's triangles use both copies), a valid cracked boundary; then the
+// volume mesh opens along the crack before and after improvement.
+struct BrokenFigures {
+  std::size_t front_points = 0, mouth_points = 0;
+  double alpha_min = 0.0, alpha_mean = 0.0;
+};
+BrokenFigures expect_broken(const geometry::SurfaceMesh& body, const CrackSpec& spec, double far_size) {
+  const geometry::CrackedSurface cs = cracks::insert(body, {spec}, {0.3, far_size});
+  BrokenFigures out;
+  EXPECT_EQ(volume::check_boundary(cs), "");
+  EXPECT_EQ(cs.fronts.size(), 1u);
+  if (cs.fronts.size() != 1) return out;
+  const geometry::CrackFront& front = cs.fronts[0];
+  EXPECT_FALSE(front.closed);
+  out.front_points = front.points.size();
+  std::vector<char> body_point(cs.surface.points.size(), 0);
+  for (std::size_t t = 0; t < cs.surface.triangles.size(); ++t)
+    if (cs.side[t] == 0)
+      for (geometry::Index v : cs.surface.triangles[t]) body_point[v] = 1;
+  EXPECT_TRUE(body_point[front.points.front()] && body_point[front.points.back()]);
+  for (std::size_t k = 1; k + 1 < front.points.size(); ++k) EXPECT_FALSE(body_point[front.points[k]]);
+  for (std::size_t v = 0; v < cs.twin.size(); ++v) {
+    if (cs.twin[v] == geometry::NO_INDEX) continue;
+    EXPECT_EQ(cs.surface.points[v], cs.surface.points[cs.twin[v]]);
+    EXPECT_EQ(cs.point_side[v], -cs.point_side[cs.twin[v]]);
+    if (body_point[v]) {
+      EXPECT_TRUE(body_point[cs.twin[v]]) << "the mouth opens: both copies bound the body";
+      out.mouth_points += cs.point_side[v] > 0;
+    }
+  }
+  geometry::TetMesh mesh = volume::generate(cs);
+  expect_opens(mesh, cs);
+  improve_cracked(mesh, cs);
+  expect_opens(mesh, cs);
+  const auto q = geometry::quality_stats(mesh);
+  out.alpha_min = q.alpha_min;
+  out.alpha_mean = q.alpha_mean;
+  return out;
+}
+
+}  // namespace
+
+TEST(CrackInsert, SemiEllipticalSurfaceCrackInAPlate) {
+  // The crack plane x = 1 runs through a row of the box's grid points.
+  const geometry::SurfaceMesh plate = samples::box_surface({2, 1, 1}, 20, 10, 10);
+  const CrackSpec spec{"s", cracks::SemiEllipticalCrack{{1, 0.5, 1}, {1, 0, 0}, {0, 0, -1}, 0.3, 0.4}, 0.03};
+  const geometry::CrackedSurface cs = cracks::insert(plate, {spec}, {0.3, 0.1});
+  ASSERT_EQ(cs.fronts.size(), 1u);
+  // The front: on the half ellipse below the top face, its ends on the top face at y = 0.5 -+ c.
+  const auto& f = cs.fronts[0].points;
+  const auto& P = cs.surface.points;
+  for (geometry::Index v : f) {
+    EXPECT_NEAR(P[v].x, 1.0, 1e-12);
+    const double u = (P[v].y - 0.5) / 0.4, w = (P[v].z - 1.0) / 0.3;
+    EXPECT_NEAR(u * u + w * w, 1.0, 1e-9);
+    EXPECT_LE(P[v].z, 1.0);
+  }
+  EXPECT_NEAR(std::min(P[f.front()].y, P[f.back()].y), 0.1, 1e-12);
+  EXPECT_NEAR(std::max(P[f.front()].y, P[f.back()].y), 0.9, 1e-12);
+  EXPECT_EQ(P[f.front()].z, 1.0);
+  EXPECT_EQ(P[f.back()].z, 1.0);
+  const BrokenFigures b = expect_broken(plate, spec, 0.1);
+  // Half the ellipse's perimeter (1.11) at 0.03: at least 37 front edges.
+  EXPECT_GE(b.front_points, 38u);
+  EXPECT_LE(b.front_points, 80u);
+  EXPECT_GE(b.mouth_points, 10u);
+  EXPECT_GT(b.alpha_min, 0.25);
+  EXPECT_GT(b.alpha_mean, 0.78);
+}
+
+TEST(CrackInsert, QuarterEllipticalCornerCrack) {
+  const geometry::SurfaceMesh cube = samples::box_surface({1, 1, 1}, 10, 10, 10);
+  const CrackSpec spec{"q", cracks::QuarterEllipticalCrack{{0, 0, 0.5}, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}, 0.3, 0.4}, 0.03};
+  const geometry::CrackedSurface cs = cracks::insert(cube, {spec}, {0.3, 0.1});
+  ASSERT_EQ(cs.fronts.size(), 1u);
+  const auto& f = cs.fronts[0].points;
+  const auto& P = cs.surface.points;
+  // From (0.3, 0, 0.5) on y = 0 to (0, 0.4, 0.5) on x = 0, in either order.
+  const geometry::Vec3 e0 = P[f.front()], e1 = P[f.back()];
+  const bool forward = e0.y == 0.0;
+  EXPECT_EQ(forward ? e0 : e1, (geometry::Vec3{0.3, 0, 0.5}));
+  EXPECT_EQ(forward ? e1 : e0, (geometry::Vec3{0, 0.4, 0.5}));
+  // The corner of the mouth, on the box's edge, opens too.
+  int at_corner = 0;
+  for (const auto& p : P) at_corner += p == geometry::Vec3{0, 0, 0.5};
+  EXPECT_EQ(at_corner, 2);
+  const BrokenFigures b = expect_broken(cube, spec, 0.1);
+  EXPECT_GE(b.front_points, 19u);  // a quarter of the perimeter, 0.55, at 0.03
+  EXPECT_GT(b.alpha_min, 0.25);
+  EXPECT_GT(b.alpha_mean, 0.78);
+}
+
+TEST(CrackInsert, ThroughThicknessEdgeCrack) {
+  const geometry::SurfaceMesh plate = samples::box_surface({2, 1, 0.5}, 20, 10, 5);
+  const CrackSpec spec{"t", cracks::ThroughCrack{{0, 0.5, 0.25}, {0, 1, 0}, {1, 0, 0}, 0.4}, 0.025};
+  const geometry::CrackedSurface cs = cracks::insert(plate, {spec}, {0.3, 0.1});
+  ASSERT_EQ(cs.fronts.size(), 1u);
+  const auto& f = cs.fronts[0].points;
+  // 0.5 thick at 0.025: 20 edges, a few halved where refinement met them.
+  ASSERT_GE(f.size(), 21u);
+  ASSERT_LE(f.size(), 25u);
+  for (std::size_t k = 0; k + 1 < f.size(); ++k) {
+    const double l = geometry::distance(cs.surface.points[f[k]], cs.surface.points[f[k + 1]]);
+    EXPECT_GT(l, 0.0125 - 1e-12);
+    EXPECT_LT(l, 0.025 + 1e-12);
+  }
+  for (geometry::Index v : f) {
+    EXPECT_NEAR(cs.surface.points[v].x, 0.4, 1e-12);
+    EXPECT_NEAR(cs.surface.points[v].y, 0.5, 1e-12);
+  }
+  EXPECT_EQ(std::min(cs.surface.points[f.front()].z, cs.surface.points[f.back()].z), 0.0);
+  EXPECT_EQ(std::max(cs.surface.points[f.front()].z, cs.surface.points[f.back()].z), 0.5);
+  const BrokenFigures b = expect_broken(plate, spec, 0.1);
+  EXPECT_GT(b.alpha_min, 0.2);  // 0.24 measured
+  EXPECT_GT(b.alpha_mean, 0.78);
+}
+
+TEST(CrackInsert, BadSurfaceBreakingCracksAreRefusedByName) {
+  const geometry::SurfaceMesh plate = samples::box_surface({2, 1, 0.5}, 20, 10, 5);
+  auto message = [](const geometry::SurfaceMesh& body, const CrackSpec& spec) {
+    try {
+      cracks::insert(body, {spec}, {0.3, 0.1});
+    } catch (const geometry::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(plate, {"in", cracks::SemiEllipticalCrack{{1, 0.5, 0.25}, {1, 0, 0}, {0, 0, -1}, 0.1, 0.1}, 0.02}),
+            "crack in: its front meets the body's surface at 0 points, not 2 (it lies inside the body: an embedded "
+            "crack is a penny or an ellipse; a surface-breaking one has its centre on the surface)");
+  EXPECT_EQ(message(plate, {"out", cracks::SemiEllipticalCrack{{1, 3, 0.25}, {1, 0, 0}, {0, 0, -1}, 0.1, 0.1}, 0.02}),
+            "crack out: its front meets the body's surface at 0 points, not 2 (it lies outside the body)");
+  EXPECT_EQ(message(plate, {"long", cracks::ThroughCrack{{0, 0.5, 0.25}, {0, 1, 0}, {1, 0, 0}, 3.0}, 0.05}),
+            "crack long: its outline holds a whole loop of the body's section (it would cut the body apart or "
+            "enclose a hole); make it smaller or move it");
+  EXPECT_EQ(message(plate, {"deep", cracks::SemiEllipticalCrack{{1, 0.5, 0.5}, {1, 0, 0}, {0, 0, -1}, 0.6, 0.2}, 0.02})
+                .rfind("crack deep: its front meets the body's surface at 4 points, not 2", 0),
+            0u);
+  const geometry::SurfaceMesh cylinder = samples::cylinder_surface({0, 0, 0}, {0, 0, 1}, 1.0, 4.0, 32);
+  EXPECT_EQ(message(cylinder, {"round", cracks::SemiEllipticalCrack{{1, 0, 2}, {0, 0, 1}, {-1, 0, 0}, 0.2, 0.3}, 0.03}),
+            "crack round: its mouth crosses the face \"face_0\", which is not planar; this version cuts mouths into "
+            "planar faces only");
 }
 
 namespace {

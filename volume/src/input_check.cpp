@@ -89,7 +89,7 @@ std::string check_boundary(const geometry::CrackedSurface& c) {
   }
   for (std::size_t t = 0; t < nt; ++t)
     for (geometry::Index v : s.triangles[t])
-      if (c.point_side[v] != 0 && c.point_side[v] != c.side[t])
+      if (c.side[t] != 0 && c.point_side[v] != 0 && c.point_side[v] != c.side[t])
         return "crack data: triangle " + std::to_string(t) + " uses point " + std::to_string(v) +
                " of the other crack side";
   return check_boundary_impl(s, canon);
