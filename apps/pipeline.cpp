@@ -271,7 +271,7 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
     cracks::CrackMeshParams cp;
     cp.far_size = s.mesh.size;
     if (s.mesh.grading > 0) cp.growth = s.mesh.grading;
-    cracked = cracks::insert(surface, s.cracks, cp);
+    cracked = cracks::insert(surface, s.cracks, cp, cad ? &*cad : nullptr);
     std::size_t twins = 0;
     for (geometry::Index t : cracked.twin) twins += t != geometry::NO_INDEX;
     std::size_t crack_triangles = 0;

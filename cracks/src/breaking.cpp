@@ -5,12 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/surface/cad.h"
 #include "mesh_2d.h"
 
 namespace crackmesh::cracks::detail {
@@ -253,6 +258,60 @@ void split_edge(SurfaceMesh& body, Index a, Index b, const std::vector<Index>& m
   }
 }
 
+double min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  auto at = [](const Vec3& p, const Vec3& q, const Vec3& r) {
+    const Vec3 u = q - p, v = r - p;
+    const double d = geometry::norm(u) * geometry::norm(v);
+    return d > 0 ? std::acos(std::clamp(dot(u, v) / d, -1.0, 1.0)) : 0.0;
+  };
+  return std::min({at(a, b, c), at(b, c, a), at(c, a, b)});
+}
+
+constexpr double FLAT_COS = 0.985;  // two triangles of one face count as flat together within ~10 degrees
+
+// Flips edges between flat neighbouring triangles of one face near `points` while that raises
+// their smaller minimum angle: a border edge split for a neighbouring face's
+// re-triangulation leaves a thin fan behind. Edges joining two `keep` points (mouths) stay.
+void flip_around(SurfaceMesh& body, const std::set<Index>& points, const std::set<Index>& keep) {
+  const auto& P = body.points;
+  for (int pass = 0; pass < 20; ++pass) {
+    std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris;
+    for (Index t = 0; t < body.nb_triangles(); ++t)
+      for (int i = 0; i < 3; ++i)
+        edge_tris[edge_key(body.triangles[t][i], body.triangles[t][(i + 1) % 3])].push_back(t);
+    std::vector<char> dirty(body.triangles.size(), 0);
+    bool changed = false;
+    for (Index t = 0; t < body.nb_triangles(); ++t) {
+      const Triangle f = body.triangles[t];
+      if (dirty[t] || !(points.count(f[0]) || points.count(f[1]) || points.count(f[2]))) continue;
+      for (int i = 0; i < 3 && !dirty[t]; ++i) {
+        const Index a = f[i], b = f[(i + 1) % 3], c = f[(i + 2) % 3];
+        if (keep.count(a) && keep.count(b)) continue;
+        const auto& tris = edge_tris[edge_key(a, b)];
+        if (tris.size() != 2) continue;
+        const Index u = tris[0] == t ? tris[1] : tris[0];
+        if (dirty[u] || body.patch[u] != body.patch[t]) continue;
+        Index d = NO_INDEX;
+        for (Index v : body.triangles[u])
+          if (v != a && v != b) d = v;
+        const Vec3 n1 = geometry::normalized(cross(P[b] - P[a], P[c] - P[a]));
+        const Vec3 n2 = geometry::normalized(cross(P[a] - P[b], P[d] - P[b]));
+        if (dot(n1, n2) < FLAT_COS) continue;  // not flat together
+        const Vec3 m1 = cross(P[a] - P[c], P[d] - P[c]), m2 = cross(P[b] - P[d], P[c] - P[d]);
+        if (!(dot(m1, n1) > 0 && dot(m2, n1) > 0)) continue;  // not convex
+        const double before = std::min(min_angle(P[a], P[b], P[c]), min_angle(P[b], P[a], P[d]));
+        const double after = std::min(min_angle(P[c], P[a], P[d]), min_angle(P[d], P[b], P[c]));
+        if (!(after > before + 1e-9)) continue;
+        body.triangles[t] = {c, a, d};
+        body.triangles[u] = {d, b, c};
+        dirty[t] = dirty[u] = 1;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+}
+
 // The same on a crack surface.
 void split_crack_edge(BrokenCrack& c, Index a, Index b, const std::vector<Index>& mid) {
   SurfaceMesh m;
@@ -282,7 +341,8 @@ struct PatchSplit {  // refinement points a face's re-triangulation put on a con
 
 class MouthCutter {
  public:
-  MouthCutter(SurfaceMesh& body, const CrackMeshParams& params) : body_(body), params_(params) {
+  MouthCutter(SurfaceMesh& body, const CrackMeshParams& params, const surface::CadModel* cad)
+      : body_(body), params_(params), cad_(cad) {
     if (body_.patch.empty()) body_.patch.assign(body_.triangles.size(), 0);
     sizes_.growth = params.growth;
   }
@@ -296,14 +356,16 @@ class MouthCutter {
   std::set<Index> patches_around(Index v) const;
   double patch_far(Index patch) const;
   std::vector<PatchSplit> retriangulate(Index patch, const std::vector<Constraint>& mouth,
-                                        const std::vector<Vec3>& crack_points, std::vector<Index>& crack_body,
-                                        const CrackSpec& spec, const Outline& o);
+                                        const std::vector<Vec3>& focus, const std::vector<Vec3>& crack_points,
+                                        std::vector<Index>& crack_body, const CrackSpec& spec, const Outline& o);
 
   SurfaceMesh& body_;
   const CrackMeshParams& params_;
+  const surface::CadModel* cad_;
   FrontSizes sizes_;
   std::vector<BrokenCrack> cracks_;
   std::unordered_map<std::uint64_t, MouthEdge> old_mouth_;  // by body edge key
+  std::set<Index> split_points_;                            // put on face borders by re-triangulation
 };
 
 std::set<Index> MouthCutter::patches_around(Index v) const {
@@ -323,38 +385,147 @@ double MouthCutter::patch_far(Index patch) const {
             geometry::distance(body_.points[body_.triangles[t][i]], body_.points[body_.triangles[t][(i + 1) % 3]]));
   if (lengths.empty()) return params_.far_size;
   std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-  return std::min(params_.far_size, lengths[lengths.size() / 2]);
+  // Refinement bounds the longest edge of a triangle, which is about 1.4 times the mean
+  // edge length that remeshing gave the face.
+  return std::min(params_.far_size, lengths[lengths.size() / 2]) * 1.4;
 }
 
 std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vector<Constraint>& mouth,
-                                                   const std::vector<Vec3>& crack_points, std::vector<Index>& crack_body,
-                                                   const CrackSpec& spec, const Outline& o) {
+                                                   const std::vector<Vec3>& focus,
+                                                   const std::vector<Vec3>& crack_points,
+                                                   std::vector<Index>& crack_body, const CrackSpec& spec,
+                                                   const Outline& o) {
   const std::string face = "the face \"" + geometry::patch_name(body_.patch_names, patch, "face") + "\"";
-  std::vector<Index> tris;
+  const double far = patch_far(patch);
+  auto position = [&](Index id) { return id >= 0 ? body_.points[id] : crack_points[-id - 2]; };
+  std::vector<Index> patch_tris;
   Vec3 normal{0, 0, 0};
   for (Index t = 0; t < body_.nb_triangles(); ++t)
     if (body_.patch[t] == patch) {
-      tris.push_back(t);
+      patch_tris.push_back(t);
       const Triangle& f = body_.triangles[t];
       normal += cross(body_.points[f[1]] - body_.points[f[0]], body_.points[f[2]] - body_.points[f[0]]);
     }
   normal = geometry::normalized(normal);
-  const Vec3 origin = body_.points[body_.triangles[tris.front()][0]];
-  const Vec3 u = geometry::any_normal_to(normal), w = cross(normal, u);
+  const Vec3 origin = body_.points[body_.triangles[patch_tris.front()][0]];
   geometry::Box3 box;
-  for (Index t : tris)
+  for (Index t : patch_tris)
     for (Index v : body_.triangles[t]) box.extend(body_.points[v]);
-  for (Index t : tris)
+  bool planar = true;
+  for (Index t : patch_tris)
     for (Index v : body_.triangles[t])
-      if (std::fabs(dot(body_.points[v] - origin, normal)) > 1e-6 * box.diagonal())
-        throw Error(ErrorCode::UnsupportedFormat,
-                    name(spec) + ": its mouth crosses " + face +
-                        ", which is not planar; this version cuts mouths into planar faces only");
-  if (std::fabs(dot(normal, o.n)) > std::cos(15.0 * M_PI / 180.0))
+      planar &= std::fabs(dot(body_.points[v] - origin, normal)) <= 1e-6 * box.diagonal();
+  auto mouth_distance = [&](const Vec3& p) {
+    double d2 = HUGE_VAL;
+    for (const Constraint& c : mouth) {
+      const Vec3 a = position(c.a), b = position(c.b);
+      const double len2 = geometry::squared_norm(b - a);
+      const double s = len2 > 0 ? std::clamp(dot(p - a, b - a) / len2, 0.0, 1.0) : 0.0;
+      d2 = std::min(d2, geometry::squared_norm(p - (a + s * (b - a))));
+    }
+    for (const Vec3& q : focus) d2 = std::min(d2, geometry::squared_norm(p - q));
+    return std::sqrt(d2);
+  };
+
+  // The triangles to replace and the chart they are meshed in: a planar face whole, in its
+  // plane; the reach of the mouth in a curved face, in its (scaled) parameters.
+  std::vector<Index> tris;
+  std::function<Point2(Index)> to2;
+  std::function<Vec3(const Point2&)> to3;
+  std::optional<surface::FaceMap> map;
+  std::unordered_map<Index, surface::FaceMap::UV> uv_of;
+  surface::FaceMap::UV uv0{0, 0}, scale{1, 1};
+  double flip = 1.0;
+  const Vec3 pu = geometry::any_normal_to(normal), pw = cross(normal, pu);
+  Vec3 mouth_normal = normal;  // of the faces along the mouth
+  if (planar) {
+    tris = patch_tris;
+    to2 = [&](Index id) {
+      const Vec3 p = position(id);
+      return Point2(dot(p - origin, pu), dot(p - origin, pw));
+    };
+    to3 = [&](const Point2& p) { return origin + p.x() * pu + p.y() * pw; };
+  } else {
+    if (!cad_ || patch < 1 || patch > cad_->info().faces)
+      throw Error(ErrorCode::UnsupportedFormat,
+                  name(spec) + ": its mouth crosses " + face +
+                      ", which is curved; cutting a mouth into a curved face needs the CAD model (a CAD file or a "
+                      "primitive)");
+    map = surface::face_map(*cad_, patch);
+    const Vec3 ref = mouth.empty() ? focus[focus.size() / 2]
+                                   : 0.5 * (position(mouth[mouth.size() / 2].a) + position(mouth[mouth.size() / 2].b));
+    uv0 = map->uv(ref);
+    scale = map->scale(uv0);
+    const surface::FaceMap::UV period = map->period();
+    const double reach = 2.0 * far + far / params_.growth;
+    std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris;
+    for (Index t : patch_tris)
+      for (int i = 0; i < 3; ++i)
+        edge_tris[edge_key(body_.triangles[t][i], body_.triangles[t][(i + 1) % 3])].push_back(t);
+    auto centroid = [&](Index t) {
+      const Triangle& f = body_.triangles[t];
+      return (body_.points[f[0]] + body_.points[f[1]] + body_.points[f[2]]) / 3.0;
+    };
+    Index start = patch_tris.front();
+    for (Index t : patch_tris)
+      if (geometry::squared_norm(centroid(t) - ref) < geometry::squared_norm(centroid(start) - ref)) start = t;
+    // Walk out from the mouth; parameters continue from a neighbour's, so no seam is jumped.
+    std::set<Index> in;
+    std::vector<Index> queue{start};
+    std::set<Index> queued{start};
+    while (!queue.empty()) {
+      const Index t = queue.back();
+      queue.pop_back();
+      const Triangle& f = body_.triangles[t];
+      if (mouth_distance(centroid(t)) > reach) continue;
+      const surface::FaceMap::UV* hint = &uv0;
+      for (Index v : f)
+        if (uv_of.count(v)) hint = &uv_of[v];
+      bool near_seam = false;
+      std::array<surface::FaceMap::UV, 3> uvs;
+      for (int i = 0; i < 3; ++i) {
+        uvs[i] = uv_of.count(f[i]) ? uv_of[f[i]] : map->uv(body_.points[f[i]], hint);
+        for (int k = 0; k < 2; ++k) near_seam |= period[k] > 0 && std::fabs(uvs[i][k] - uv0[k]) > 0.4 * period[k];
+      }
+      if (near_seam) continue;
+      for (int i = 0; i < 3; ++i) uv_of.emplace(f[i], uvs[i]);
+      in.insert(t);
+      for (int i = 0; i < 3; ++i)
+        for (Index n : edge_tris[edge_key(f[i], f[(i + 1) % 3])])
+          if (queued.insert(n).second) queue.push_back(n);
+    }
+    tris.assign(in.begin(), in.end());
+    // The chart keeps the outward winding counter-clockwise.
+    auto chart_area = [&](Index t) {
+      const Triangle& f = body_.triangles[t];
+      const auto &a = uv_of[f[0]], &b = uv_of[f[1]], &c = uv_of[f[2]];
+      return scale[0] * scale[1] * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    };
+    double total = 0.0;
+    for (Index t : tris) total += chart_area(t);
+    flip = total < 0 ? -1.0 : 1.0;
+    for (Index t : tris)
+      if (!(flip * chart_area(t) > 0))
+        throw Error(
+            ErrorCode::MeshingFailed,
+            name(spec) + ": " + face + " folds in its parameters near the mouth; the mouth cannot be cut there");
+    to2 = [&](Index id) {
+      const auto it = id >= 0 ? uv_of.find(id) : uv_of.end();
+      const surface::FaceMap::UV uv = it != uv_of.end() ? it->second : map->uv(position(id), &uv0);
+      return Point2(uv[0] * scale[0], flip * uv[1] * scale[1]);
+    };
+    to3 = [&](const Point2& p) { return map->point({p.x() / scale[0], flip * p.y() / scale[1]}); };
+    mouth_normal = Vec3{0, 0, 0};
+    for (Index t : tris)
+      if (mouth_distance(centroid(t)) < far) {
+        const Triangle& f = body_.triangles[t];
+        mouth_normal += cross(body_.points[f[1]] - body_.points[f[0]], body_.points[f[2]] - body_.points[f[0]]);
+      }
+    mouth_normal = geometry::normalized(mouth_normal);
+  }
+  if (!mouth.empty() && std::fabs(dot(mouth_normal, o.n)) > std::cos(15.0 * M_PI / 180.0))
     throw Error(ErrorCode::InvalidArgument,
                 name(spec) + ": its plane meets " + face + " at a grazing angle (less than 15 degrees)");
-  auto position = [&](Index id) { return id >= 0 ? body_.points[id] : crack_points[-id - 2]; };
-  auto to2 = [&](const Vec3& p) { return Point2(dot(p - origin, u), dot(p - origin, w)); };
 
   // Constraints: the face's borders, mouths of earlier cracks inside it, the new mouth.
   std::map<std::uint64_t, int> uses;
@@ -371,7 +542,7 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
     const auto [a, b] = directed[key];
     if (n == 1) {
       constraints.push_back({a, b, Constraint::Border});
-      const Point2 pa = to2(body_.points[a]), pb = to2(body_.points[b]);
+      const Point2 pa = to2(a), pb = to2(b);
       const double dx = pb.x() - pa.x(), dy = pb.y() - pa.y();
       seeds.emplace_back(0.5 * (pa.x() + pb.x()) + 1e-4 * dy, 0.5 * (pa.y() + pb.y()) - 1e-4 * dx);
     } else if (old_mouth_.count(key)) {
@@ -385,11 +556,19 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
   auto vertex = [&](Index id) {
     auto it = handle.find(id);
     if (it != handle.end()) return it->second;
-    CDT::Vertex_handle h = cdt.insert(to2(position(id)));
+    CDT::Vertex_handle h = cdt.insert(to2(id));
     h->info().id = id;
     handle[id] = h;
     return h;
   };
+  if (std::getenv("CRACKMESH_DEBUG_CHART")) {
+    FILE* dbg = std::fopen(std::getenv("CRACKMESH_DEBUG_CHART"), "w");
+    for (const Constraint& c : constraints) {
+      const Point2 a = to2(c.a), b = to2(c.b);
+      std::fprintf(dbg, "%d %.17g %.17g %.17g %.17g\n", static_cast<int>(c.kind), a.x(), a.y(), b.x(), b.y());
+    }
+    std::fclose(dbg);
+  }
   for (const Constraint& c : constraints) {
     const CDT::Vertex_handle a = vertex(c.a), b = vertex(c.b);
     if (a != b) cdt.insert_constraint(a, b);
@@ -397,10 +576,9 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
   for (const auto& [id, h] : handle)
     if (h->info().id != id)
       throw Error(ErrorCode::MeshingFailed, name(spec) + ": two points of its mouth coincide in " + face);
-  const double far = patch_far(patch);
-  auto to3 = [&](const Point2& p) { return origin + p.x() * u + p.y() * w; };
   CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(
-      cdt, GradedCriteria(cdt, [&](const Point2& p) { return sizes_.at(to3(p), far); }, nullptr));
+      cdt, GradedCriteria(
+               cdt, [&](const Point2& p) { return sizes_.at(to3(p), far); }, nullptr));
   mesher.set_seeds(seeds.begin(), seeds.end(), false);
   mesher.refine_mesh();
 
@@ -474,7 +652,10 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
     // Resolve crack-point ends that now have body ids.
     for (Index* end : {&s.constraint.a, &s.constraint.b})
       if (*end <= -2 && crack_body[-*end - 2] != NO_INDEX) *end = crack_body[-*end - 2];
-    if (s.constraint.kind == Constraint::Border) split_edge(body_, s.constraint.a, s.constraint.b, s.points);
+    if (s.constraint.kind == Constraint::Border) {
+      split_edge(body_, s.constraint.a, s.constraint.b, s.points);
+      split_points_.insert(s.points.begin(), s.points.end());
+    }
     splits.push_back(std::move(s));
   }
   for (const Triangle& g : fresh) {
@@ -499,8 +680,9 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
     const Vec3& p = loops[l].at.front().p;
     if (!hit && o.f(o.x(p), o.y(p)) < 0.0)
       throw Error(ErrorCode::InvalidArgument,
-                  name(spec) + ": its outline holds a whole loop of the body's section (it would cut the body apart "
-                               "or enclose a hole); make it smaller or move it");
+                  name(spec) +
+                      ": its outline holds a whole loop of the body's section (it would cut the body apart "
+                      "or enclose a hole); make it smaller or move it");
   }
   if (hits.size() != 2) {
     const bool centre_inside = inside_section(loops, o, 0.0, 0.0);
@@ -567,8 +749,8 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
   // per face, broken where the section crosses a face border.
   struct Node {
     Vec3 p;
-    Index body = NO_INDEX;  // border crossings (and later the whole mouth)
-    Index patch = NO_INDEX; // of the piece from this node to the next
+    Index body = NO_INDEX;   // border crossings (and later the whole mouth)
+    Index patch = NO_INDEX;  // of the piece from this node to the next
   };
   std::vector<Node> nodes;
   nodes.push_back({A.p, NO_INDEX, body_.patch[loop.tri[A.seg]]});
@@ -701,9 +883,8 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
   const double far = std::max(hf, params_.far_size);
   auto crack_size = [&](const Point2& p) { return sizes_.at(o.at(p.x(), p.y()), far); };
   CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(
-      cdt, GradedCriteria(cdt, crack_size, [&](CDT::Vertex_handle a, CDT::Vertex_handle b) {
-        return on_front(a) && on_front(b);
-      }));
+      cdt, GradedCriteria(cdt, crack_size,
+                          [&](CDT::Vertex_handle a, CDT::Vertex_handle b) { return on_front(a) && on_front(b); }));
   mesher.refine_mesh();
 
   BrokenCrack out;
@@ -783,23 +964,19 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
   // Mouth points known as body points already (border crossings).
   std::vector<Index> body_of(out.points.size(), NO_INDEX);
   for (std::size_t v = 0; v < out.points.size(); ++v) body_of[v] = crack_body[v];
-  for (auto& [patch, cons] : per_patch) {
-    for (Constraint& c : cons) {
-      if (body_of[-c.a - 2] != NO_INDEX) c.a = body_of[-c.a - 2];
-      if (body_of[-c.b - 2] != NO_INDEX) c.b = body_of[-c.b - 2];
-    }
-    const std::vector<PatchSplit> splits = retriangulate(patch, cons, out.points, body_of, spec, o);
+  std::set<Index> done;  // faces re-triangulated for this crack
+  auto apply_splits = [&](const std::vector<PatchSplit>& splits) {
     for (const PatchSplit& s : splits) {
       if (s.constraint.kind == Constraint::Border) continue;
       // A refinement point on a mouth segment: the crack gets it too.
       const Index a = s.constraint.a, b = s.constraint.b;
-      std::vector<Index> mid;
-      for (Index p : s.points) {
-        mid.push_back(static_cast<Index>(out.points.size()));
-        out.points.push_back(body_.points[p]);
-        body_of.push_back(p);
-      }
       if (s.constraint.kind == Constraint::NewMouth) {
+        std::vector<Index> mid;
+        for (Index p : s.points) {
+          mid.push_back(static_cast<Index>(out.points.size()));
+          out.points.push_back(body_.points[p]);
+          body_of.push_back(p);
+        }
         auto crack_point = [&](Index e) {
           if (e <= -2) return -e - 2;
           for (std::size_t v = 0; v < body_of.size(); ++v)
@@ -816,7 +993,8 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
             chain.push_back(cb2);
             if (it->first != ca2) std::reverse(chain.begin(), chain.end());
             it = mouth_edges.erase(it);
-            for (std::size_t q = 0; q + 1 < chain.size(); ++q) it = mouth_edges.insert(it, {chain[q], chain[q + 1]}) + 1;
+            for (std::size_t q = 0; q + 1 < chain.size(); ++q)
+              it = mouth_edges.insert(it, {chain[q], chain[q + 1]}) + 1;
             break;
           }
       } else {
@@ -840,12 +1018,41 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
                                                                                             chain[q + 1]};
       }
     }
+  };
+  for (auto& [patch, cons] : per_patch) {
+    for (Constraint& c : cons) {
+      if (body_of[-c.a - 2] != NO_INDEX) c.a = body_of[-c.a - 2];
+      if (body_of[-c.b - 2] != NO_INDEX) c.b = body_of[-c.b - 2];
+    }
+    apply_splits(retriangulate(patch, cons, {}, out.points, body_of, spec, o));
+    done.insert(patch);
+  }
+  // Faces whose borders the re-triangulation split, graded in turn (once each).
+  for (int round = 0; round < 4; ++round) {
+    std::map<Index, std::vector<Vec3>> pending;
+    for (Index t = 0; t < body_.nb_triangles(); ++t)
+      if (!done.count(body_.patch[t]))
+        for (Index v : body_.triangles[t])
+          if (split_points_.count(v)) pending[body_.patch[t]].push_back(body_.points[v]);
+    if (pending.empty()) break;
+    for (const auto& [patch, focus] : pending) {
+      apply_splits(retriangulate(patch, {}, focus, out.points, body_of, spec, o));
+      done.insert(patch);
+    }
   }
   out.body_id = body_of;
+  // Clean up the fans that border splits left in the neighbouring faces.
+  std::set<Index> keep;
+  for (Index b : body_of)
+    if (b != NO_INDEX) keep.insert(b);
+  for (const BrokenCrack& c : cracks_)
+    for (Index b : c.body_id)
+      if (b != NO_INDEX) keep.insert(b);
+  flip_around(body_, split_points_, keep);
+  split_points_.clear();
   for (Index v : mouth_path)
     if (out.body_id[v] == NO_INDEX) throw Error(ErrorCode::MeshingFailed, name(spec) + ": a mouth point was left out");
-  for (const auto& [a, b] : mouth_edges)
-    old_mouth_[edge_key(out.body_id[a], out.body_id[b])] = {cracks_.size(), a, b};
+  for (const auto& [a, b] : mouth_edges) old_mouth_[edge_key(out.body_id[a], out.body_id[b])] = {cracks_.size(), a, b};
   return out;
 }
 
@@ -874,8 +1081,8 @@ bool is_surface_breaking(const CrackShape& shape) {
 }
 
 std::vector<BrokenCrack> cut_mouths(SurfaceMesh& body, const std::vector<CrackSpec>& specs,
-                                    const CrackMeshParams& params) {
-  MouthCutter cutter(body, params);
+                                    const CrackMeshParams& params, const surface::CadModel* cad) {
+  MouthCutter cutter(body, params, cad);
   for (const CrackSpec& spec : specs) {
     const std::vector<std::string> problems = check(spec);
     if (!problems.empty()) throw Error(ErrorCode::InvalidArgument, problems.front());

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "crackmesh/cracks/insert.h"
+#include "crackmesh/surface/cad.h"
 
 namespace crackmesh::cracks::detail {
 
@@ -31,8 +32,9 @@ struct BrokenCrack {
 // the mouths of the earlier ones. Throws geometry::Error{InvalidArgument} naming the crack
 // when its front does not meet the body's surface at exactly two points, when it would cut
 // the body apart or enclose a hole of it, or when its plane meets a face at a grazing
-// angle; {UnsupportedFormat} when the mouth crosses a face that is not planar.
+// angle; {UnsupportedFormat} when the mouth crosses a curved face and `cad` is null (a
+// curved face is re-triangulated near the mouth in its CAD parameters, patch = face id).
 std::vector<BrokenCrack> cut_mouths(geometry::SurfaceMesh& body, const std::vector<CrackSpec>& specs,
-                                    const CrackMeshParams& params);
+                                    const CrackMeshParams& params, const surface::CadModel* cad);
 
 }  // namespace crackmesh::cracks::detail

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
+#include "breaking.h"
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/intersect.h"
-#include "breaking.h"
 
 namespace crackmesh::cracks {
 namespace {
@@ -53,13 +53,13 @@ double winding_number(const geometry::SurfaceMesh& s, const Vec3& p) {
 }  // namespace
 
 geometry::CrackedSurface insert(const geometry::SurfaceMesh& input_body, const std::vector<CrackSpec>& all_specs,
-                                const CrackMeshParams& params) {
+                                const CrackMeshParams& params, const surface::CadModel* cad) {
   // Surface-breaking cracks first: their mouths change the body's triangulation.
   std::vector<CrackSpec> breaking, specs;
   for (const CrackSpec& spec : all_specs) (detail::is_surface_breaking(spec.shape) ? breaking : specs).push_back(spec);
   geometry::SurfaceMesh body = input_body;
   if (body.patch.empty()) body.patch.assign(body.triangles.size(), 0);
-  const std::vector<detail::BrokenCrack> broken = detail::cut_mouths(body, breaking, params);
+  const std::vector<detail::BrokenCrack> broken = detail::cut_mouths(body, breaking, params, cad);
 
   std::vector<CrackSurface> cracks;
   for (const CrackSpec& spec : specs) cracks.push_back(mesh_crack(spec, params));
@@ -182,9 +182,8 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& input_body, const s
     }
     if (c.body_id) {
       // Body triangles below the crack plane take the mouth's twins: the mouth opens.
-      const detail::BrokenCrack& b = broken[std::count_if(placed.begin(), placed.begin() + k, [](const Placed& q) {
-        return q.body_id != nullptr;
-      })];
+      const detail::BrokenCrack& b = broken[std::count_if(placed.begin(), placed.begin() + k,
+                                                          [](const Placed& q) { return q.body_id != nullptr; })];
       std::vector<char> mouth(s.points.size(), 0);
       for (std::size_t v = 0; v < points.size(); ++v)
         if ((*c.body_id)[v] != NO_INDEX && !on_front[v]) mouth[(*c.body_id)[v]] = 1;

@@ -6,6 +6,7 @@
 
 #include "crackmesh/cracks/crack_spec.h"
 #include "crackmesh/geometry/mesh.h"
+#include "crackmesh/surface/cad.h"
 
 namespace crackmesh::cracks {
 
@@ -32,14 +33,26 @@ struct CrackSurface {
 // UnsupportedFormat for a crack type that this version cannot insert yet.
 CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params);
 
-// Inserts embedded cracks into the closed, outward body surface `body`: each crack's
-// triangles twice (upper side with the original points, lower side with twins, wound
-// against each other), front points shared, two patches per crack named <name>_upper and
-// <name>_lower after the body's patches. Throws geometry::Error{InvalidArgument} naming
-// the crack when a crack is not inside the body (a crack triangle meets the body's
-// boundary, or the crack lies outside it), comes closer to the boundary than its
-// front_size, or meets another crack (naming both).
+// Inserts cracks into the closed, outward body surface `body` (patch = CAD face id when
+// it was triangulated from `cad`), in the order of `specs`:
+// - embedded ones (penny, ellipse, surface): each crack's triangles twice (upper side with
+//   the original points, lower side with twins, wound against each other), front points
+//   shared, the front a closed loop;
+// - surface-breaking ones (semi_ellipse, quarter_ellipse, through): the outline clipped to
+//   the body, its mouth (where it meets the body's surface) cut into the body's triangles,
+//   which are re-triangulated around it graded toward the front; the mouth's points are
+//   twinned like the crack's, so the mouth opens, and the body's triangles below the crack
+//   plane take the twins; the two ends of the front are shared; the front is open, ordered
+//   from one end to the other. A planar face is re-triangulated whole; a curved one near
+//   the mouth, in its CAD parameters (needs `cad`).
+// Two patches per crack are named <name>_upper and <name>_lower after the body's patches.
+// Throws geometry::Error{InvalidArgument} naming the crack when an embedded crack is not
+// inside the body (a crack triangle meets the body's boundary, or the crack lies outside
+// it) or comes closer to the boundary than its front_size; when a surface-breaking crack's
+// front does not meet the surface at exactly two points, it would cut the body apart, or
+// its plane grazes a face; when two cracks meet (naming both). {UnsupportedFormat} when a
+// mouth crosses a curved face and `cad` is null.
 geometry::CrackedSurface insert(const geometry::SurfaceMesh& body, const std::vector<CrackSpec>& specs,
-                                const CrackMeshParams& params);
+                                const CrackMeshParams& params, const surface::CadModel* cad = nullptr);
 
 }  // namespace crackmesh::cracks

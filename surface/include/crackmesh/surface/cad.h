@@ -9,6 +9,7 @@
 // constrained, and puts every point back on its CAD face or edge.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -98,5 +99,38 @@ struct TriangulationParams {
 // {InvalidArgument} for a face_sizes id the model does not have or a size that is not
 // positive.
 geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params = {});
+
+// The parameter plane of one CAD face, for meshing a piece of it in two dimensions.
+//   uv(p, near)  the parameters of the surface point nearest p; on a periodic surface the
+//                ones closest to `near` (so that a walk over the face does not jump a seam)
+//   point(uv)    the surface point at uv
+//   period()     the periods in u and v (0 where the surface is not periodic)
+//   scale(uv)    the lengths of the surface's derivatives along u and v at uv: (u su, v sv)
+//                is close to isometric about uv
+// Methods never throw; a projection that fails returns `near` (or (0, 0)).
+class FaceMap {
+ public:
+  using UV = std::array<double, 2>;
+  FaceMap();
+  ~FaceMap();
+  FaceMap(FaceMap&&) noexcept;
+  FaceMap& operator=(FaceMap&&) noexcept;
+
+  UV uv(const geometry::Vec3& p, const UV* near = nullptr) const;
+  geometry::Vec3 point(const UV& uv) const;
+  UV scale(const UV& uv) const;
+  UV period() const;
+  bool planar() const;
+
+  struct Impl;
+  explicit FaceMap(std::unique_ptr<Impl> impl);
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// The map of CAD face `face_id` (1-based, as in triangulate's patch ids). Throws
+// geometry::Error{InvalidArgument} for an id the model does not have.
+FaceMap face_map(const CadModel& model, int face_id);
 
 }  // namespace crackmesh::surface
