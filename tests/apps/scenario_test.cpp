@@ -440,21 +440,34 @@ TEST(Pipeline, SemiEllipticalCrackScenario) {
   EXPECT_GE(doubled, 10);
 }
 
-TEST(Pipeline, MouthOnACurvedFaceIsRefusedByStage) {
+TEST(Pipeline, MouthInACurvedFace) {
+  // A semi-elliptical crack from a cylinder's side: its mouth is an arc of the side face,
+  // which is re-triangulated in its CAD parameters.
   test::TempDir dir;
   test::write_text(dir / "s.yaml",
                    "model: {primitive: cylinder, radius: 5, height: 10}\nmesh: {size: 1}\n"
                    "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 0, 5], normal: [0, 0, 1], "
                    "depth_dir: [-1, 0, 0], a: 1, c: 1.5, front_size: 0.1}\n"
                    "outputs: [out/p.msh]\n");
-  try {
-    app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
-    FAIL() << "no error";
-  } catch (const geometry::Error& e) {
-    EXPECT_EQ(std::string(e.what()), "cracks: crack s1: its mouth crosses the face \"side\", which is not planar; "
-                                     "this version cuts mouths into planar faces only");
+  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  ASSERT_EQ(sum.cracks.size(), 1u);
+  EXPECT_FALSE(sum.cracks[0].closed);
+  EXPECT_GT(sum.improved.alpha_min, 0.2);  // 0.40 measured
+  const geometry::TetMesh mesh = geometry::read_volume(dir / "out/p.msh");
+  ASSERT_EQ(mesh.lines.size(), 1u);
+  // The front's ends lie on the side, at radius 5, in the plane z = 5.
+  for (geometry::Index v : {mesh.lines[0].points.front(), mesh.lines[0].points.back()}) {
+    const geometry::Vec3 p = mesh.points[v];
+    EXPECT_NEAR(std::hypot(p.x, p.y), 5.0, 0.01);
+    EXPECT_NEAR(p.z, 5.0, 1e-12);
   }
-  EXPECT_FALSE(fs::exists(dir / "out/p.msh"));
+  // Its points on the side off the ends are twinned: the mouth opens.
+  std::map<std::tuple<double, double, double>, int> at;
+  for (const auto& p : mesh.points)
+    if (std::fabs(p.z - 5.0) < 1e-12 && std::hypot(p.x, p.y) > 4.99) ++at[{p.x, p.y, p.z}];
+  int doubled = 0;
+  for (const auto& [p, n] : at) doubled += n == 2;
+  EXPECT_GE(doubled, 10);
 }
 
 }  // namespace
