@@ -398,6 +398,34 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
   const std::string face = "the face \"" + geometry::patch_name(body_.patch_names, patch, "face") + "\"";
   const double far = patch_far(patch);
   auto position = [&](Index id) { return id >= 0 ? body_.points[id] : crack_points[-id - 2]; };
+  // The face's borders first get the points the graded sizes ask for (refinement never
+  // splits a border: that would leave thin fans in the face beyond it).
+  {
+    std::map<std::uint64_t, std::pair<int, std::pair<Index, Index>>> uses;
+    for (Index t = 0; t < body_.nb_triangles(); ++t)
+      if (body_.patch[t] == patch)
+        for (int i = 0; i < 3; ++i) {
+          const Index a = body_.triangles[t][i], b = body_.triangles[t][(i + 1) % 3];
+          auto& u = uses[edge_key(a, b)];
+          ++u.first;
+          u.second = {a, b};
+        }
+    for (const auto& [key, use] : uses) {
+      if (use.first != 1) continue;
+      const auto [a, b] = use.second;
+      const Vec3 pa = body_.points[a], pb = body_.points[b];
+      const double len = geometry::distance(pa, pb), h = sizes_.at(0.5 * (pa + pb), far);
+      if (!(len > 1.5 * h)) continue;
+      const int n = static_cast<int>(std::ceil(len / h));
+      std::vector<Index> mid;
+      for (int k = 1; k < n; ++k) {
+        mid.push_back(body_.nb_points());
+        body_.points.push_back(pa + (static_cast<double>(k) / n) * (pb - pa));
+      }
+      split_edge(body_, a, b, mid);
+      split_points_.insert(mid.begin(), mid.end());
+    }
+  }
   std::vector<Index> patch_tris;
   Vec3 normal{0, 0, 0};
   for (Index t = 0; t < body_.nb_triangles(); ++t)
@@ -571,16 +599,16 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
   }
   for (const Constraint& c : constraints) {
     const CDT::Vertex_handle a = vertex(c.a), b = vertex(c.b);
+    if (c.kind == Constraint::Border) a->info().keep = b->info().keep = true;
     if (a != b) cdt.insert_constraint(a, b);
   }
   for (const auto& [id, h] : handle)
     if (h->info().id != id)
       throw Error(ErrorCode::MeshingFailed, name(spec) + ": two points of its mouth coincide in " + face);
-  CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(
-      cdt, GradedCriteria(
-               cdt, [&](const Point2& p) { return sizes_.at(to3(p), far); }, nullptr));
-  mesher.set_seeds(seeds.begin(), seeds.end(), false);
-  mesher.refine_mesh();
+  refine_keeping(cdt,
+                 GradedCriteria(
+                     cdt, [&](const Point2& p) { return sizes_.at(to3(p), far); }, nullptr),
+                 seeds);
 
   // The new triangles, their points numbered.
   std::vector<Triangle> fresh;

@@ -8,10 +8,15 @@
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mesh_2/Face_badness.h>
+#include <CGAL/Mesh_2/Refine_edges.h>
+#include <CGAL/Mesh_2/Refine_edges_visitor.h>
+#include <CGAL/Mesh_2/Refine_faces.h>
+#include <CGAL/Mesher_level.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
 #include <functional>
+#include <queue>
 #include <utility>
 
 #include "crackmesh/geometry/mesh.h"
@@ -21,6 +26,7 @@ namespace crackmesh::cracks::detail {
 using K2 = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct VertexInfo {
   geometry::Index id = geometry::NO_INDEX;  // the caller's id; NO_INDEX for refinement points
+  bool keep = false;                        // a constrained edge between two kept points is never split
 };
 using Vb2 = CGAL::Delaunay_mesh_vertex_base_2<K2, CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, K2>>;
 using Fb2 = CGAL::Delaunay_mesh_face_base_2<K2>;
@@ -95,5 +101,85 @@ class GradedCriteria {
   SizeFn size_;
   ChordFn chord_bad_;
 };
+
+// Gabriel conformity, except that an edge between two kept points always conforms (it is
+// never queued for splitting).
+struct ConformingUnlessKept : CGAL::Mesh_2::Is_locally_conforming_Gabriel<CDT> {
+  using Gabriel = CGAL::Mesh_2::Is_locally_conforming_Gabriel<CDT>;
+  using Vertex_handle = CDT::Vertex_handle;
+  using Face_handle = CDT::Face_handle;
+  static bool kept(const Vertex_handle& a, const Vertex_handle& b) { return a->info().keep && b->info().keep; }
+  bool operator()(const CDT& tr, const Face_handle& f, int i) const {
+    return kept(f->vertex(CDT::cw(i)), f->vertex(CDT::ccw(i))) || Gabriel::operator()(tr, f, i);
+  }
+  bool operator()(const CDT& tr, const Vertex_handle& a, const Vertex_handle& b) const {
+    return kept(a, b) || Gabriel::operator()(tr, a, b);
+  }
+  bool operator()(const CDT& tr, const Face_handle& f, int i, const Point2& p) const {
+    return kept(f->vertex(CDT::cw(i)), f->vertex(CDT::ccw(i))) || Gabriel::operator()(tr, f, i, p);
+  }
+  bool operator()(const CDT& tr, const Vertex_handle& a, const Vertex_handle& b, const Point2& p) const {
+    return kept(a, b) || Gabriel::operator()(tr, a, b, p);
+  }
+};
+
+// Edge refinement that leaves kept edges alone: a refinement point that would encroach
+// one, or that falls outside the domain, is dropped (its bad face stays as it is).
+class RefineEdgesKeeping : public CGAL::Mesh_2::Refine_edges_base<CDT, ConformingUnlessKept> {
+  using Super = CGAL::Mesh_2::Refine_edges_base<CDT, ConformingUnlessKept>;
+
+ public:
+  explicit RefineEdgesKeeping(CDT& tr) : Super(tr) {}
+  CGAL::Mesher_level_conflict_status test_point_conflict_from_superior_impl(const Point2& p, Zone& zone) {
+    if (zone.locate_type != CDT::FACE || !zone.fh->is_in_domain()) return CGAL::CONFLICT_AND_ELEMENT_SHOULD_BE_DROPPED;
+    const CGAL::Mesh_2::Is_locally_conforming_Gabriel<CDT> gabriel;
+    CGAL::Mesher_level_conflict_status status = CGAL::NO_CONFLICT;
+    for (const auto& [f, i] : zone.boundary_edges) {
+      if (!f->is_constrained(i) || gabriel(this->tr, f, i, p)) continue;
+      if (ConformingUnlessKept::kept(f->vertex(CDT::cw(i)), f->vertex(CDT::ccw(i))))
+        return CGAL::CONFLICT_AND_ELEMENT_SHOULD_BE_DROPPED;
+      this->add_constrained_edge_to_be_conformed(CDT::Edge(f, i));
+      status = CGAL::CONFLICT_BUT_ELEMENT_CAN_BE_RECONSIDERED;
+    }
+    return status;
+  }
+};
+
+// Graded Delaunay refinement of the faces of `cdt` not reachable from the infinite face or
+// from a seed without crossing a constraint, kept edges never split.
+inline void refine_keeping(CDT& cdt, GradedCriteria criteria, const std::vector<Point2>& seeds) {
+  // The domain: every face not connected to the outside or a seed.
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(true);
+  std::queue<CDT::Face_handle> queue;
+  auto flood = [&](CDT::Face_handle f) {
+    if (!f->is_in_domain()) return;
+    f->set_in_domain(false);
+    queue.push(f);
+    while (!queue.empty()) {
+      const CDT::Face_handle g = queue.front();
+      queue.pop();
+      for (int i = 0; i < 3; ++i) {
+        const CDT::Face_handle n = g->neighbor(i);
+        if (!g->is_constrained(i) && n->is_in_domain()) {
+          n->set_in_domain(false);
+          queue.push(n);
+        }
+      }
+    }
+  };
+  flood(cdt.infinite_face());
+  for (const Point2& s : seeds) flood(cdt.locate(s));
+  using Edges = CGAL::Mesh_2::Refine_edges<CDT, ConformingUnlessKept, RefineEdgesKeeping>;
+  using Faces = CGAL::Mesh_2::Refine_faces<CDT, GradedCriteria, Edges>;
+  CGAL::Null_mesher_level null_level;
+  CGAL::Null_mesh_visitor null_visitor;
+  Edges edges(cdt, null_level);
+  Faces faces(cdt, criteria, edges);
+  // Marks the faces that edge splits make in the domain and queues the bad ones.
+  CGAL::Mesh_2::Refine_edges_visitor_from_faces<Faces> visitor(faces, edges, null_visitor);
+  edges.scan_triangulation();
+  faces.scan_triangulation();
+  faces.refine(visitor);
+}
 
 }  // namespace crackmesh::cracks::detail
