@@ -305,8 +305,8 @@ TEST(CrackInsert, BadSurfaceBreakingCracksAreRefusedByName) {
             0u);
   const geometry::SurfaceMesh cylinder = samples::cylinder_surface({0, 0, 0}, {0, 0, 1}, 1.0, 4.0, 32);
   EXPECT_EQ(message(cylinder, {"round", cracks::SemiEllipticalCrack{{1, 0, 2}, {0, 0, 1}, {-1, 0, 0}, 0.2, 0.3}, 0.03}),
-            "crack round: its mouth crosses the face \"face_0\", which is not planar; this version cuts mouths into "
-            "planar faces only");
+            "crack round: its mouth crosses the face \"face_0\", which is curved; cutting a mouth into a curved face "
+            "needs the CAD model (a CAD file or a primitive)");
 }
 
 namespace {
