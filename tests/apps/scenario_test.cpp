@@ -354,6 +354,7 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
     if (e.path().extension() == ".yaml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 5u);
+  std::set<std::string> cracked;
   for (const fs::path& f : files) {
     SCOPED_TRACE(f.string());
     const std::string stem = f.stem().string();
@@ -366,7 +367,17 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
     EXPECT_LT(sum.volume_error, 1e-9);
     EXPECT_EQ(geometry::read_volume(dir / (stem + ".msh")).nb_tets(), sum.tets);
     EXPECT_TRUE(fs::exists(dir / (stem + ".html")));
+    // A cracked sample: every crack in the summary, its front as a line of the file.
+    EXPECT_EQ(sum.cracks.size(), s.cracks.size());
+    if (!s.cracks.empty()) {
+      cracked.insert(stem);
+      EXPECT_EQ(geometry::read_volume(dir / (stem + ".msh")).lines.size(), s.cracks.size());
+    }
   }
+  // The five: penny in a cube, semi-elliptical in a plate, corner crack at a bolt
+  // hole (the demo), gear tooth root, CT specimen.
+  EXPECT_EQ(cracked, (std::set<std::string>{"ct_specimen", "demo", "gear_root_crack", "penny_cube",
+                                            "semi_elliptical_plate"}));
 }
 
 }  // namespace

@@ -130,7 +130,13 @@ bool FrontMesher::try_topology(Index f) {
     if (q == face.v[0] || q == face.v[1] || q == face.v[2]) continue;
     const Vec3& pq = points_[q];
     if (geometry::orient3d(a, b, c, pq) <= 0) continue;
-    ranked_.push_back({geometry::radius_ratio(a, b, c, pq), q});
+    const double ratio = geometry::radius_ratio(a, b, c, pq);
+    // Four boundary points in one plane (a planar crack or face) make a tet that is positive
+    // only by rounding, and that no later stage can mend: its points cannot move.
+    if (ratio < 1e-6 && q < nb_input_points_ && face.v[0] < nb_input_points_ && face.v[1] < nb_input_points_ &&
+        face.v[2] < nb_input_points_)
+      continue;
+    ranked_.push_back({ratio, q});
   }
   std::sort(ranked_.begin(), ranked_.end(),
             [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
