@@ -451,6 +451,36 @@ TEST(Pipeline, SemiEllipticalCrackScenario) {
   EXPECT_GE(doubled, 10);
 }
 
+TEST(Pipeline, ThroughCrackInACompactTensionSpecimen) {
+  test::TempDir dir;
+  test::write_text(dir / "s.yaml",
+                   "model: {primitive: ct_specimen, width: 50, thickness: 12.5}\nmesh: {size: 3}\n"
+                   "cracks:\n  - {name: c1, type: through, start: [22.5, 0, 6.25], normal: [0, 1, 0], "
+                   "direction: [1, 0, 0], length: 5, front_size: 0.3}\n"
+                   "outputs: [out/ct.msh]\n");
+  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  ASSERT_EQ(sum.cracks.size(), 1u);
+  const app::CrackSummary& c = sum.cracks[0];
+  EXPECT_FALSE(c.closed);
+  EXPECT_GE(c.front_points, 43);  // 12.5 thick at 0.3
+  EXPECT_GT(c.twins, 100);
+  EXPECT_GT(sum.improved.alpha_min, 0.2);  // 0.41 measured
+  const geometry::TetMesh mesh = geometry::read_volume(dir / "out/ct.msh");
+  ASSERT_EQ(mesh.lines.size(), 1u);
+  // The front: straight through the thickness at x = 22.5 + 5, from one side face to the other.
+  const auto& f = mesh.lines[0].points;
+  for (geometry::Index v : f) {
+    EXPECT_NEAR(mesh.points[v].x, 27.5, 1e-12);
+    EXPECT_NEAR(mesh.points[v].y, 0.0, 1e-12);
+  }
+  EXPECT_EQ(std::min(mesh.points[f.front()].z, mesh.points[f.back()].z), 0.0);
+  EXPECT_EQ(std::max(mesh.points[f.front()].z, mesh.points[f.back()].z), 12.5);
+  // The crack opens up to the notch: its tip face holds twinned points along y = 0.
+  int on_tip = 0;
+  for (const auto& p : mesh.points) on_tip += p.x == 22.5 && p.y == 0.0;
+  EXPECT_GE(on_tip, 2 * 5);
+}
+
 TEST(Pipeline, MouthInACurvedFace) {
   // A semi-elliptical crack from a cylinder's side: its mouth is an arc of the side face,
   // which is re-triangulated in its CAD parameters.

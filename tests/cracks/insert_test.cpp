@@ -195,6 +195,13 @@ BrokenFigures expect_broken(const geometry::SurfaceMesh& body, const CrackSpec& 
       out.mouth_points += cs.point_side[v] > 0;
     }
   }
+  // Twins: one for every point of the upper crack faces off the front, no more.
+  std::set<geometry::Index> upper;
+  for (std::size_t t = 0; t < cs.surface.triangles.size(); ++t)
+    if (cs.side[t] > 0) upper.insert(cs.surface.triangles[t].begin(), cs.surface.triangles[t].end());
+  std::size_t twinned = 0;
+  for (std::size_t v = 0; v < cs.twin.size(); ++v) twinned += cs.twin[v] != geometry::NO_INDEX && cs.point_side[v] > 0;
+  EXPECT_EQ(twinned, upper.size() - front.points.size());
   geometry::TetMesh mesh = volume::generate(cs);
   expect_opens(mesh, cs);
   improve_cracked(mesh, cs);
