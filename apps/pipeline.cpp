@@ -13,6 +13,7 @@
 #include "crackmesh/cracks/insert.h"
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/quadratic.h"
 #include "crackmesh/surface/cad.h"
 #include "crackmesh/volume/improve.h"
 #include "crackmesh/volume/mesher.h"
@@ -29,20 +30,19 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr int STAGES = 7;
-
 // Runs the stages in order: a live line while one runs (progress), its time when it ends,
 // and errors prefixed with the stage's name.
 class Stages {
  public:
-  Stages(const RunOptions& options, RunSummary& summary) : options_(options), summary_(summary) {}
+  Stages(const RunOptions& options, RunSummary& summary, int count)
+      : options_(options), summary_(summary), count_(count) {}
 
   template <class Work>
   void run(const char* name, Work&& work) {
     ++index_;
     current_ = name;
     if (options_.progress) {
-      std::fprintf(stderr, "\r  [%d/%d] %-12s ...%30s", index_, STAGES, name, "");
+      std::fprintf(stderr, "\r  [%d/%d] %-12s ...%30s", index_, count_, name, "");
       std::fflush(stderr);
     }
     const auto t0 = Clock::now();
@@ -57,7 +57,7 @@ class Stages {
     summary_.stages.push_back({name, seconds});
     if (options_.progress) std::fprintf(stderr, "\r%72s\r", "");
     if (!options_.quiet) {
-      std::printf("  [%d/%d] %-12s %8.3f s  %s\n", index_, STAGES, name, seconds, detail.c_str());
+      std::printf("  [%d/%d] %-12s %8.3f s  %s\n", index_, count_, name, seconds, detail.c_str());
       std::fflush(stdout);
     }
   }
@@ -65,13 +65,14 @@ class Stages {
   // A live line inside the current stage (terminal only).
   void progress(const std::string& text) const {
     if (!options_.progress) return;
-    std::fprintf(stderr, "\r  [%d/%d] %-12s %-40s", index_, STAGES, current_, text.c_str());
+    std::fprintf(stderr, "\r  [%d/%d] %-12s %-40s", index_, count_, current_, text.c_str());
     std::fflush(stderr);
   }
 
  private:
   const RunOptions& options_;
   RunSummary& summary_;
+  int count_;
   int index_ = 0;
   const char* current_ = "";
 };
@@ -214,13 +215,16 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
   sum.scenario = s.file.string();
   sum.units = s.units;
   sum.improve = s.mesh.improve;
-  // What this version cannot do yet is refused before any work.
-  if (s.mesh.order != 1)
-    throw Error(ErrorCode::InvalidArgument,
-                s.mesh.where.at() + ".order: quadratic elements (order 2) are not implemented yet; use order: 1");
+  // What cannot be written is refused before any work.
+  if (s.mesh.order == 2)
+    for (const auto& out : s.outputs)
+      if (out.extension() == ".mesh")
+        throw Error(ErrorCode::InvalidArgument, s.mesh.where.at() + ".order: " + out.string() +
+                                                    ": Medit .mesh holds linear tets only; write .msh, .vtu or .inp "
+                                                    "for order 2");
   prepare_outputs(s);
 
-  Stages stages(options, sum);
+  Stages stages(options, sum, s.mesh.order == 2 ? 8 : 7);
   std::optional<surface::CadModel> cad;
   geometry::SurfaceMesh surface;
   stages.run("import", [&] {
@@ -340,6 +344,43 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
     for (std::size_t k = 0; k < cracked.fronts.size(); ++k)
       mesh.lines.push_back({cracked.crack_names[k] + "_front", cracked.fronts[k].points, cracked.fronts[k].closed});
   }
+  if (s.mesh.order == 2)
+    stages.run("quadratic", [&] {
+      geometry::QuadraticParams qp;
+      std::map<geometry::Index, std::optional<surface::FaceMap>> maps;
+      if (cad)
+        qp.place_boundary = [&](geometry::Index patch, geometry::Index other, const geometry::Vec3& a,
+                                const geometry::Vec3& b, const geometry::Vec3& mid) {
+          auto map_of = [&](geometry::Index id) -> const surface::FaceMap* {
+            if (id < 1 || id > cad->info().faces) return nullptr;  // a crack face: planar
+            auto& map = maps[id];
+            if (!map) map = surface::face_map(*cad, id);
+            return &*map;
+          };
+          const surface::FaceMap* first = map_of(patch);
+          const surface::FaceMap* second = other == geometry::NO_INDEX ? nullptr : map_of(other);
+          auto onto = [&](const surface::FaceMap* map, const geometry::Vec3& q) {
+            const surface::FaceMap::UV ua = map->uv(a);
+            return map->point(map->uv(q, &ua));
+          };
+          geometry::Vec3 p = mid;
+          if (first && second) {
+            // On the CAD edge between two faces: alternate projections meet on it.
+            for (int k = 0; k < 8; ++k) p = onto(k % 2 ? second : first, p);
+          } else if (first || second) {
+            p = onto(first ? first : second, p);
+          }
+          // A projection far off the chord failed: keep the midpoint.
+          return geometry::distance(p, mid) < 0.25 * geometry::distance(a, b) ? p : mid;
+        };
+      if (s.mesh.quarter_point)
+        for (const geometry::CrackFront& f : cracked.fronts)
+          qp.quarter_point_at.insert(qp.quarter_point_at.end(), f.points.begin(), f.points.end());
+      const geometry::QuadraticStats qs = geometry::make_quadratic(mesh, qp);
+      return fmt("10-node tets: %lld edge points, %lld on CAD faces (%lld kept straight), %lld quarter points",
+                 static_cast<long long>(qs.edge_points), static_cast<long long>(qs.curved - qs.straightened),
+                 static_cast<long long>(qs.straightened), static_cast<long long>(qs.quarter_points));
+    });
   sum.points = mesh.nb_points();
   sum.tets = mesh.nb_tets();
   sum.regions = mesh.region.empty() ? 0 : *std::max_element(mesh.region.begin(), mesh.region.end()) + 1;

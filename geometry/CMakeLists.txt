@@ -15,5 +15,6 @@ crackmesh_library(geometry
   src/io_msh.cpp
   src/io_vtu.cpp
   src/io_inp.cpp
+  src/quadratic.cpp
 )
 target_link_libraries(geometry PRIVATE CGAL::CGAL pugixml::pugixml)

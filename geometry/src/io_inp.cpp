@@ -1,4 +1,5 @@
-// Abaqus / CalculiX input deck (.inp): *NODE, *ELEMENT TYPE=C3D4 with an ELSET per
+// Abaqus / CalculiX input deck (.inp): *NODE, *ELEMENT TYPE=C3D4 (C3D10 for a quadratic
+// mesh, edge nodes 5..10 on edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4) with an ELSET per
 // region, an NSET per region and per patch, a *SURFACE TYPE=ELEMENT per patch, and an
 // ordered NSET per polyline (crack front), marked "** crackmesh line closed|open"
 // (element, face label). Comment lines "** crackmesh region <id>" and
@@ -10,7 +11,9 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <map>
+#include <string>
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
@@ -23,6 +26,8 @@ namespace crackmesh::geometry {
 namespace {
 
 constexpr int FACE_OF_LABEL[4] = {3, 2, 0, 1};  // S1..S4 -> local face (opposite vertex)
+// C3D10 nodes 5..10 lie on edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4: our TET_EDGES indices.
+constexpr int C3D10_EDGES[6] = {0, 3, 1, 2, 4, 5};
 constexpr int LABEL_OF_FACE[4] = {3, 4, 2, 1};  // local face -> S label
 
 struct FaceKey {
@@ -49,6 +54,20 @@ std::string set_name(const std::map<Index, std::string>& names, Index id, const 
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') ch = '_';
   if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) s = std::string(prefix) + "_" + s;
   return s.substr(0, 80);
+}
+
+// A coordinate as CalculiX reads it: at most 20 characters a field. The shortest exact
+// form when it fits (almost always), else as many digits as fit (tiny values near zero
+// with a sign and an exponent).
+std::string inp_number(double v) {
+  char tmp[40];
+  const auto res = std::to_chars(tmp, tmp + sizeof tmp, v);
+  std::string s(tmp, res.ptr);
+  for (int digits = 14; s.size() > 20 && digits > 0; --digits) {
+    std::snprintf(tmp, sizeof tmp, "%.*e", digits, v);
+    s = tmp;
+  }
+  return s;
 }
 
 void write_id_list(io_detail::FileWriter& out, const std::vector<Index>& ids) {
@@ -127,29 +146,45 @@ void write_inp(const TetMesh& mesh, const std::filesystem::path& path) {
                   path.string() + ": boundary triangle " + std::to_string(b) + " is not an outward face of any tet");
     for (Index v : tri) patch_nodes[mesh.boundary_patch[b]].push_back(v);
   }
+  const bool quadratic = mesh.quadratic();
+  if (quadratic &&
+      (mesh.edge_points.size() != mesh.tets.size() || mesh.boundary_edge_points.size() != mesh.boundary.size()))
+    throw Error(ErrorCode::InvalidMesh,
+                path.string() + ": a quadratic mesh needs edge points for every tet and triangle");
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
     for (Index v : mesh.tets[t]) region_nodes[mesh.region[t]].push_back(v);
+    if (quadratic)
+      for (Index v : mesh.edge_points[t]) region_nodes[mesh.region[t]].push_back(v);
   }
+  if (quadratic)
+    for (std::size_t b = 0; b < mesh.boundary.size(); ++b)
+      for (Index v : mesh.boundary_edge_points[b]) patch_nodes[mesh.boundary_patch[b]].push_back(v);
   auto unique_sorted = [](std::vector<Index>& v) {
     std::sort(v.begin(), v.end());
     v.erase(std::unique(v.begin(), v.end()), v.end());
   };
 
   io_detail::FileWriter out(path);
-  out << "** crackmesh volume mesh: " << mesh.points.size() << " nodes, " << mesh.tets.size() << " C3D4 elements\n";
+  const char* type = quadratic ? "C3D10" : "C3D4";
+  out << "** crackmesh volume mesh: " << mesh.points.size() << " nodes, " << mesh.tets.size() << ' ' << type
+      << " elements\n";
   out << "*HEADING\ncrackmesh mesh\n*NODE, NSET=NALL\n";
   for (std::size_t v = 0; v < mesh.points.size(); ++v) {
     const Vec3& p = mesh.points[v];
-    out << static_cast<std::int64_t>(v + 1) << ", " << p.x << ", " << p.y << ", " << p.z << '\n';
+    out << static_cast<std::int64_t>(v + 1) << ", " << inp_number(p.x) << ", " << inp_number(p.y) << ", "
+        << inp_number(p.z) << '\n';
   }
   for (std::size_t t = 0; t < mesh.tets.size();) {
     const Index r = mesh.region[t];
     out << "** crackmesh region " << r << '\n';
-    out << "*ELEMENT, TYPE=C3D4, ELSET=" << set_name(mesh.region_names, r, "region") << '\n';
+    out << "*ELEMENT, TYPE=" << type << ", ELSET=" << set_name(mesh.region_names, r, "region") << '\n';
     for (; t < mesh.tets.size() && mesh.region[t] == r; ++t) {
       const Tet& k = mesh.tets[t];
       out << static_cast<std::int64_t>(t + 1) << ", " << k[0] + 1 << ", " << k[1] + 1 << ", " << k[2] + 1 << ", "
-          << k[3] + 1 << '\n';
+          << k[3] + 1;
+      if (quadratic)
+        for (int e : C3D10_EDGES) out << ", " << mesh.edge_points[t][e] + 1;
+      out << '\n';
     }
   }
   for (auto& [r, nodes] : region_nodes) {
@@ -208,11 +243,12 @@ TetMesh read_inp(const std::filesystem::path& path) {
   std::vector<std::pair<std::int64_t, Vec3>> nodes;
   struct RawTet {
     std::int64_t id;
-    std::array<std::int64_t, 4> nodes;
+    std::array<std::int64_t, 10> nodes;
     Index region;
     int line;
   };
   std::vector<RawTet> tets;
+  int element_nodes = 0;  // 4 or 10, from the first *ELEMENT
   struct RawFace {
     std::string element;  // element id or elset name
     int label;
@@ -262,10 +298,15 @@ TetMesh read_inp(const std::filesystem::path& path) {
         block = Block::Node;
       } else if (keyword == "ELEMENT") {
         const std::string type = upper(options["TYPE"]);
-        if (type != "C3D4") {
+        if (type != "C3D4" && type != "C3D10") {
           throw Error(ErrorCode::UnsupportedFormat, p + ":" + std::to_string(line_no) + ": element type " +
-                                                        io_detail::quoted(type) + " is not supported (only C3D4)");
+                                                        io_detail::quoted(type) +
+                                                        " is not supported (only C3D4 and C3D10)");
         }
+        const int nodes_per = type == "C3D10" ? 10 : 4;
+        if (element_nodes != 0 && element_nodes != nodes_per)
+          fail("C3D4 and C3D10 elements cannot be mixed in one mesh");
+        element_nodes = nodes_per;
         block = Block::Element;
         current_elset = options["ELSET"];
         current_region = pending_region ? *pending_region : region_ids.id_of(current_elset, region_names);
@@ -304,9 +345,11 @@ TetMesh read_inp(const std::filesystem::path& path) {
         break;
       }
       case Block::Element: {
-        if (fields.size() != 5) fail("a C3D4 line needs an element id and four node ids");
+        if (static_cast<int>(fields.size()) != element_nodes + 1)
+          fail(element_nodes == 4 ? "a C3D4 line needs an element id and four node ids"
+                                  : "a C3D10 line needs an element id and ten node ids");
         RawTet t{parse_int(fields[0], "the element id"), {}, current_region, line_no};
-        for (int k = 0; k < 4; ++k) t.nodes[k] = parse_int(fields[1 + k], "a node id");
+        for (int k = 0; k < element_nodes; ++k) t.nodes[k] = parse_int(fields[1 + k], "a node id");
         tets.push_back(t);
         if (!current_elset.empty()) elsets[upper(current_elset)].push_back(t.id);
         break;
@@ -354,14 +397,20 @@ TetMesh read_inp(const std::filesystem::path& path) {
   }
   std::unordered_map<std::int64_t, Index> tet_index;
   for (const RawTet& t : tets) {
-    Tet k;
-    for (int j = 0; j < 4; ++j) {
+    Index k10[10];
+    for (int j = 0; j < element_nodes; ++j) {
       const auto it = node_index.find(t.nodes[j]);
       if (it == node_index.end()) {
         line_no = t.line;
         fail("element " + std::to_string(t.id) + " uses node " + std::to_string(t.nodes[j]) + ", which is not defined");
       }
-      k[j] = it->second;
+      k10[j] = it->second;
+    }
+    const Tet k{k10[0], k10[1], k10[2], k10[3]};
+    if (element_nodes == 10) {
+      std::array<Index, 6> e;
+      for (int j = 0; j < 6; ++j) e[C3D10_EDGES[j]] = k10[4 + j];
+      mesh.edge_points.push_back(e);
     }
     if (!tet_index.emplace(t.id, mesh.nb_tets()).second) {
       line_no = t.line;
@@ -370,7 +419,7 @@ TetMesh read_inp(const std::filesystem::path& path) {
     mesh.tets.push_back(k);
     mesh.region.push_back(t.region);
   }
-  if (mesh.tets.empty()) throw Error(ErrorCode::FileFormat, p + ": contains no C3D4 elements");
+  if (mesh.tets.empty()) throw Error(ErrorCode::FileFormat, p + ": contains no C3D4 or C3D10 elements");
   for (const RawFace& f : surface_faces) {
     line_no = f.line;
     std::vector<std::int64_t> ids;
@@ -385,11 +434,21 @@ TetMesh read_inp(const std::filesystem::path& path) {
     }
     for (std::int64_t e : ids) {
       const auto it = tet_index.find(e);
-      if (it == tet_index.end()) fail("surface face on element " + std::to_string(e) + ", which is not a C3D4 element");
+      if (it == tet_index.end()) fail("surface face on element " + std::to_string(e) + ", which is not a tet element");
       const Tet& k = mesh.tets[it->second];
       const auto& lf = TET_FACES[FACE_OF_LABEL[f.label]];
       mesh.boundary.push_back({k[lf[0]], k[lf[1]], k[lf[2]]});
       mesh.boundary_patch.push_back(f.patch);
+      if (mesh.quadratic()) {
+        std::array<Index, 3> mids;
+        for (int i = 0; i < 3; ++i) {
+          const int a = lf[i], b = lf[(i + 1) % 3];
+          for (int e = 0; e < 6; ++e)
+            if ((TET_EDGES[e][0] == a && TET_EDGES[e][1] == b) || (TET_EDGES[e][0] == b && TET_EDGES[e][1] == a))
+              mids[i] = mesh.edge_points[it->second][e];
+        }
+        mesh.boundary_edge_points.push_back(mids);
+      }
     }
   }
   for (std::size_t l = 0; l < mesh_lines.size(); ++l) {

@@ -134,6 +134,9 @@ TetMesh read_medit_volume(const std::filesystem::path& path) {
 }
 
 void write_medit_volume(const TetMesh& mesh, const std::filesystem::path& path) {
+  if (mesh.quadratic())
+    throw Error(ErrorCode::UnsupportedFormat,
+                path.string() + ": Medit .mesh output holds linear tets only; write .msh, .vtu or .inp for order 2");
   write_medit(path, mesh.points, mesh.boundary, mesh.boundary_patch, &mesh.tets, &mesh.region);
 }
 

@@ -17,6 +17,9 @@
 namespace crackmesh::geometry {
 namespace {
 
+// Gmsh's 10-node tet: nodes 4..9 on edges 0-1, 1-2, 2-0, 3-0, 3-2, 3-1, as TET_EDGES indices.
+constexpr int GMSH_TET10_EDGES[6] = {0, 3, 1, 2, 5, 4};
+
 using io_detail::TextReader;
 
 struct EntityKey {
@@ -141,18 +144,25 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path) {
   out << "$Elements\n"
       << tri_runs.size() + tet_runs.size() + nb_lines << ' ' << nb_elements << " 1 " << nb_elements << '\n';
   std::int64_t tag = 1;
+  const bool quadratic = mesh.quadratic();
   for (const auto& [b, e] : tri_runs) {
-    out << "2 " << mesh.boundary_patch[b] + 1 << " 2 " << e - b << '\n';
+    out << "2 " << mesh.boundary_patch[b] + 1 << (quadratic ? " 9 " : " 2 ") << e - b << '\n';
     for (std::size_t t = b; t < e; ++t) {
       const Triangle& f = mesh.boundary[t];
-      out << tag++ << ' ' << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+      out << tag++ << ' ' << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1;
+      if (quadratic)
+        for (Index v : mesh.boundary_edge_points[t]) out << ' ' << v + 1;
+      out << '\n';
     }
   }
   for (const auto& [b, e] : tet_runs) {
-    out << "3 " << mesh.region[b] + 1 << " 4 " << e - b << '\n';
+    out << "3 " << mesh.region[b] + 1 << (quadratic ? " 11 " : " 4 ") << e - b << '\n';
     for (std::size_t t = b; t < e; ++t) {
       const Tet& k = mesh.tets[t];
-      out << tag++ << ' ' << k[0] + 1 << ' ' << k[1] + 1 << ' ' << k[2] + 1 << ' ' << k[3] + 1 << '\n';
+      out << tag++ << ' ' << k[0] + 1 << ' ' << k[1] + 1 << ' ' << k[2] + 1 << ' ' << k[3] + 1;
+      if (quadratic)
+        for (int edge : GMSH_TET10_EDGES) out << ' ' << mesh.edge_points[t][edge] + 1;
+      out << '\n';
     }
   }
   for (std::size_t l = 0; l < nb_lines; ++l) {
@@ -176,6 +186,7 @@ TetMesh read_msh(const std::filesystem::path& path) {
   std::unordered_map<std::int64_t, Index> node_index;                // node tag -> point id
   std::map<Index, std::vector<std::array<Index, 2>>> line_segments;  // curve id -> its segments, in order
   bool have_format = false, have_nodes = false;
+  int tet_order = 0;
 
   auto id_of_entity = [&](int dim, Index tag) {
     const auto it = entity_physical.find({dim, tag});
@@ -287,14 +298,25 @@ TetMesh read_msh(const std::filesystem::path& path) {
           case 4:
             nodes_per = 4;
             break;  // tetrahedron
+          case 9:
+            nodes_per = 6;
+            break;  // 6-node triangle
+          case 11:
+            nodes_per = 10;
+            break;  // 10-node tetrahedron
           default:
             in.fail("element type " + std::to_string(type) +
-                    " is not supported (points, lines, 3-node triangles and 4-node tetrahedra are)");
+                    " is not supported (points, lines, 3- and 6-node triangles, 4- and 10-node tetrahedra are)");
+        }
+        if (type == 4 || type == 11) {
+          const int order = type == 11 ? 2 : 1;
+          if (tet_order != 0 && tet_order != order) in.fail("linear and quadratic tetrahedra cannot be mixed");
+          tet_order = order;
         }
         const Index id = id_of_entity(dim, entity);
         for (std::int64_t k = 0; k < n; ++k) {
           in.expect_int("an element tag");
-          std::array<Index, 4> ids{};
+          std::array<Index, 10> ids{};
           for (int j = 0; j < nodes_per; ++j) {
             const std::int64_t tag = in.expect_int("a node tag");
             const auto it = node_index.find(tag);
@@ -304,12 +326,18 @@ TetMesh read_msh(const std::filesystem::path& path) {
           }
           if (type == 1 && dim == 1) {
             line_segments[id].push_back({ids[0], ids[1]});
-          } else if (type == 2) {
+          } else if (type == 2 || type == 9) {
             mesh.boundary.push_back({ids[0], ids[1], ids[2]});
             mesh.boundary_patch.push_back(id);
-          } else if (type == 4) {
-            mesh.tets.push_back(ids);
+            if (type == 9) mesh.boundary_edge_points.push_back({ids[3], ids[4], ids[5]});
+          } else if (type == 4 || type == 11) {
+            mesh.tets.push_back({ids[0], ids[1], ids[2], ids[3]});
             mesh.region.push_back(id);
+            if (type == 11) {
+              std::array<Index, 6> e;
+              for (int j = 0; j < 6; ++j) e[GMSH_TET10_EDGES[j]] = ids[4 + j];
+              mesh.edge_points.push_back(e);
+            }
           }
         }
         seen += n;
@@ -324,6 +352,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
   }
   if (!have_format) throw Error(ErrorCode::FileFormat, path.string() + ": no $MeshFormat section");
   if (mesh.tets.empty()) throw Error(ErrorCode::FileFormat, path.string() + ": contains no tetrahedra");
+  if (mesh.quadratic() && mesh.boundary_edge_points.size() != mesh.boundary.size())
+    throw Error(ErrorCode::FileFormat, path.string() + ": quadratic tetrahedra with 3-node boundary triangles");
   // Curves: polylines from consecutive segments (closed when the last ends at the first).
   for (const auto& [id, segs] : line_segments) {
     PolyLine line;

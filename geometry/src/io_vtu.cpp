@@ -3,13 +3,12 @@
 // Tets (VTK type 10) come first, then the boundary triangles (type 5). Cell data:
 // region (tets; -1 on triangles), patch (triangles; -1 on tets), alpha, gamma and
 // min_dihedral (tets; 0 on triangles).
-#include <pugixml.hpp>
-
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
+#include <pugixml.hpp>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
@@ -50,13 +49,20 @@ bool decode_base64(std::string_view in, std::string& out) {
   int bits = 0;
   for (char ch : in) {
     int v;
-    if (ch >= 'A' && ch <= 'Z') v = ch - 'A';
-    else if (ch >= 'a' && ch <= 'z') v = ch - 'a' + 26;
-    else if (ch >= '0' && ch <= '9') v = ch - '0' + 52;
-    else if (ch == '+') v = 62;
-    else if (ch == '/') v = 63;
-    else if (ch == '=' || ch == ' ' || ch == '\n' || ch == '\r' || ch == '\t') continue;
-    else return false;
+    if (ch >= 'A' && ch <= 'Z')
+      v = ch - 'A';
+    else if (ch >= 'a' && ch <= 'z')
+      v = ch - 'a' + 26;
+    else if (ch >= '0' && ch <= '9')
+      v = ch - '0' + 52;
+    else if (ch == '+')
+      v = 62;
+    else if (ch == '/')
+      v = 63;
+    else if (ch == '=' || ch == ' ' || ch == '\n' || ch == '\r' || ch == '\t')
+      continue;
+    else
+      return false;
     buffer = (buffer << 6) | v;
     bits += 6;
     if (bits >= 8) {
@@ -68,7 +74,8 @@ bool decode_base64(std::string_view in, std::string& out) {
 }
 
 template <class T>
-void write_array(io_detail::FileWriter& out, const char* type, const char* name, int components, const std::vector<T>& v) {
+void write_array(io_detail::FileWriter& out, const char* type, const char* name, int components,
+                 const std::vector<T>& v) {
   out << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\"";
   if (components > 1) out << " NumberOfComponents=\"" << components << "\"";
   out << " format=\"binary\">\n          ";
@@ -133,18 +140,27 @@ std::vector<double> read_array(const VtuContext& c, const pugi::xml_node& node, 
         values[k] = static_cast<double>(v);
       }
     };
-    if (type == "Float64") convert(double{});
-    else if (type == "Float32") convert(float{});
-    else if (type == "Int64") convert(std::int64_t{});
-    else if (type == "Int32") convert(std::int32_t{});
-    else if (type == "UInt64") convert(std::uint64_t{});
-    else if (type == "UInt32") convert(std::uint32_t{});
-    else if (type == "Int8") convert(std::int8_t{});
-    else if (type == "UInt8") convert(std::uint8_t{});
-    else fail(c, "DataArray \"" + name + "\": unsupported type " + type);
+    if (type == "Float64")
+      convert(double{});
+    else if (type == "Float32")
+      convert(float{});
+    else if (type == "Int64")
+      convert(std::int64_t{});
+    else if (type == "Int32")
+      convert(std::int32_t{});
+    else if (type == "UInt64")
+      convert(std::uint64_t{});
+    else if (type == "UInt32")
+      convert(std::uint32_t{});
+    else if (type == "Int8")
+      convert(std::int8_t{});
+    else if (type == "UInt8")
+      convert(std::uint8_t{});
+    else
+      fail(c, "DataArray \"" + name + "\": unsupported type " + type);
   } else {
-    throw Error(ErrorCode::UnsupportedFormat,
-                c.path + ": DataArray \"" + name + "\" uses format \"" + format + "\"; only ascii and binary are supported");
+    throw Error(ErrorCode::UnsupportedFormat, c.path + ": DataArray \"" + name + "\" uses format \"" + format +
+                                                  "\"; only ascii and binary are supported");
   }
   if (count != SIZE_MAX && values.size() != count)
     fail(c, "DataArray \"" + name + "\" has " + std::to_string(values.size()) + " values, expected " +
@@ -166,11 +182,14 @@ void write_vtu(const TetMesh& mesh, const std::filesystem::path& path) {
   types.reserve(nc);
   std::vector<std::int32_t> region(nc, -1), patch(nc, -1);
   std::vector<double> alpha(nc, 0.0), gamma(nc, 0.0), min_dihedral(nc, 0.0);
+  const bool quadratic = mesh.quadratic();
   for (std::size_t t = 0; t < nt; ++t) {
     const Tet& k = mesh.tets[t];
     connectivity.insert(connectivity.end(), k.begin(), k.end());
+    if (quadratic)  // VTK_QUADRATIC_TETRA: edges 0-1, 1-2, 2-0, 0-3, 1-3, 2-3
+      for (int e : {0, 3, 1, 2, 4, 5}) connectivity.push_back(mesh.edge_points[t][e]);
     offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
-    types.push_back(10);
+    types.push_back(quadratic ? 24 : 10);
     region[t] = mesh.region.empty() ? 0 : mesh.region[t];
     const auto& P = mesh.points;
     const TetQuality q = tet_quality(P[k[0]], P[k[1]], P[k[2]], P[k[3]]);
@@ -181,8 +200,10 @@ void write_vtu(const TetMesh& mesh, const std::filesystem::path& path) {
   for (std::size_t t = 0; t < nb; ++t) {
     const Triangle& f = mesh.boundary[t];
     connectivity.insert(connectivity.end(), f.begin(), f.end());
+    if (quadratic)  // VTK_QUADRATIC_TRIANGLE: edges 0-1, 1-2, 2-0
+      connectivity.insert(connectivity.end(), mesh.boundary_edge_points[t].begin(), mesh.boundary_edge_points[t].end());
     offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
-    types.push_back(5);
+    types.push_back(quadratic ? 22 : 5);
     patch[nt + t] = mesh.boundary_patch.empty() ? 0 : mesh.boundary_patch[t];
   }
   io_detail::FileWriter out(path);
@@ -227,7 +248,8 @@ TetMesh read_vtu(const std::filesystem::path& path) {
   c.header64 = std::string(root.attribute("header_type").as_string("UInt32")) == "UInt64";
   const pugi::xml_node piece = root.child("UnstructuredGrid").child("Piece");
   if (!piece) fail(c, "no <Piece> element");
-  if (piece.next_sibling("Piece")) throw Error(ErrorCode::UnsupportedFormat, c.path + ": several pieces are not supported");
+  if (piece.next_sibling("Piece"))
+    throw Error(ErrorCode::UnsupportedFormat, c.path + ": several pieces are not supported");
   const long long np = piece.attribute("NumberOfPoints").as_llong(-1);
   const long long nc = piece.attribute("NumberOfCells").as_llong(-1);
   if (np < 0 || nc < 0) fail(c, "<Piece> lacks NumberOfPoints or NumberOfCells");
@@ -267,10 +289,12 @@ TetMesh read_vtu(const std::filesystem::path& path) {
     const int n = static_cast<int>(end - start);
     if (end < start || end > static_cast<double>(conn.size()))
       fail(c, "cell " + std::to_string(k) + " has an invalid offset " + std::to_string(end));
-    std::array<Index, 4> ids{};
-    if (type == 10 || type == 5) {
-      if (n != (type == 10 ? 4 : 3))
-        fail(c, "cell " + std::to_string(k) + " of type " + std::to_string(type) + " has " + std::to_string(n) + " points");
+    std::array<Index, 10> ids{};
+    if (type == 10 || type == 5 || type == 24 || type == 22) {
+      const int expected = type == 10 ? 4 : (type == 5 ? 3 : (type == 24 ? 10 : 6));
+      if (n != expected)
+        fail(c, "cell " + std::to_string(k) + " of type " + std::to_string(type) + " has " + std::to_string(n) +
+                    " points");
       for (int j = 0; j < n; ++j) {
         const double v = conn[static_cast<std::size_t>(start) + j];
         if (v < 0 || v >= static_cast<double>(np))
@@ -280,18 +304,29 @@ TetMesh read_vtu(const std::filesystem::path& path) {
       }
     } else if (type != 1 && type != 3) {
       throw Error(ErrorCode::UnsupportedFormat, c.path + ": cell " + std::to_string(k) + " has VTK type " +
-                                                    std::to_string(type) + "; only tets and triangles are supported");
+                                                    std::to_string(type) +
+                                                    "; only (quadratic) tets and triangles are supported");
     }
-    if (type == 10) {
-      mesh.tets.push_back(ids);
+    if (type == 10 || type == 24) {
+      mesh.tets.push_back({ids[0], ids[1], ids[2], ids[3]});
       mesh.region.push_back(region.empty() ? 0 : static_cast<Index>(region[k]));
-    } else if (type == 5) {
+      if (type == 24) {
+        std::array<Index, 6> e;
+        const int edge[6] = {0, 3, 1, 2, 4, 5};
+        for (int j = 0; j < 6; ++j) e[edge[j]] = ids[4 + j];
+        mesh.edge_points.push_back(e);
+      }
+    } else if (type == 5 || type == 22) {
       mesh.boundary.push_back({ids[0], ids[1], ids[2]});
       mesh.boundary_patch.push_back(patch.empty() ? 0 : static_cast<Index>(patch[k]));
+      if (type == 22) mesh.boundary_edge_points.push_back({ids[3], ids[4], ids[5]});
     }
     start = end;
   }
   if (mesh.tets.empty()) fail(c, "contains no tetrahedra");
+  if ((!mesh.edge_points.empty() && mesh.edge_points.size() != mesh.tets.size()) ||
+      (mesh.quadratic() && mesh.boundary_edge_points.size() != mesh.boundary.size()))
+    fail(c, "mixes linear and quadratic cells");
   return mesh;
 }
 

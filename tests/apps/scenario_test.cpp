@@ -481,6 +481,53 @@ TEST(Pipeline, ThroughCrackInACompactTensionSpecimen) {
   EXPECT_GE(on_tip, 2 * 5);
 }
 
+TEST(Pipeline, QuadraticTetsWithQuarterPointsAtTheFront) {
+  test::TempDir dir;
+  test::write_text(dir / "s.yaml",
+                   "model: {primitive: cylinder, radius: 5, height: 10}\n"
+                   "mesh: {size: 1.5, order: 2, quarter_point: true}\n"
+                   "cracks:\n  - {name: p, type: penny, center: [0, 0, 5], normal: [0, 0, 1], radius: 1.5, "
+                   "front_size: 0.2}\n"
+                   "outputs: [out/q.inp, out/q.msh]\n");
+  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  const geometry::TetMesh m = geometry::read_volume(dir / "out/q.msh");
+  ASSERT_TRUE(m.quadratic());
+  EXPECT_EQ(m.nb_tets(), sum.tets);
+  const geometry::TetMesh inp = geometry::read_volume(dir / "out/q.inp");
+  EXPECT_EQ(inp.edge_points, m.edge_points);
+  // Edges leaving the front have their point a quarter of the way; boundary points on the
+  // curved side lie on the cylinder.
+  ASSERT_EQ(m.lines.size(), 1u);
+  const std::set<geometry::Index> front(m.lines[0].points.begin(), m.lines[0].points.end());
+  std::int64_t quarter = 0;
+  for (std::size_t t = 0; t < m.tets.size(); ++t)
+    for (int e = 0; e < 6; ++e) {
+      const geometry::Index a = m.tets[t][geometry::TET_EDGES[e][0]], b = m.tets[t][geometry::TET_EDGES[e][1]];
+      if (front.count(a) == front.count(b)) continue;
+      const geometry::Vec3 tip = m.points[front.count(a) ? a : b], other = m.points[front.count(a) ? b : a];
+      EXPECT_NEAR(geometry::distance(m.points[m.edge_points[t][e]], tip), 0.25 * geometry::distance(tip, other),
+                  1e-9);
+      ++quarter;
+    }
+  EXPECT_GT(quarter, 100);
+  double off_side = 0.0;
+  for (std::size_t b = 0; b < m.boundary.size(); ++b)
+    if (m.patch_names.at(m.boundary_patch[b]) == "side")
+      for (geometry::Index v : m.boundary_edge_points[b])
+        off_side = std::max(off_side, std::fabs(std::hypot(m.points[v].x, m.points[v].y) - 5.0));
+  EXPECT_LT(off_side, 1e-9);
+  // .mesh cannot hold them: refused before any work.
+  test::write_text(dir / "t.yaml", "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 0.5, order: 2}\n"
+                                   "outputs: [out/t.mesh]\n");
+  try {
+    app::run_scenario(load_scenario(dir / "t.yaml"), app::RunOptions{false, true});
+    FAIL() << "no error";
+  } catch (const geometry::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Medit .mesh holds linear tets only"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/t.mesh"));
+}
+
 TEST(Pipeline, MouthInACurvedFace) {
   // A semi-elliptical crack from a cylinder's side: its mouth is an arc of the side face,
   // which is re-triangulated in its CAD parameters.

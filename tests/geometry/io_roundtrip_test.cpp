@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/quadratic.h"
 #include "structured_box.h"
 #include "test_support.h"
 
@@ -174,4 +176,96 @@ TEST(Writers, FailedWriteLeavesNoFile) {
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));  // no temporary left either
   EXPECT_THROW(write_msh(m, dir / "missing_dir" / "x.msh"), Error);
   EXPECT_THROW(write_volume(m, dir / "x.xyz"), Error);
+}
+
+namespace {
+
+// The box made quadratic, quarter points at a few boundary points.
+TetMesh quadratic_box(QuadraticStats* stats = nullptr) {
+  TetMesh m = jittered_box();
+  QuadraticParams q;
+  q.quarter_point_at = {m.boundary[0][0], m.boundary[3][1]};
+  const QuadraticStats s = make_quadratic(m, q);
+  if (stats) *stats = s;
+  return m;
+}
+
+}  // namespace
+
+TEST(Quadratic, OnePointPerEdgeQuarterPointsAtTheFront) {
+  TetMesh linear = jittered_box();
+  std::set<std::pair<Index, Index>> edges;
+  for (const Tet& t : linear.tets)
+    for (const auto& e : TET_EDGES) edges.insert(std::minmax(t[e[0]], t[e[1]]));
+  QuadraticStats s;
+  const TetMesh m = quadratic_box(&s);
+  EXPECT_EQ(s.edge_points, static_cast<std::int64_t>(edges.size()));
+  EXPECT_EQ(m.nb_points(), linear.nb_points() + static_cast<Index>(edges.size()));
+  ASSERT_EQ(m.edge_points.size(), m.tets.size());
+  ASSERT_EQ(m.boundary_edge_points.size(), m.boundary.size());
+  const std::set<Index> front = {linear.boundary[0][0], linear.boundary[3][1]};
+  std::int64_t quarter = 0;
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    for (int e = 0; e < 6; ++e) {
+      const Index a = m.tets[t][TET_EDGES[e][0]], b = m.tets[t][TET_EDGES[e][1]];
+      const Vec3 p = m.points[m.edge_points[t][e]];
+      if (front.count(a) != front.count(b)) {
+        const Vec3 tip = front.count(a) ? m.points[a] : m.points[b], other = front.count(a) ? m.points[b] : m.points[a];
+        EXPECT_NEAR(distance(p, tip), 0.25 * distance(tip, other), 1e-12);
+        ++quarter;
+      } else {
+        EXPECT_NEAR(distance(p, 0.5 * (m.points[a] + m.points[b])), 0.0, 1e-12);
+      }
+    }
+    // Positive everywhere but at a crack-tip corner.
+    EXPECT_GT(quadratic_jacobian(m, static_cast<Index>(t), 0.25, 0.25, 0.25), 0.0);
+  }
+  EXPECT_GT(quarter, 0);
+  // The triangles' edge points are their tets'.
+  for (std::size_t b = 0; b < m.boundary.size(); ++b)
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 mid = 0.5 * (m.points[m.boundary[b][i]] + m.points[m.boundary[b][(i + 1) % 3]]);
+      const Vec3 p = m.points[m.boundary_edge_points[b][i]];
+      EXPECT_LT(distance(p, mid), 0.26 * distance(m.points[m.boundary[b][i]], m.points[m.boundary[b][(i + 1) % 3]]));
+    }
+  TetMesh again = m;
+  EXPECT_THROW(make_quadratic(again), Error);
+}
+
+TEST(Quadratic, RoundTripsThroughMshVtuInp) {
+  TempDir dir;
+  const TetMesh m = quadratic_box();
+  for (const std::string ext : {".msh", ".vtu", ".inp"}) {
+    SCOPED_TRACE(ext);
+    write_volume(m, dir / ("q" + ext));
+    const TetMesh r = read_volume(dir / ("q" + ext));
+    expect_same_volume(m, r, ext != ".inp");
+    EXPECT_EQ(r.edge_points, m.edge_points);
+    if (ext != ".inp") EXPECT_EQ(r.boundary_edge_points, m.boundary_edge_points);
+    write_volume(r, dir / ("r" + ext));
+    EXPECT_EQ(crackmesh::test::read_text(dir / ("q" + ext)), crackmesh::test::read_text(dir / ("r" + ext)));
+  }
+  // .mesh holds linear tets only: refused, nothing written.
+  EXPECT_THROW(write_volume(m, dir / "q.mesh"), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "q.mesh"));
+}
+
+TEST(Writers, InpCoordinatesFitCalculiXFields) {
+  TempDir dir;
+  TetMesh m = jittered_box();
+  m.points[0].x = -1.4241161394862395e-14;  // 23 characters in its shortest exact form
+  write_inp(m, dir / "a.inp");
+  const std::string text = crackmesh::test::read_text(dir / "a.inp");
+  const std::size_t at = text.find("\n1, ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string line = text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+  std::size_t start = 0;
+  while (start < line.size()) {
+    const std::size_t comma = line.find(',', start);
+    const std::string field = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    EXPECT_LE(field.size(), 21u) << field;  // a leading space and 20 characters
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  EXPECT_NEAR(read_inp(dir / "a.inp").points[0].x, -1.4241161394862395e-14, 1e-27);
 }

@@ -26,6 +26,8 @@
 //   .inp  C3D4 elements, ELSET and NSET per region, NSET and element-face *SURFACE per
 //         patch; boundary triangles read back from the element faces, so each keeps its
 //         winding but may start at another vertex, and they come back grouped by patch.
+// Quadratic meshes (TetMesh::edge_points) are written and read as 10-node tets and 6-node
+// triangles in .msh (types 11, 9), .vtu (VTK types 24, 22) and .inp (C3D10); .mesh refuses them.
 #pragma once
 
 #include <filesystem>

@@ -73,6 +73,10 @@ struct PolyLine {
 //   patch_names, region_names  optional names, used for physical groups and sets
 //   lines          optional named polylines (crack fronts): curves with line elements in
 //                  .msh, ordered node sets in .inp; .vtu and .mesh do not carry them
+//   edge_points    quadratic meshes only (empty for linear ones): per tet, the point on
+//                  each of its edges, in TET_EDGES order (10-node tets)
+//   boundary_edge_points  with edge_points: per boundary triangle (a, b, c), the points
+//                  on (a, b), (b, c), (c, a) (6-node triangles); the same points as the tets'
 struct TetMesh {
   std::vector<Vec3> points;
   std::vector<Tet> tets;
@@ -82,9 +86,12 @@ struct TetMesh {
   std::map<Index, std::string> patch_names;
   std::map<Index, std::string> region_names;
   std::vector<PolyLine> lines;
+  std::vector<std::array<Index, 6>> edge_points;
+  std::vector<std::array<Index, 3>> boundary_edge_points;
 
   Index nb_points() const { return static_cast<Index>(points.size()); }
   Index nb_tets() const { return static_cast<Index>(tets.size()); }
+  bool quadratic() const { return !edge_points.empty(); }
   Index nb_boundary_triangles() const { return static_cast<Index>(boundary.size()); }
 };
 
