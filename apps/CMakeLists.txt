@@ -3,7 +3,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 # The pipeline and scenario files, a library so that tests drive them directly.
-add_library(crackmesh_app STATIC scenario.cpp pipeline.cpp report.cpp json_out.cpp)
+add_library(crackmesh_app STATIC scenario.cpp pipeline.cpp report.cpp json_out.cpp sif.cpp)
 target_include_directories(crackmesh_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(crackmesh_app PUBLIC geometry surface cracks volume nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 
@@ -17,6 +17,7 @@ add_executable(crackmesh
   cmd_improve.cpp
   cmd_cad.cpp
   cmd_run.cpp
+  cmd_sif.cpp
 )
 target_include_directories(crackmesh PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(crackmesh PRIVATE crackmesh_app CLI11::CLI11)

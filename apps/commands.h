@@ -25,5 +25,6 @@ void add_improve(CLI::App& app, Command& run);
 void add_info(CLI::App& app, Command& run);
 void add_surface(CLI::App& app, Command& run);
 void add_run(CLI::App& app, Command& run);
+void add_sif(CLI::App& app, Command& run);
 
 }  // namespace crackmesh::app

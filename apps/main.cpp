@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   crackmesh::app::Command run;
   crackmesh::app::add_run(app, run);
+  crackmesh::app::add_sif(app, run);
   crackmesh::app::add_quality(app, run);
   crackmesh::app::add_convert(app, run);
   crackmesh::app::add_validate(app, run);

@@ -210,7 +210,7 @@ std::vector<CrackSummary> crack_summaries(const Scenario& s, const geometry::Cra
 
 }  // namespace
 
-RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
+RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult* result) {
   RunSummary sum;
   sum.scenario = s.file.string();
   sum.units = s.units;
@@ -399,6 +399,11 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options) {
     }
     return list;
   });
+  if (result) {
+    result->mesh = std::move(mesh);
+    result->cracked = std::move(cracked);
+    if (cad) result->face_names = cad->info().face_names;
+  }
   return sum;
 }
 

@@ -4,10 +4,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "crackmesh/geometry/mesh.h"
 #include "crackmesh/geometry/quality.h"
 #include "scenario.h"
 
@@ -54,10 +56,18 @@ struct RunSummary {
   std::vector<CrackSummary> cracks;
 };
 
+// What a run made, for the stages that go on from it (crackmesh sif).
+struct RunResult {
+  geometry::TetMesh mesh;             // as written
+  geometry::CrackedSurface cracked;   // the boundary with its cracks (no cracks: empty)
+  std::map<int, std::string> face_names;  // CAD face names by id (primitives name theirs)
+};
+
 // Runs `scenario` end to end. Every output is written only after the mesh validated, each
 // through a temporary file renamed at the end (parent folders are made). Throws
 // geometry::Error naming the stage and the cause ("volume: ..."); nothing is written then.
-RunSummary run_scenario(const Scenario& scenario, const RunOptions& options);
+// With `result`, also hands back the mesh and the cracked boundary.
+RunSummary run_scenario(const Scenario& scenario, const RunOptions& options, RunResult* result = nullptr);
 
 // The summary as one JSON document.
 std::string summary_json(const RunSummary& summary);

@@ -11,7 +11,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
   libgtest-dev libgmock-dev
   python3 python3-numpy python3-scipy python3-meshio
-  gmsh python3-gmsh
+  gmsh python3-gmsh calculix-ccx
 )
 
 missing=()
