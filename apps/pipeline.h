@@ -38,6 +38,12 @@ struct CrackSummary {
   double front_element_size = 0.0;  // mean length of the tet edges at front points
 };
 
+// K along one crack front (crackmesh sif), for the report.
+struct SifCurve {
+  std::string crack;
+  std::vector<double> s, k1, k2, k3;  // arc length along the front, K_I, K_II, K_III
+};
+
 struct RunSummary {
   std::string scenario;
   std::string model;  // the file, or "box primitive", ...
@@ -54,6 +60,7 @@ struct RunSummary {
   std::optional<std::string> report;
   std::vector<std::pair<std::string, std::string>> patches;  // (id, name) of the boundary patches
   std::vector<CrackSummary> cracks;
+  std::vector<SifCurve> sif;  // filled by crackmesh sif
 };
 
 // What a run made, for the stages that go on from it (crackmesh sif).

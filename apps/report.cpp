@@ -279,6 +279,62 @@ void cracks_section(std::ostringstream& h, const RunSummary& s, const geometry::
   }
 }
 
+void sif_section(std::ostringstream& h, const RunSummary& s) {
+  h << "<h2>Stress-intensity factors</h2>\n<p class=\"note\">CalculiX, quadratic tets with quarter points at the "
+       "fronts, displacement correlation. K_I blue, K_II orange, K_III green, along the front by arc length.</p>\n";
+  for (const SifCurve& c : s.sif) {
+    auto stats = [](const std::vector<double>& v) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL, sum = 0.0;
+      int n = 0;
+      for (double x : v)
+        if (std::isfinite(x)) {
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+          sum += x;
+          ++n;
+        }
+      return std::array<double, 3>{n ? lo : NAN, n ? sum / n : NAN, n ? hi : NAN};
+    };
+    const auto a = stats(c.k1), b = stats(c.k2), d = stats(c.k3);
+    h << "<h3>" << escape(c.crack) << "</h3>\n<table><tr><th></th><th>min</th><th>mean</th><th>max</th></tr>"
+      << "<tr><td>K_I</td><td>" << num(a[0]) << "</td><td>" << num(a[1]) << "</td><td>" << num(a[2]) << "</td></tr>"
+      << "<tr><td>K_II</td><td>" << num(b[0]) << "</td><td>" << num(b[1]) << "</td><td>" << num(b[2]) << "</td></tr>"
+      << "<tr><td>K_III</td><td>" << num(d[0]) << "</td><td>" << num(d[1]) << "</td><td>" << num(d[2])
+      << "</td></tr></table>\n";
+    const int W = 640, H = 200, left = 60;
+    double lo = 0.0, hi = 0.0;
+    for (const auto* v : {&c.k1, &c.k2, &c.k3})
+      for (double x : *v)
+        if (std::isfinite(x)) {
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+        }
+    if (!(hi > lo)) hi = lo + 1.0;
+    const double span = hi - lo, top = hi + 0.05 * span, bottom = lo - 0.05 * span;
+    const double length = c.s.empty() ? 1.0 : std::max(c.s.back(), 1e-300);
+    auto x = [&](double v) { return left + (W - 10 - left) * v / length; };
+    auto y = [&](double v) { return H - 20 - (H - 30) * (v - bottom) / (top - bottom); };
+    h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-size=\"11\">"
+      << "<text x=\"" << left - 6 << "\" y=\"" << y(hi) + 4 << "\" text-anchor=\"end\">" << num(hi) << "</text>"
+      << "<text x=\"" << left - 6 << "\" y=\"" << y(lo) + 4 << "\" text-anchor=\"end\">" << num(lo) << "</text>"
+      << "<line stroke=\"#888\" x1=\"" << left << "\" x2=\"" << W - 10 << "\" y1=\"" << num(y(0), "%.1f") << "\" y2=\""
+      << num(y(0), "%.1f") << "\"/>";
+    const char* colours[3] = {"#258", "#e80", "#2a2"};
+    int k = 0;
+    for (const auto* v : {&c.k1, &c.k2, &c.k3}) {
+      h << "<polyline fill=\"none\" stroke=\"" << colours[k++] << "\" points=\"";
+      bool first = true;
+      for (std::size_t i = 0; i < v->size() && i < c.s.size(); ++i) {
+        if (!std::isfinite((*v)[i])) continue;
+        h << (first ? "" : " ") << num(x(c.s[i]), "%.1f") << "," << num(y((*v)[i]), "%.1f");
+        first = false;
+      }
+      h << "\"/>";
+    }
+    h << "</svg>\n";
+  }
+}
+
 }  // namespace
 
 std::string html_report(const RunSummary& s, const geometry::TetMesh& mesh) {
@@ -305,6 +361,7 @@ std::string html_report(const RunSummary& s, const geometry::TetMesh& mesh) {
   histogram_svg(h, s);
   h << "<h2>Cracks</h2>\n";
   cracks_section(h, s, mesh);
+  if (!s.sif.empty()) sif_section(h, s);
   h << "<h2>Stage times</h2>\n";
   stages_svg(h, s);
   std::string caption;

@@ -17,6 +17,7 @@
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
+#include "report.h"
 
 namespace crackmesh::app {
 namespace {
@@ -400,6 +401,19 @@ SifResult run_sif(const Scenario& scenario, const RunOptions& options, const Sif
     }
     fronts.push_back({{"crack", f.crack}, {"closed", f.closed}, {"points", points}});
   }
+  // The report gets the curves.
+  for (const FrontSif& f : result.fronts) {
+    SifCurve c;
+    c.crack = f.crack;
+    for (const FrontPointSif& p : f.points) {
+      c.s.push_back(p.s);
+      c.k1.push_back(p.k1);
+      c.k2.push_back(p.k2);
+      c.k3.push_back(p.k3);
+    }
+    result.run.sif.push_back(std::move(c));
+  }
+  if (s.report) geometry::write_text(*s.report, html_report(result.run, run.mesh));
   result.csv = sif.work_dir / (job + "_sif.csv");
   result.json = sif.work_dir / (job + "_sif.json");
   geometry::write_text(result.csv, csv.str());

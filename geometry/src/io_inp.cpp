@@ -1,7 +1,8 @@
 // Abaqus / CalculiX input deck (.inp): *NODE, *ELEMENT TYPE=C3D4 (C3D10 for a quadratic
 // mesh, edge nodes 5..10 on edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4) with an ELSET per
 // region, an NSET per region and per patch, a *SURFACE TYPE=ELEMENT per patch, and an
-// ordered NSET per polyline (crack front), marked "** crackmesh line closed|open"
+// ordered NSET per polyline (crack front), marked "** crackmesh line closed|open", with an
+// ELSET <line>_elements of the elements touching it
 // (element, face label). Comment lines "** crackmesh region <id>" and
 // "** crackmesh patch <id>" before a set carry the ids back to the reader.
 //
@@ -208,6 +209,18 @@ void write_inp(const TetMesh& mesh, const std::filesystem::path& path) {
     out << "** crackmesh line " << (line.closed ? "closed" : "open") << '\n';
     out << "*NSET, NSET=" << line.name << '\n';
     write_id_list(out, line.points);
+    // The elements touching the line (a crack front's ring of elements).
+    std::vector<char> on_line(mesh.points.size(), 0);
+    for (Index v : line.points) on_line[v] = 1;
+    std::vector<Index> touching;
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+      const Tet& k = mesh.tets[t];
+      if (on_line[k[0]] || on_line[k[1]] || on_line[k[2]] || on_line[k[3]]) touching.push_back(static_cast<Index>(t));
+    }
+    if (!touching.empty()) {
+      out << "*ELSET, ELSET=" << line.name << "_elements\n";
+      write_id_list(out, touching);
+    }
   }
   out.commit();
 }

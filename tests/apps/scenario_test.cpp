@@ -495,6 +495,14 @@ TEST(Pipeline, QuadraticTetsWithQuarterPointsAtTheFront) {
   EXPECT_EQ(m.nb_tets(), sum.tets);
   const geometry::TetMesh inp = geometry::read_volume(dir / "out/q.inp");
   EXPECT_EQ(inp.edge_points, m.edge_points);
+  // The deck names the elements at the front: as many as the summary counts.
+  const std::string deck = test::read_text(dir / "out/q.inp");
+  const std::size_t at = deck.find("*ELSET, ELSET=p_front_elements\n");
+  ASSERT_NE(at, std::string::npos);
+  const std::string list = deck.substr(at, deck.find('*', at + 1) - at);
+  EXPECT_EQ(static_cast<std::int64_t>(std::count(list.begin(), list.end(), ',') +
+                                      std::count(list.begin(), list.end(), '\n') - 1 - 1),
+            sum.cracks[0].front_tets);
   // Edges leaving the front have their point a quarter of the way; boundary points on the
   // curved side lie on the cylinder.
   ASSERT_EQ(m.lines.size(), 1u);

@@ -96,3 +96,50 @@ TEST(Sif, RefusesWhatItCannotAnalyse) {
             "CalculiX (no-such-ccx) is not installed or not on PATH: apt-get install calculix-ccx");
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
+
+namespace {
+
+// Newman and Raju's K_I for a semi-elliptical surface crack (depth a, half length c, a <= c)
+// in a plate of thickness t and width 2b under remote tension sigma, at the parametric
+// angle phi (0 at the free surface, pi/2 at the deepest point).
+double newman_raju(double a, double c, double t, double b, double sigma, double phi) {
+  const double ac = a / c, at = a / t;
+  const double m1 = 1.13 - 0.09 * ac, m2 = -0.54 + 0.89 / (0.2 + ac),
+               m3 = 0.5 - 1.0 / (0.65 + ac) + 14.0 * std::pow(1.0 - ac, 24);
+  const double q = 1.0 + 1.464 * std::pow(ac, 1.65);
+  const double g = 1.0 + (0.1 + 0.35 * at * at) * std::pow(1.0 - std::sin(phi), 2);
+  const double f_phi = std::pow(ac * ac * std::cos(phi) * std::cos(phi) + std::sin(phi) * std::sin(phi), 0.25);
+  const double f_w = std::sqrt(1.0 / std::cos(M_PI * c / (2.0 * b) * std::sqrt(at)));
+  return sigma * std::sqrt(M_PI * a / q) * (m1 + m2 * at * at + m3 * std::pow(at, 4)) * g * f_phi * f_w;
+}
+
+}  // namespace
+
+TEST(Sif, SemiEllipticalSurfaceCrackAgainstNewmanRaju) {
+  if (!have_ccx()) GTEST_SKIP() << "CalculiX (ccx) is not installed";
+  // The bundled sample: a = 3, c = 5 in a plate 100 wide (b = 50), 10 thick, sigma = 100.
+  test::TempDir dir;
+  const fs::path scenario = fs::path(CRACKMESH_SOURCE_DIR) / "samples/scenarios/semi_elliptical_plate.yaml";
+  app::SifOptions so;
+  so.work_dir = dir / "job";
+  const app::SifResult r = app::run_sif(app::load_scenario(scenario, {"outputs=[" + (dir / "plate.msh").string() + "]",
+                                                                      "report=" + (dir / "plate.html").string()}),
+                                        app::RunOptions{false, true}, so);
+  ASSERT_EQ(r.fronts.size(), 1u);
+  const auto& pts = r.fronts[0].points;
+  // Each point's parametric angle: x = 50 + c cos(phi) along the surface, depth a sin(phi).
+  auto phi_of = [](const geometry::Vec3& p) { return std::atan2((10.0 - p.z) / 3.0, std::fabs(p.y - 50.0) / 5.0); };
+  const auto deepest = std::max_element(pts.begin(), pts.end(),
+                                        [&](const auto& x, const auto& y) { return phi_of(x.at) < phi_of(y.at); });
+  const double k_deep = newman_raju(3, 5, 10, 50, 100, M_PI / 2);
+  EXPECT_NEAR(deepest->k1 / k_deep, 1.0, 0.05);  // 0.970 measured
+  // Next to the free surface (the surface point itself is a vertex singularity): the
+  // second point from each end, about 4 degrees in.
+  for (const auto& p : {pts[1], pts[pts.size() - 2]}) {
+    const double phi = phi_of(p.at);
+    EXPECT_LT(phi, 10.0 * M_PI / 180.0);
+    EXPECT_NEAR(p.k1 / newman_raju(3, 5, 10, 50, 100, phi), 1.0, 0.05);  // 1.032, 1.045 measured
+  }
+  // The report shows the curves.
+  EXPECT_NE(test::read_text(dir / "plate.html").find("Stress-intensity factors"), std::string::npos);
+}
