@@ -33,8 +33,10 @@ constexpr int C3D10_EDGES[6] = {0, 3, 1, 2, 4, 5};  // C3D10 nodes 5..10 as TET_
 // The band behind a front point whose crack-face openings are extrapolated to it, in front
 // edge lengths h: r in [R_MIN h, R_MAX h] (the first ring, where the quarter-point elements
 // are least accurate, is left out), |z| <= h along the front (2 h when that holds too few).
-// On the penny crack of the validation test, [1.5 h, 6 h] gives K_I 0.976-0.992 of the
-// exact value, [0.9 h, 4 h] 0.968-0.982.
+// r is the distance to the front polyline and z the arc length along it (a curved front
+// bends away from its tangent: measured from the tangent, r would grow by z^2 / 2 rho).
+// On the penny crack of the validation test, [1.5 h, 6 h] gives K_I 0.981-0.999 of the
+// exact value, [0.9 h, 4 h] about 1 % less.
 constexpr double R_MIN = 1.5, R_MAX = 6.0;
 
 std::uint64_t edge_key(Index a, Index b) {
@@ -225,6 +227,29 @@ std::vector<FrontSif> displacement_correlation(const RunResult& run, const std::
         for (Index v : m.boundary[b])
           if (on_front.count(v)) upper_at[v].push_back(b);
     const std::size_t n = front.points.size();
+    // Arc length at each front point, and the distance of a point to the front polyline with
+    // the arc length of its nearest front point.
+    std::vector<double> arc(n + 1, 0.0);
+    for (std::size_t i = 1; i <= n; ++i)
+      arc[i] = arc[i - 1] + (i < n || front.closed
+                                 ? geometry::distance(m.points[front.points[i - 1]], m.points[front.points[i % n]])
+                                 : 0.0);
+    const double length = arc[n];
+    const std::size_t segments = front.closed ? n : n - 1;
+    auto front_distance = [&](const Vec3& q) {
+      double best = HUGE_VAL, at = 0.0;
+      for (std::size_t i = 0; i < segments; ++i) {
+        const Vec3 a = m.points[front.points[i]], b = m.points[front.points[(i + 1) % n]];
+        const double len2 = geometry::squared_norm(b - a);
+        const double f = len2 > 0 ? std::clamp(geometry::dot(q - a, b - a) / len2, 0.0, 1.0) : 0.0;
+        const double d2 = geometry::squared_norm(q - (a + f * (b - a)));
+        if (d2 < best) {
+          best = d2;
+          at = arc[i] + f * (arc[i + 1] - arc[i]);
+        }
+      }
+      return std::pair<double, double>(std::sqrt(best), at);
+    };
     double s = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const Index p = front.points[i];
@@ -264,7 +289,12 @@ std::vector<FrontSif> displacement_correlation(const RunResult& run, const std::
         samples.clear();
         for (const auto& [up, low] : pairs_near(P, R_MAX * h + width * h)) {
           const Vec3 d = m.points[up] - P;
-          const double r = -geometry::dot(d, ahead), z = geometry::dot(d, t);
+          if (!(geometry::dot(d, ahead) < 0.0)) continue;  // behind the front
+          // r: the distance to the front (curved, not to P's tangent line), z: how far
+          // along the front from P the node's nearest front point lies.
+          const auto [r, along] = front_distance(m.points[up]);
+          double z = along - s;
+          if (front.closed) z -= length * std::round(z / length);
           if (!(r >= R_MIN * h && r <= R_MAX * h && std::fabs(z) <= width * h)) continue;
           const Vec3 jump = u[up] - u[low];
           if (!geometry::is_finite(jump)) continue;

@@ -48,8 +48,8 @@ std::string calculix_deck(const RunResult& run, const AnalysisSpec& analysis);
 
 // K_I, K_II, K_III at every front point by displacement correlation (extrapolation): for
 // each pair of crack-face nodes (corners and edge points, upper and lower copies) in a band
-// behind the point (r from 1.5 to 6 front edge lengths behind it, within one edge length
-// along the front), the apparent values K_I = E / (8 (1 - nu^2)) sqrt(2 pi / r) d_n,
+// behind the point (r, the distance to the front, from 1.5 to 6 front edge lengths; within
+// one edge length of the point along the front), the apparent values K_I = E / (8 (1 - nu^2)) sqrt(2 pi / r) d_n,
 // K_II likewise from the sliding d_b and K_III = E / (8 (1 + nu)) sqrt(2 pi / r) d_t, where
 // d is the upper minus the lower node's displacement in the front's frame (n the crack
 // normal, b ahead of the front in the crack plane, t along it); then a least-squares line
