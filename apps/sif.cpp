@@ -13,10 +13,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/quadratic.h"
 #include "report.h"
 
 namespace crackmesh::app {
@@ -337,14 +339,8 @@ std::vector<FrontSif> displacement_correlation(const RunResult& run, const std::
   return out;
 }
 
-SifResult run_sif(const Scenario& scenario, const RunOptions& options, const SifOptions& sif) {
-  if (!scenario.analysis)
-    throw Error(ErrorCode::InvalidArgument,
-                scenario.file.string() + ": no analysis: section (material and loads are needed for crackmesh sif)");
-  if (scenario.cracks.empty())
-    throw Error(ErrorCode::InvalidArgument, scenario.file.string() +
-                                                ": the scenario has no crack, so no front to "
-                                                "compute stress-intensity factors along");
+// CalculiX is there and the job's folder exists.
+void prepare_job(const SifOptions& sif) {
   if (sif.work_dir.empty()) throw Error(ErrorCode::InvalidArgument, "crackmesh sif needs a folder for its job");
   if (std::system(("command -v '" + sif.ccx + "' > /dev/null 2>&1").c_str()) != 0)
     throw Error(ErrorCode::MeshingFailed,
@@ -352,21 +348,15 @@ SifResult run_sif(const Scenario& scenario, const RunOptions& options, const Sif
   std::error_code ec;
   std::filesystem::create_directories(sif.work_dir, ec);
   if (ec) throw Error(ErrorCode::FileWrite, sif.work_dir.string() + ": cannot make the folder: " + ec.message());
+}
 
-  Scenario s = scenario;
-  s.mesh.order = 2;
-  s.mesh.quarter_point = sif.quarter_point;
-  SifResult result;
-  RunResult run;
-  result.run = run_scenario(s, options, &run);
-  bool open = false;
-  for (std::size_t b = 0; b < run.mesh.boundary.size(); ++b)
-    open |= run.cracked.side.size() == run.mesh.boundary.size() && run.cracked.side[b] != 0;
-  if (!open) throw Error(ErrorCode::InvalidArgument, scenario.file.string() + ": no open crack in the mesh");
-
-  const std::string job = scenario.file.stem().string();
+// Writes the deck, runs CalculiX in sif.work_dir, reads the crack faces' displacements and
+// correlates them; fills result (fronts, curves, files).
+void solve_and_correlate(const RunResult& run, const AnalysisSpec& analysis, const SifOptions& sif,
+                         const std::string& job, const std::string& source, SifResult& result) {
+  std::error_code ec;
   result.deck = sif.work_dir / (job + ".inp");
-  geometry::write_text(result.deck, calculix_deck(run, *s.analysis));
+  geometry::write_text(result.deck, calculix_deck(run, analysis));
   const std::filesystem::path dat = sif.work_dir / (job + ".dat"), log = sif.work_dir / (job + ".log");
   std::filesystem::remove(dat, ec);
   const auto t0 = std::chrono::steady_clock::now();
@@ -407,7 +397,7 @@ SifResult run_sif(const Scenario& scenario, const RunOptions& options, const Sif
       throw Error(ErrorCode::MeshingFailed,
                   dat.string() + ": no displacements of the crack faces in CalculiX's output");
   }
-  result.fronts = displacement_correlation(run, u, s.analysis->young, s.analysis->poisson);
+  result.fronts = displacement_correlation(run, u, analysis.young, analysis.poisson);
 
   // CSV and JSON, one row per front point.
   std::ostringstream csv;
@@ -443,18 +433,124 @@ SifResult run_sif(const Scenario& scenario, const RunOptions& options, const Sif
     }
     result.run.sif.push_back(std::move(c));
   }
-  if (s.report) geometry::write_text(*s.report, html_report(result.run, run.mesh));
   result.csv = sif.work_dir / (job + "_sif.csv");
   result.json = sif.work_dir / (job + "_sif.json");
   geometry::write_text(result.csv, csv.str());
-  geometry::write_text(result.json, nlohmann::json{{"scenario", scenario.file.string()},
+  geometry::write_text(result.json, nlohmann::json{{"input", source},
                                                    {"solver", "CalculiX"},
                                                    {"solve_seconds", result.solve_seconds},
-                                                   {"E", s.analysis->young},
-                                                   {"nu", s.analysis->poisson},
+                                                   {"E", analysis.young},
+                                                   {"nu", analysis.poisson},
                                                    {"fronts", fronts}}
                                             .dump(2) +
                                         "\n");
+}
+
+SifResult run_sif(const Scenario& scenario, const RunOptions& options, const SifOptions& sif) {
+  if (!scenario.analysis)
+    throw Error(ErrorCode::InvalidArgument,
+                scenario.file.string() + ": no analysis: section (material and loads are needed for crackmesh sif)");
+  if (scenario.cracks.empty())
+    throw Error(ErrorCode::InvalidArgument, scenario.file.string() +
+                                                ": the scenario has no crack, so no front to "
+                                                "compute stress-intensity factors along");
+  prepare_job(sif);
+
+  Scenario s = scenario;
+  s.mesh.order = 2;
+  s.mesh.quarter_point = sif.quarter_point;
+  SifResult result;
+  RunResult run;
+  result.run = run_scenario(s, options, &run);
+  bool open = false;
+  for (std::size_t b = 0; b < run.mesh.boundary.size(); ++b)
+    open |= run.cracked.side.size() == run.mesh.boundary.size() && run.cracked.side[b] != 0;
+  if (!open) throw Error(ErrorCode::InvalidArgument, scenario.file.string() + ": no open crack in the mesh");
+
+  solve_and_correlate(run, *s.analysis, sif, scenario.file.stem().string(), scenario.file.string(), result);
+  if (s.report) geometry::write_text(*s.report, html_report(result.run, run.mesh));
+  return result;
+}
+
+geometry::CrackedSurface cracks_of_mesh(const geometry::TetMesh& mesh, const std::string& name) {
+  geometry::CrackedSurface c;
+  c.surface.points = mesh.points;
+  c.surface.triangles = mesh.boundary;
+  c.surface.patch = mesh.boundary_patch;
+  c.surface.patch_names = mesh.patch_names;
+  const std::size_t np = mesh.points.size(), nt = mesh.boundary.size();
+  c.twin.assign(np, NO_INDEX);
+  c.point_side.assign(np, 0);
+  c.side.assign(nt, 0);
+  c.crack.assign(nt, NO_INDEX);
+  const std::string suffix = "_front";
+  for (const geometry::PolyLine& line : mesh.lines) {
+    if (line.name.size() <= suffix.size() || line.name.compare(line.name.size() - suffix.size(), suffix.size(), suffix))
+      continue;
+    const std::string crack = line.name.substr(0, line.name.size() - suffix.size());
+    Index upper = NO_INDEX, lower = NO_INDEX;
+    for (const auto& [id, patch] : mesh.patch_names) {
+      if (patch == crack + "_upper") upper = id;
+      if (patch == crack + "_lower") lower = id;
+    }
+    if (upper == NO_INDEX || lower == NO_INDEX) continue;
+    // Upper points off the front and the lower points at the same place.
+    std::map<std::tuple<double, double, double>, Index> lower_at;
+    std::set<Index> upper_points;
+    const std::set<Index> front(line.points.begin(), line.points.end());
+    for (std::size_t b = 0; b < nt; ++b)
+      for (Index v : mesh.boundary[b]) {
+        if (front.count(v)) continue;
+        const Vec3& p = mesh.points[v];
+        if (mesh.boundary_patch[b] == lower) lower_at[{p.x, p.y, p.z}] = v;
+        if (mesh.boundary_patch[b] == upper) upper_points.insert(v);
+      }
+    std::size_t pairs = 0;
+    for (Index v : upper_points) {
+      const Vec3& p = mesh.points[v];
+      const auto it = lower_at.find({p.x, p.y, p.z});
+      if (it == lower_at.end() || it->second == v) continue;
+      c.twin[v] = it->second;
+      c.twin[it->second] = v;
+      c.point_side[v] = 1;
+      c.point_side[it->second] = -1;
+      ++pairs;
+    }
+    if (pairs == 0) continue;  // glued: its faces share their points
+    const Index k = static_cast<Index>(c.crack_names.size());
+    for (std::size_t b = 0; b < nt; ++b)
+      if (mesh.boundary_patch[b] == upper || mesh.boundary_patch[b] == lower) {
+        c.side[b] = mesh.boundary_patch[b] == upper ? 1 : -1;
+        c.crack[b] = k;
+      }
+    c.crack_names.push_back(crack);
+    c.fronts.push_back({line.points, line.closed});
+  }
+  if (c.crack_names.empty())
+    throw Error(ErrorCode::InvalidArgument,
+                name +
+                    ": no open crack (no front line <crack>_front with faces <crack>_upper and <crack>_lower "
+                    "whose points come in coincident pairs)");
+  return c;
+}
+
+SifResult run_sif_on_mesh(const std::filesystem::path& mesh_file, const AnalysisSpec& analysis, const SifOptions& sif) {
+  prepare_job(sif);
+  RunResult run;
+  run.mesh = geometry::read_volume(mesh_file);
+  run.cracked = cracks_of_mesh(run.mesh, mesh_file.string());
+  if (!run.mesh.quadratic()) {
+    geometry::QuadraticParams qp;
+    if (sif.quarter_point)
+      for (const geometry::CrackFront& f : run.cracked.fronts)
+        qp.quarter_point_at.insert(qp.quarter_point_at.end(), f.points.begin(), f.points.end());
+    geometry::make_quadratic(run.mesh, qp);
+    run.cracked.twin.resize(run.mesh.points.size(), NO_INDEX);
+    run.cracked.point_side.resize(run.mesh.points.size(), 0);
+  }
+  SifResult result;
+  result.run.scenario = mesh_file.string();
+  solve_and_correlate(run, analysis, sif, mesh_file.stem().string(), mesh_file.string(), result);
   return result;
 }
 

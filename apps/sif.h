@@ -65,4 +65,16 @@ std::vector<FrontSif> displacement_correlation(const RunResult& run, const std::
 // {MeshingFailed} naming the log when CalculiX is missing or fails.
 SifResult run_sif(const Scenario& scenario, const RunOptions& options, const SifOptions& sif);
 
+// The cracks of a volume mesh read from a file: each front is a line named <crack>_front,
+// its faces the patches <crack>_upper and <crack>_lower, whose points off the front come in
+// coincident pairs (the twins). Throws geometry::Error{InvalidArgument} "no open crack" when
+// the mesh has no front with two such faces (a crack whose faces are glued, or none).
+geometry::CrackedSurface cracks_of_mesh(const geometry::TetMesh& mesh, const std::string& name);
+
+// crackmesh sif on a volume mesh file (.msh, .inp, .vtu with its fronts: .msh or .inp),
+// made quadratic with quarter points when it is linear; loads and supports name its patches.
+// Writes like run_sif, the job and results named after the mesh file.
+SifResult run_sif_on_mesh(const std::filesystem::path& mesh_file, const AnalysisSpec& analysis,
+                          const SifOptions& sif);
+
 }  // namespace crackmesh::app

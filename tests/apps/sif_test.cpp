@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/io.h"
 #include "scenario.h"
 #include "test_support.h"
 
@@ -149,4 +150,50 @@ TEST(Sif, SemiEllipticalSurfaceCrackAgainstNewmanRaju) {
   }
   // The report shows the curves.
   EXPECT_NE(test::read_text(dir / "plate.html").find("Stress-intensity factors"), std::string::npos);
+}
+
+TEST(Sif, FromAMeshFileAndTheGluedNegativeControl) {
+  if (!have_ccx()) GTEST_SKIP() << "CalculiX (ccx) is not installed";
+  test::TempDir dir;
+  // The penny cube meshed linear by crackmesh run; sif reads it back, finds the crack by its
+  // front line and face patches, makes it quadratic and solves.
+  test::write_text(dir / "penny.yaml", PENNY);
+  app::run_scenario(app::load_scenario(dir / "penny.yaml"), app::RunOptions{false, true});
+  app::AnalysisSpec analysis;
+  analysis.young = 210000;
+  analysis.poisson = 0.3;
+  analysis.loads = {{{"z_max"}, {0, 0, 100}, {}}, {{"z_min"}, {0, 0, -100}, {}}};
+  app::SifOptions so;
+  so.work_dir = dir / "job";
+  const app::SifResult r = app::run_sif_on_mesh(dir / "out/penny.msh", analysis, so);
+  ASSERT_EQ(r.fronts.size(), 1u);
+  EXPECT_EQ(r.fronts[0].crack, "penny");
+  const double exact = 2.0 * 100.0 * std::sqrt(1.0 / M_PI) * 1.008;
+  for (const app::FrontPointSif& p : r.fronts[0].points) EXPECT_NEAR(p.k1 / exact, 1.0, 0.02);
+  EXPECT_TRUE(fs::exists(dir / "job/penny_sif.csv"));
+
+  // Negative control: the same mesh with the crack glued shut (each twin merged into its
+  // original, the crack faces no longer boundary) has no open crack to analyse.
+  geometry::TetMesh glued = geometry::read_volume(dir / "out/penny.msh");
+  const geometry::CrackedSurface c = app::cracks_of_mesh(glued, "penny.msh");
+  for (geometry::Tet& t : glued.tets)
+    for (geometry::Index& v : t)
+      if (c.point_side[v] < 0) v = c.twin[v];
+  std::vector<geometry::Triangle> boundary;
+  std::vector<geometry::Index> patch;
+  for (std::size_t b = 0; b < glued.boundary.size(); ++b)
+    if (c.side[b] == 0) {
+      boundary.push_back(glued.boundary[b]);
+      patch.push_back(glued.boundary_patch[b]);
+    }
+  glued.boundary = boundary;
+  glued.boundary_patch = patch;
+  geometry::write_volume(glued, dir / "glued.msh");
+  try {
+    app::run_sif_on_mesh(dir / "glued.msh", analysis, so);
+    FAIL() << "no error";
+  } catch (const geometry::Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((dir / "glued.msh").string() + ": no open crack", 0), 0u) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "job/glued.inp"));
 }
