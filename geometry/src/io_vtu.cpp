@@ -2,7 +2,8 @@
 // (header_type UInt64, little endian, uncompressed); read in that form or ASCII.
 // Tets (VTK type 10) come first, then the boundary triangles (type 5). Cell data:
 // region (tets; -1 on triangles), patch (triangles; -1 on tets), alpha, gamma and
-// min_dihedral (tets; 0 on triangles).
+// min_dihedral (tets; 0 on triangles), and with crack fronts `front` (point and cell data:
+// the front's index + 1 on its points and the tets touching it, 0 elsewhere).
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -217,12 +218,32 @@ void write_vtu(const TetMesh& mesh, const std::filesystem::path& path) {
   write_array(out, "Int64", "connectivity", 1, connectivity);
   write_array(out, "Int64", "offsets", 1, offsets);
   write_array(out, "UInt8", "types", 1, types);
-  out << "      </Cells>\n      <CellData Scalars=\"region\">\n";
+  // Crack fronts (TetMesh::lines): point data `front` (the line's index + 1 on its points,
+  // 0 elsewhere) and cell data `front` (the same on the tets touching it).
+  std::vector<std::int32_t> front_point, front_cell;
+  if (!mesh.lines.empty()) {
+    front_point.assign(mesh.points.size(), 0);
+    front_cell.assign(nc, 0);
+    for (std::size_t l = 0; l < mesh.lines.size(); ++l)
+      for (Index v : mesh.lines[l].points)
+        if (front_point[v] == 0) front_point[v] = static_cast<std::int32_t>(l + 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (Index v : mesh.tets[t])
+        if (front_point[v] != 0) front_cell[t] = front_point[v];
+  }
+  out << "      </Cells>\n";
+  if (!mesh.lines.empty()) {
+    out << "      <PointData>\n";
+    write_array(out, "Int32", "front", 1, front_point);
+    out << "      </PointData>\n";
+  }
+  out << "      <CellData Scalars=\"region\">\n";
   write_array(out, "Int32", "region", 1, region);
   write_array(out, "Int32", "patch", 1, patch);
   write_array(out, "Float64", "alpha", 1, alpha);
   write_array(out, "Float64", "gamma", 1, gamma);
   write_array(out, "Float64", "min_dihedral", 1, min_dihedral);
+  if (!mesh.lines.empty()) write_array(out, "Int32", "front", 1, front_cell);
   out << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   out.commit();
 }

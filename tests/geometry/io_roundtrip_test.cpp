@@ -81,6 +81,12 @@ TEST(VolumeRoundTrip, Vtu) {
   const TetMesh m = jittered_box();
   write_vtu(m, dir / "box.vtu");
   expect_same_volume(m, read_volume(dir / "box.vtu"), true);
+  // The fronts as point and cell data.
+  const std::string text = crackmesh::test::read_text(dir / "box.vtu");
+  const std::size_t first = text.find("Name=\"front\"");
+  ASSERT_NE(first, std::string::npos);
+  EXPECT_NE(text.find("Name=\"front\"", first + 1), std::string::npos);
+  EXPECT_LT(text.find("<PointData>"), first);
 }
 
 TEST(VolumeRoundTrip, Inp) {

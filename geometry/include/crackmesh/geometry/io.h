@@ -22,7 +22,8 @@
 //   .msh  physical group tag = id + 1 for patches (dim 2) and regions (dim 3), with
 //         names; element order and triangle winding are kept exactly.
 //   .vtu  triangles and tets as cells, cell data `region`, `patch`, `alpha`, `gamma`,
-//         `min_dihedral` (patch and region names are not stored).
+//         `min_dihedral` (patch and region names are not stored); with lines, point and
+//         cell data `front` (line index + 1 on its points and the tets touching it).
 //   .inp  C3D4 elements, ELSET and NSET per region, NSET and element-face *SURFACE per
 //         patch; boundary triangles read back from the element faces, so each keeps its
 //         winding but may start at another vertex, and they come back grouped by patch.
