@@ -241,9 +241,10 @@ TEST(Quadratic, OnePointPerEdgeQuarterPointsAtTheFront) {
 
 TEST(Quadratic, RoundTripsThroughMshVtuInp) {
   TempDir dir;
-  const TetMesh m = quadratic_box();
   for (const std::string ext : {".msh", ".vtu", ".inp"}) {
     SCOPED_TRACE(ext);
+    TetMesh m = quadratic_box();
+    if (ext == ".vtu") m.lines.clear();  // .vtu cannot give the lines back
     write_volume(m, dir / ("q" + ext));
     const TetMesh r = read_volume(dir / ("q" + ext));
     expect_same_volume(m, r, ext != ".inp");
@@ -253,7 +254,7 @@ TEST(Quadratic, RoundTripsThroughMshVtuInp) {
     EXPECT_EQ(crackmesh::test::read_text(dir / ("q" + ext)), crackmesh::test::read_text(dir / ("r" + ext)));
   }
   // .mesh holds linear tets only: refused, nothing written.
-  EXPECT_THROW(write_volume(m, dir / "q.mesh"), Error);
+  EXPECT_THROW(write_volume(quadratic_box(), dir / "q.mesh"), Error);
   EXPECT_FALSE(std::filesystem::exists(dir / "q.mesh"));
 }
 
