@@ -6,6 +6,7 @@
 // elements, after the tets.
 #include <algorithm>
 #include <map>
+#include <set>
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
@@ -88,12 +89,40 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path) {
   io_detail::FileWriter out(path);
   out << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
   const std::size_t nb_lines = mesh.lines.size();
-  out << "$PhysicalNames\n" << nb_lines + patches.size() + regions.size() << '\n';
+  // The tets touching each line (a crack front's ring) form volume entities of their own,
+  // in the region's physical group and in the group <line>_elements: ring[t] is the first
+  // line the tet touches, or -1. Entity tags: region + 1 for the rest, then one per
+  // (region, line); physical tags of the line groups follow the regions'.
+  std::vector<int> ring(mesh.tets.size(), -1);
+  {
+    std::vector<int> on_line(P.size(), -1);
+    for (std::size_t l = nb_lines; l-- > 0;)
+      for (Index v : mesh.lines[l].points) on_line[v] = static_cast<int>(l);
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+      for (Index v : mesh.tets[t])
+        if (on_line[v] >= 0 && (ring[t] < 0 || on_line[v] < ring[t])) ring[t] = on_line[v];
+  }
+  const Index nb_regions = regions.empty() ? 0 : regions.back() + 1;
+  auto volume_entity = [&](Index r, int l) {
+    return l < 0 ? r + 1 : nb_regions + 1 + r * static_cast<Index>(nb_lines) + l;
+  };
+  auto line_group = [&](int l) { return nb_regions + 1 + l; };
+  std::set<std::pair<Index, int>> ring_entities;
+  std::vector<char> line_used(nb_lines, 0);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    if (ring[t] >= 0) {
+      ring_entities.insert({mesh.region[t], ring[t]});
+      line_used[ring[t]] = 1;
+    }
+  const std::size_t used_lines = static_cast<std::size_t>(std::count(line_used.begin(), line_used.end(), 1));
+  out << "$PhysicalNames\n" << nb_lines + patches.size() + regions.size() + used_lines << '\n';
   for (std::size_t l = 0; l < nb_lines; ++l) out << "1 " << l + 1 << " \"" << mesh.lines[l].name << "\"\n";
   for (Index p : patches) out << "2 " << p + 1 << " \"" << patch_name(mesh.patch_names, p, "patch") << "\"\n";
   for (Index r : regions) out << "3 " << r + 1 << " \"" << patch_name(mesh.region_names, r, "region") << "\"\n";
+  for (std::size_t l = 0; l < nb_lines; ++l)
+    if (line_used[l]) out << "3 " << line_group(static_cast<int>(l)) << " \"" << mesh.lines[l].name << "_elements\"\n";
   out << "$EndPhysicalNames\n";
-  out << "$Entities\n0 " << nb_lines << ' ' << patches.size() << ' ' << regions.size() << '\n';
+  out << "$Entities\n0 " << nb_lines << ' ' << patches.size() << ' ' << regions.size() + ring_entities.size() << '\n';
   for (std::size_t l = 0; l < nb_lines; ++l) {
     Box3 box;
     for (Index v : mesh.lines[l].points) box.extend(P[v]);
@@ -110,6 +139,11 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path) {
     out << r + 1 << ' ';
     write_bbox(out, boxes[{3, r + 1}]);
     out << " 1 " << r + 1 << " 0\n";
+  }
+  for (const auto& [r, l] : ring_entities) {
+    out << volume_entity(r, l) << ' ';
+    write_bbox(out, boxes[{3, r + 1}]);
+    out << " 2 " << r + 1 << ' ' << line_group(l) << " 0\n";
   }
   out << "$EndEntities\n";
 
@@ -131,7 +165,7 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path) {
   }
   for (std::size_t t = 0; t < mesh.tets.size();) {
     std::size_t e = t;
-    while (e < mesh.tets.size() && mesh.region[e] == mesh.region[t]) ++e;
+    while (e < mesh.tets.size() && mesh.region[e] == mesh.region[t] && ring[e] == ring[t]) ++e;
     tet_runs.push_back({t, e});
     t = e;
   }
@@ -156,7 +190,7 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path) {
     }
   }
   for (const auto& [b, e] : tet_runs) {
-    out << "3 " << mesh.region[b] + 1 << (quadratic ? " 11 " : " 4 ") << e - b << '\n';
+    out << "3 " << volume_entity(mesh.region[b], ring[b]) << (quadratic ? " 11 " : " 4 ") << e - b << '\n';
     for (std::size_t t = b; t < e; ++t) {
       const Tet& k = mesh.tets[t];
       out << tag++ << ' ' << k[0] + 1 << ' ' << k[1] + 1 << ' ' << k[2] + 1 << ' ' << k[3] + 1;
@@ -372,10 +406,16 @@ TetMesh read_msh(const std::filesystem::path& path) {
     }
     mesh.lines.push_back(std::move(line));
   }
+  // Region names: the groups that are some volume entity's first (the others, such as a
+  // front's <line>_elements, are derived from the lines when writing).
+  std::set<Index> region_tags;
+  for (const auto& [entity, tag] : entity_physical)
+    if (entity.dim == 3) region_tags.insert(tag);
   for (const auto& [key, name] : physical_names) {
     const auto [dim, tag] = key;
     if (dim == 2 && name != "patch_" + std::to_string(tag - 1)) mesh.patch_names[tag - 1] = name;
-    if (dim == 3 && name != "region_" + std::to_string(tag - 1)) mesh.region_names[tag - 1] = name;
+    if (dim == 3 && region_tags.count(tag) && name != "region_" + std::to_string(tag - 1))
+      mesh.region_names[tag - 1] = name;
   }
   return mesh;
 }

@@ -74,6 +74,10 @@ TEST(VolumeRoundTrip, Msh) {
   EXPECT_EQ(r.patch_names, m.patch_names);
   EXPECT_EQ(r.region_names, m.region_names);
   EXPECT_EQ(r.lines, m.lines);
+  // The tets touching each line are a volume physical group of their own too.
+  const std::string text = crackmesh::test::read_text(dir / "box.msh");
+  EXPECT_NE(text.find("\"front_a_elements\""), std::string::npos);
+  EXPECT_NE(text.find("\"front_b_elements\""), std::string::npos);
 }
 
 TEST(VolumeRoundTrip, Vtu) {

@@ -20,7 +20,8 @@
 //   OFF   points and triangles only (every patch reads back as 0).
 //   .mesh (Medit, MeshVersionFormatted 2) triangle refs = patch, tet refs = region.
 //   .msh  physical group tag = id + 1 for patches (dim 2) and regions (dim 3), with
-//         names; element order and triangle winding are kept exactly.
+//         names; element order and triangle winding are kept exactly; the tets touching
+//         each line are also in a volume group <line>_elements.
 //   .vtu  triangles and tets as cells, cell data `region`, `patch`, `alpha`, `gamma`,
 //         `min_dihedral` (patch and region names are not stored); with lines, point and
 //         cell data `front` (line index + 1 on its points and the tets touching it).
