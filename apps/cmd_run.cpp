@@ -19,7 +19,8 @@ void add_run(CLI::App& app, Command& run) {
   struct Options {
     std::string scenario, json;
     std::vector<std::string> overrides;
-    bool quiet = false, check = false;
+    bool quiet = false, check = false, quarter_point = false;
+    int order = 0;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("SCENARIO", opt->scenario, "Scenario file (.yaml)")->required();
@@ -27,11 +28,24 @@ void add_run(CLI::App& app, Command& run) {
                   "Override a key: key.path=value (YAML value), e.g. mesh.size=1.5 or "
                   "cracks[0].radius=2; repeatable");
   cmd->add_option("--json", opt->json, "Also write the run's summary (stage times, counts, quality) as JSON here");
+  cmd->add_option("--order", opt->order, "Element order, 1 or 2 (as --set mesh.order=N)")->check(CLI::Range(1, 2));
+  cmd->add_flag("--quarter-point", opt->quarter_point,
+                "Quadratic tets with quarter points on the edges at the crack fronts (mesh.order 2, "
+                "mesh.quarter_point true)");
   cmd->add_flag("--check", opt->check, "Only read and check the scenario");
   cmd->add_flag("-q,--quiet", opt->quiet, "No stage lines and no summary");
   cmd->callback([&run, opt] {
     run = [opt] {
-      const Scenario scenario = load_scenario(opt->scenario, opt->overrides);
+      std::vector<std::string> overrides = opt->overrides;
+      if (opt->order) overrides.push_back("mesh.order=" + std::to_string(opt->order));
+      if (opt->quarter_point) {
+        if (opt->order == 1)
+          throw geometry::Error(geometry::ErrorCode::InvalidArgument,
+                                "--quarter-point needs quadratic tets, not --order 1");
+        overrides.push_back("mesh.order=2");
+        overrides.push_back("mesh.quarter_point=true");
+      }
+      const Scenario scenario = load_scenario(opt->scenario, overrides);
       if (opt->check) {
         if (!opt->quiet) std::printf("%s: scenario is valid\n", opt->scenario.c_str());
         return 0;

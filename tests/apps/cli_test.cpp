@@ -192,3 +192,27 @@ TEST(Cli, VolumeRefusesABadSurfaceAndWritesNothing) {
   EXPECT_EQ(run_command(BIN + " volume " + (d / "open.off").string() + " -o x.stl").exit_code, 1);
   EXPECT_EQ(run_command(BIN + " volume " + (d / "open.off").string() + " -o x.msh --size -1").exit_code, 2);
 }
+
+// `crackmesh run --quarter-point` writes quadratic tets with quarter points at the front;
+// `crackmesh sif` refuses a mesh input without a material, naming the option.
+TEST(Cli, RunQuarterPointAndSifOptions) {
+  TempDir d;
+  test::write_text(d / "s.yaml",
+                   "model: {primitive: box, size: [4, 4, 4]}\nmesh: {size: 1}\n"
+                   "cracks:\n  - {name: p, type: penny, center: [2, 2, 2], normal: [0, 0, 1], radius: 0.6, "
+                   "front_size: 0.1}\noutputs: [q.inp]\n");
+  const auto r = run_command(BIN + " run " + (d / "s.yaml").string() + " --quarter-point -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const geometry::TetMesh m = geometry::read_volume(d / "q.inp");
+  EXPECT_TRUE(m.quadratic());
+  EXPECT_NE(test::read_text(d / "q.inp").find("*ELSET, ELSET=p_front_elements"), std::string::npos);
+  const auto bad = run_command(BIN + " run " + (d / "s.yaml").string() + " --quarter-point --order 1 -q");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("--quarter-point needs quadratic tets"), std::string::npos) << bad.output;
+  const auto sif = run_command(BIN + " sif " + (d / "q.inp").string() + " --load z_max=0,0,1");
+  EXPECT_EQ(sif.exit_code, 1);
+  EXPECT_NE(sif.output.find("--material E,nu is needed with a mesh"), std::string::npos) << sif.output;
+  const auto mixed = run_command(BIN + " sif " + (d / "s.yaml").string() + " --material 1,0.3");
+  EXPECT_EQ(mixed.exit_code, 1);
+  EXPECT_NE(mixed.output.find("go with a mesh"), std::string::npos) << mixed.output;
+}
