@@ -376,8 +376,8 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
   }
   // The five: penny in a cube, semi-elliptical in a plate, corner crack at a bolt
   // hole (the demo), gear tooth root, CT specimen.
-  EXPECT_EQ(cracked, (std::set<std::string>{"ct_specimen", "demo", "gear_root_crack", "penny_cube",
-                                            "semi_elliptical_plate"}));
+  EXPECT_EQ(cracked,
+            (std::set<std::string>{"ct_specimen", "demo", "gear_root_crack", "penny_cube", "semi_elliptical_plate"}));
 }
 
 }  // namespace
@@ -386,16 +386,22 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
 namespace crackmesh {
 namespace {
 
+// Writes `yaml` as dir/s.yaml and runs it quietly.
+app::RunSummary run_yaml(const test::TempDir& dir, const std::string& yaml) {
+  test::write_text(dir / "s.yaml", yaml);
+  return app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+}
+
 // A penny crack in a box, through the whole pipeline: the crack's faces are named sets,
 // the summary reports its front, and the mesh opens along it.
 TEST(Pipeline, PennyCrackScenario) {
   test::TempDir dir;
-  test::write_text(dir / "s.yaml",
-                   "model: {primitive: box, size: [4, 4, 4]}\nmesh: {size: 0.5}\n"
-                   "cracks:\n  - {name: p1, type: penny, center: [2, 2, 2], normal: [0, 1, 1], radius: 0.5, "
-                   "front_size: 0.05}\n"
-                   "outputs: [out/p.msh]\nreport: out/p.html\n");
-  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  const app::RunSummary sum =
+      run_yaml(dir,
+               "model: {primitive: box, size: [4, 4, 4]}\nmesh: {size: 0.5}\n"
+               "cracks:\n  - {name: p1, type: penny, center: [2, 2, 2], normal: [0, 1, 1], radius: 0.5, "
+               "front_size: 0.05}\n"
+               "outputs: [out/p.msh]\nreport: out/p.html\n");
   ASSERT_EQ(sum.cracks.size(), 1u);
   const app::CrackSummary& c = sum.cracks[0];
   EXPECT_EQ(c.name, "p1");
@@ -425,12 +431,12 @@ TEST(Pipeline, PennyCrackScenario) {
 
 TEST(Pipeline, SemiEllipticalCrackScenario) {
   test::TempDir dir;
-  test::write_text(dir / "s.yaml",
-                   "model: {primitive: plate, size: [10, 5, 2]}\nmesh: {size: 0.5}\n"
-                   "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 2.5, 2], normal: [1, 0, 0], "
-                   "depth_dir: [0, 0, -1], a: 0.6, c: 0.9, front_size: 0.06}\n"
-                   "outputs: [out/p.msh]\n");
-  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  const app::RunSummary sum =
+      run_yaml(dir,
+               "model: {primitive: plate, size: [10, 5, 2]}\nmesh: {size: 0.5}\n"
+               "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 2.5, 2], normal: [1, 0, 0], "
+               "depth_dir: [0, 0, -1], a: 0.6, c: 0.9, front_size: 0.06}\n"
+               "outputs: [out/p.msh]\n");
   ASSERT_EQ(sum.cracks.size(), 1u);
   const app::CrackSummary& c = sum.cracks[0];
   EXPECT_EQ(c.type, "semi_ellipse");
@@ -453,12 +459,12 @@ TEST(Pipeline, SemiEllipticalCrackScenario) {
 
 TEST(Pipeline, ThroughCrackInACompactTensionSpecimen) {
   test::TempDir dir;
-  test::write_text(dir / "s.yaml",
-                   "model: {primitive: ct_specimen, width: 50, thickness: 12.5}\nmesh: {size: 3}\n"
-                   "cracks:\n  - {name: c1, type: through, start: [22.5, 0, 6.25], normal: [0, 1, 0], "
-                   "direction: [1, 0, 0], length: 5, front_size: 0.3}\n"
-                   "outputs: [out/ct.msh]\n");
-  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  const app::RunSummary sum =
+      run_yaml(dir,
+               "model: {primitive: ct_specimen, width: 50, thickness: 12.5}\nmesh: {size: 3}\n"
+               "cracks:\n  - {name: c1, type: through, start: [22.5, 0, 6.25], normal: [0, 1, 0], "
+               "direction: [1, 0, 0], length: 5, front_size: 0.3}\n"
+               "outputs: [out/ct.msh]\n");
   ASSERT_EQ(sum.cracks.size(), 1u);
   const app::CrackSummary& c = sum.cracks[0];
   EXPECT_FALSE(c.closed);
@@ -483,13 +489,13 @@ TEST(Pipeline, ThroughCrackInACompactTensionSpecimen) {
 
 TEST(Pipeline, QuadraticTetsWithQuarterPointsAtTheFront) {
   test::TempDir dir;
-  test::write_text(dir / "s.yaml",
-                   "model: {primitive: cylinder, radius: 5, height: 10}\n"
-                   "mesh: {size: 1.5, order: 2, quarter_point: true}\n"
-                   "cracks:\n  - {name: p, type: penny, center: [0, 0, 5], normal: [0, 0, 1], radius: 1.5, "
-                   "front_size: 0.2}\n"
-                   "outputs: [out/q.inp, out/q.msh]\n");
-  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  const app::RunSummary sum =
+      run_yaml(dir,
+               "model: {primitive: cylinder, radius: 5, height: 10}\n"
+               "mesh: {size: 1.5, order: 2, quarter_point: true}\n"
+               "cracks:\n  - {name: p, type: penny, center: [0, 0, 5], normal: [0, 0, 1], radius: 1.5, "
+               "front_size: 0.2}\n"
+               "outputs: [out/q.inp, out/q.msh]\n");
   const geometry::TetMesh m = geometry::read_volume(dir / "out/q.msh");
   ASSERT_TRUE(m.quadratic());
   EXPECT_EQ(m.nb_tets(), sum.tets);
@@ -513,8 +519,7 @@ TEST(Pipeline, QuadraticTetsWithQuarterPointsAtTheFront) {
       const geometry::Index a = m.tets[t][geometry::TET_EDGES[e][0]], b = m.tets[t][geometry::TET_EDGES[e][1]];
       if (front.count(a) == front.count(b)) continue;
       const geometry::Vec3 tip = m.points[front.count(a) ? a : b], other = m.points[front.count(a) ? b : a];
-      EXPECT_NEAR(geometry::distance(m.points[m.edge_points[t][e]], tip), 0.25 * geometry::distance(tip, other),
-                  1e-9);
+      EXPECT_NEAR(geometry::distance(m.points[m.edge_points[t][e]], tip), 0.25 * geometry::distance(tip, other), 1e-9);
       ++quarter;
     }
   EXPECT_GT(quarter, 100);
@@ -525,8 +530,9 @@ TEST(Pipeline, QuadraticTetsWithQuarterPointsAtTheFront) {
         off_side = std::max(off_side, std::fabs(std::hypot(m.points[v].x, m.points[v].y) - 5.0));
   EXPECT_LT(off_side, 1e-9);
   // .mesh cannot hold them: refused before any work.
-  test::write_text(dir / "t.yaml", "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 0.5, order: 2}\n"
-                                   "outputs: [out/t.mesh]\n");
+  test::write_text(dir / "t.yaml",
+                   "model: {primitive: box, size: [1, 1, 1]}\nmesh: {size: 0.5, order: 2}\n"
+                   "outputs: [out/t.mesh]\n");
   try {
     app::run_scenario(load_scenario(dir / "t.yaml"), app::RunOptions{false, true});
     FAIL() << "no error";
@@ -540,12 +546,12 @@ TEST(Pipeline, MouthInACurvedFace) {
   // A semi-elliptical crack from a cylinder's side: its mouth is an arc of the side face,
   // which is re-triangulated in its CAD parameters.
   test::TempDir dir;
-  test::write_text(dir / "s.yaml",
-                   "model: {primitive: cylinder, radius: 5, height: 10}\nmesh: {size: 1}\n"
-                   "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 0, 5], normal: [0, 0, 1], "
-                   "depth_dir: [-1, 0, 0], a: 1, c: 1.5, front_size: 0.1}\n"
-                   "outputs: [out/p.msh]\n");
-  const app::RunSummary sum = app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  const app::RunSummary sum =
+      run_yaml(dir,
+               "model: {primitive: cylinder, radius: 5, height: 10}\nmesh: {size: 1}\n"
+               "cracks:\n  - {name: s1, type: semi_ellipse, center: [5, 0, 5], normal: [0, 0, 1], "
+               "depth_dir: [-1, 0, 0], a: 1, c: 1.5, front_size: 0.1}\n"
+               "outputs: [out/p.msh]\n");
   ASSERT_EQ(sum.cracks.size(), 1u);
   EXPECT_FALSE(sum.cracks[0].closed);
   EXPECT_GT(sum.improved.alpha_min, 0.2);  // 0.40 measured
