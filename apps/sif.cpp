@@ -339,10 +339,17 @@ std::vector<FrontSif> displacement_correlation(const RunResult& run, const std::
   return out;
 }
 
+// `text` as one shell word.
+std::string shell_quoted(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 // CalculiX is there and the job's folder exists.
 void prepare_job(const SifOptions& sif) {
   if (sif.work_dir.empty()) throw Error(ErrorCode::InvalidArgument, "crackmesh sif needs a folder for its job");
-  if (std::system(("command -v '" + sif.ccx + "' > /dev/null 2>&1").c_str()) != 0)
+  if (std::system(("command -v " + shell_quoted(sif.ccx) + " > /dev/null 2>&1").c_str()) != 0)
     throw Error(ErrorCode::MeshingFailed,
                 "CalculiX (" + sif.ccx + ") is not installed or not on PATH: apt-get install calculix-ccx");
   std::error_code ec;
@@ -360,8 +367,8 @@ void solve_and_correlate(const RunResult& run, const AnalysisSpec& analysis, con
   const std::filesystem::path dat = sif.work_dir / (job + ".dat"), log = sif.work_dir / (job + ".log");
   std::filesystem::remove(dat, ec);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string command = "cd '" + sif.work_dir.string() + "' && '" + sif.ccx + "' -i '" + job + "' > '" +
-                              log.filename().string() + "' 2>&1";
+  const std::string command = "cd " + shell_quoted(sif.work_dir.string()) + " && " + shell_quoted(sif.ccx) + " -i " +
+                              shell_quoted(job) + " > " + shell_quoted(log.filename().string()) + " 2>&1";
   const int status = std::system(command.c_str());
   result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (status != 0 || !std::filesystem::exists(dat))

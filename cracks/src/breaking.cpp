@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <map>
 #include <optional>
@@ -589,14 +587,6 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
     handle[id] = h;
     return h;
   };
-  if (std::getenv("CRACKMESH_DEBUG_CHART")) {
-    FILE* dbg = std::fopen(std::getenv("CRACKMESH_DEBUG_CHART"), "w");
-    for (const Constraint& c : constraints) {
-      const Point2 a = to2(c.a), b = to2(c.b);
-      std::fprintf(dbg, "%d %.17g %.17g %.17g %.17g\n", static_cast<int>(c.kind), a.x(), a.y(), b.x(), b.y());
-    }
-    std::fclose(dbg);
-  }
   for (const Constraint& c : constraints) {
     const CDT::Vertex_handle a = vertex(c.a), b = vertex(c.b);
     if (c.kind == Constraint::Border) a->info().keep = b->info().keep = true;
