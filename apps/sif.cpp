@@ -329,10 +329,49 @@ std::vector<FrontSif> displacement_correlation(const RunResult& run, const std::
         k3 = sk.z / cnt;
       }
       fp.edges = static_cast<int>(samples.size());
-      fp.k1 = k1;
-      fp.k2 = k2;
-      fp.k3 = k3;
+      fp.k1 = fp.raw_k1 = k1;
+      fp.k2 = fp.raw_k2 = k2;
+      fp.k3 = fp.raw_k3 = k3;
       fs.points.push_back(fp);
+    }
+    if (!front.closed && n >= 8) {
+      // The free-surface ends: the boundary layer takes the interior's trend.
+      auto extrapolate_end = [&](bool from_start) {
+        auto at = [&](std::size_t k) -> FrontPointSif& { return fs.points[from_start ? k : n - 1 - k]; };
+        auto dist = [&](std::size_t k) { return std::fabs(at(k).s - at(0).s); };
+        const double h = dist(2) / 2.0;  // the end's front edge length
+        std::vector<std::size_t> layer, fit;
+        for (std::size_t k = 0; k < n / 2; ++k) {
+          if (dist(k) < 1.5 * h)
+            layer.push_back(k);
+          else if (dist(k) <= 5.5 * h)
+            fit.push_back(k);
+        }
+        if (fit.size() < 2) return;
+        double sx = 0, sxx = 0;
+        Vec3 sy{0, 0, 0}, sxy{0, 0, 0};
+        for (std::size_t k : fit) {
+          const double x = dist(k);
+          const Vec3 y{at(k).raw_k1, at(k).raw_k2, at(k).raw_k3};
+          if (!geometry::is_finite(y)) return;
+          sx += x;
+          sxx += x * x;
+          sy += y;
+          sxy += x * y;
+        }
+        const double cnt = static_cast<double>(fit.size()), det = cnt * sxx - sx * sx;
+        if (!(det > 0)) return;
+        const Vec3 slope = (cnt * sxy - sx * sy) / det, intercept = (sy - sx * slope) / cnt;
+        for (std::size_t k : layer) {
+          const Vec3 v = intercept + dist(k) * slope;
+          at(k).k1 = v.x;
+          at(k).k2 = v.y;
+          at(k).k3 = v.z;
+          at(k).extrapolated = true;
+        }
+      };
+      extrapolate_end(true);
+      extrapolate_end(false);
     }
     out.push_back(std::move(fs));
   }
@@ -408,15 +447,16 @@ void solve_and_correlate(const RunResult& run, const AnalysisSpec& analysis, con
 
   // CSV and JSON, one row per front point.
   std::ostringstream csv;
-  csv << "crack,index,x,y,z,s,K_I,K_II,K_III,edges\n";
+  csv << "crack,index,x,y,z,s,K_I,K_II,K_III,samples,extrapolated,raw_K_I,raw_K_II,raw_K_III\n";
   nlohmann::json fronts = nlohmann::json::array();
   for (const FrontSif& f : result.fronts) {
     nlohmann::json points = nlohmann::json::array();
     for (std::size_t i = 0; i < f.points.size(); ++i) {
       const FrontPointSif& p = f.points[i];
       char row[512];
-      std::snprintf(row, sizeof row, "%s,%zu,%.10g,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%d\n", f.crack.c_str(), i, p.at.x,
-                    p.at.y, p.at.z, p.s, p.k1, p.k2, p.k3, p.edges);
+      std::snprintf(row, sizeof row, "%s,%zu,%.10g,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%d,%d,%.8g,%.8g,%.8g\n",
+                    f.crack.c_str(), i, p.at.x, p.at.y, p.at.z, p.s, p.k1, p.k2, p.k3, p.edges, p.extrapolated ? 1 : 0,
+                    p.raw_k1, p.raw_k2, p.raw_k3);
       csv << row;
       auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
       points.push_back({{"at", {p.at.x, p.at.y, p.at.z}},
@@ -424,7 +464,9 @@ void solve_and_correlate(const RunResult& run, const AnalysisSpec& analysis, con
                         {"K_I", value(p.k1)},
                         {"K_II", value(p.k2)},
                         {"K_III", value(p.k3)},
-                        {"edges", p.edges}});
+                        {"samples", p.edges},
+                        {"extrapolated", p.extrapolated},
+                        {"raw", {{"K_I", value(p.raw_k1)}, {"K_II", value(p.raw_k2)}, {"K_III", value(p.raw_k3)}}}});
     }
     fronts.push_back({{"crack", f.crack}, {"closed", f.closed}, {"points", points}});
   }

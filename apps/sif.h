@@ -22,7 +22,11 @@ struct FrontPointSif {
   geometry::Vec3 at;
   double s = 0.0;  // arc length along the front from its first point
   double k1 = 0.0, k2 = 0.0, k3 = 0.0;
-  int edges = 0;  // crack-face edges behind the point that K is averaged over
+  int edges = 0;  // crack-face node pairs the value is extrapolated from
+  // At the free-surface ends of an open front: K extrapolated along the front from the
+  // interior (see displacement_correlation); raw_k* keep the point's own values.
+  bool extrapolated = false;
+  double raw_k1 = 0.0, raw_k2 = 0.0, raw_k3 = 0.0;
 };
 
 struct FrontSif {
@@ -54,7 +58,11 @@ std::string calculix_deck(const RunResult& run, const AnalysisSpec& analysis);
 // d is the upper minus the lower node's displacement in the front's frame (n the crack
 // normal, b ahead of the front in the crack plane, t along it); then a least-squares line
 // in r extrapolated to r = 0. `u` holds the displacement of every mesh point (NaN where
-// unknown); a point without samples gets NaN.
+// unknown); a point without samples gets NaN. An open front ends on the free surface, where
+// the crack tip's sqrt(r) field gives way to the surface's vertex singularity within about
+// a front edge: the points closer to an end than 1.5 front edges take the value of the least-
+// squares line through the next four front edge lengths of points, along the front
+// (`extrapolated`, their own values in raw_k*).
 std::vector<FrontSif> displacement_correlation(const RunResult& run, const std::vector<geometry::Vec3>& u, double young,
                                                double poisson);
 
@@ -74,7 +82,6 @@ geometry::CrackedSurface cracks_of_mesh(const geometry::TetMesh& mesh, const std
 // crackmesh sif on a volume mesh file (.msh, .inp, .vtu with its fronts: .msh or .inp),
 // made quadratic with quarter points when it is linear; loads and supports name its patches.
 // Writes like run_sif, the job and results named after the mesh file.
-SifResult run_sif_on_mesh(const std::filesystem::path& mesh_file, const AnalysisSpec& analysis,
-                          const SifOptions& sif);
+SifResult run_sif_on_mesh(const std::filesystem::path& mesh_file, const AnalysisSpec& analysis, const SifOptions& sif);
 
 }  // namespace crackmesh::app

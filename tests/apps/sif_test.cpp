@@ -134,10 +134,16 @@ TEST(Sif, SemiEllipticalSurfaceCrackAgainstNewmanRaju) {
                                         [&](const auto& x, const auto& y) { return phi_of(x.at) < phi_of(y.at); });
   const double k_deep = newman_raju(3, 5, 10, 50, 100, M_PI / 2);
   EXPECT_NEAR(deepest->k1 / k_deep, 1.0, 0.05);  // 0.972 measured
-  // At the free surface: the front point meets it in a vertex singularity, and the few
-  // points within a boundary layer of ~5 degrees of it (0.2 deep here) read 5-7 % high, so
-  // the surface value is taken at the first point from each end past 5 degrees, where
-  // K_I(phi) is still within 1 % of Newman-Raju's surface value.
+  // At the free surface the front meets the surface's vertex singularity: within about a
+  // front edge of it the point values read 5-7 % high, and sif extrapolates them from the
+  // interior. The surface points against Newman-Raju at phi = 0, and the first point past
+  // 5 degrees from each end (its own value) against Newman-Raju there.
+  const double k_surface = newman_raju(3, 5, 10, 50, 100, 0.0);
+  for (const auto& p : {pts.front(), pts.back()}) {
+    EXPECT_TRUE(p.extrapolated);
+    EXPECT_NEAR(p.k1 / k_surface, 1.0, 0.05);
+    EXPECT_GT(p.raw_k1 / k_surface, 1.03);  // what the point itself gives
+  }
   auto first_past = [&](auto begin, auto end) {
     for (auto it = begin; it != end; ++it)
       if (phi_of(it->at) >= 5.0 * M_PI / 180.0) return *it;
@@ -146,6 +152,7 @@ TEST(Sif, SemiEllipticalSurfaceCrackAgainstNewmanRaju) {
   for (const auto& p : {first_past(pts.begin(), pts.end()), first_past(pts.rbegin(), pts.rend())}) {
     const double phi = phi_of(p.at);
     EXPECT_LT(phi, 12.0 * M_PI / 180.0);
+    EXPECT_FALSE(p.extrapolated);
     EXPECT_NEAR(p.k1 / newman_raju(3, 5, 10, 50, 100, phi), 1.0, 0.05);  // 1.000 measured at 7.6 degrees
   }
   // The report shows the curves.
