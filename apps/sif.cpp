@@ -37,7 +37,7 @@ constexpr int C3D10_EDGES[6] = {0, 3, 1, 2, 4, 5};  // C3D10 nodes 5..10 as TET_
 // are least accurate, is left out), |z| <= h along the front (2 h when that holds too few).
 // r is the distance to the front polyline and z the arc length along it (a curved front
 // bends away from its tangent: measured from the tangent, r would grow by z^2 / 2 rho).
-// On the penny crack of the validation test, [1.5 h, 6 h] gives K_I 0.981-0.999 of the
+// On the penny crack of the validation test, [1.5 h, 6 h] gives K_I 0.991-0.999 of the
 // exact value, [0.9 h, 4 h] about 1 % less.
 constexpr double R_MIN = 1.5, R_MAX = 6.0;
 

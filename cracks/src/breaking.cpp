@@ -877,14 +877,19 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
   // Mouth segment from sample k to the next: its face. Sample nf - 1 is A (mouth[0]).
   auto segment_patch = [&](std::size_t k) { return mouth[k - (nf - 1)].patch; };
   CDT cdt;
-  std::vector<CDT::Vertex_handle> sh(ns);
-  for (std::size_t k = 0; k < ns; ++k) {
-    sh[k] = cdt.insert(Point2(o.x(sample_p[k]), o.y(sample_p[k])));
-    if (sh[k]->info().id != NO_INDEX)
-      throw Error(ErrorCode::MeshingFailed, name(spec) + ": two points of its border coincide");
-    sh[k]->info().id = static_cast<Index>(k);
-  }
-  for (std::size_t k = 0; k < ns; ++k) cdt.insert_constraint(sh[k], sh[next_sample(k)]);
+  // The loop of samples as constraints; front samples kept (never split) when asked.
+  auto build = [&](bool keep_front) {
+    cdt.clear();
+    std::vector<CDT::Vertex_handle> sh(ns);
+    for (std::size_t k = 0; k < ns; ++k) {
+      sh[k] = cdt.insert(Point2(o.x(sample_p[k]), o.y(sample_p[k])));
+      if (sh[k]->info().id != NO_INDEX)
+        throw Error(ErrorCode::MeshingFailed, name(spec) + ": two points of its border coincide");
+      sh[k]->info().id = static_cast<Index>(k);
+      sh[k]->info().keep = keep_front && sample_front[k];
+    }
+    for (std::size_t k = 0; k < ns; ++k) cdt.insert_constraint(sh[k], sh[next_sample(k)]);
+  };
   auto on_front = [&](CDT::Vertex_handle v) {
     const Index id = v->info().id;
     if (id != NO_INDEX) return sample_front[id] != 0;
@@ -900,10 +905,21 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
   };
   const double far = std::max(hf, params_.far_size);
   auto crack_size = [&](const Point2& p) { return sizes_.at(o.at(p.x(), p.y()), far); };
-  CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(
-      cdt, GradedCriteria(cdt, crack_size,
-                          [&](CDT::Vertex_handle a, CDT::Vertex_handle b) { return on_front(a) && on_front(b); }));
-  mesher.refine_mesh();
+  // The front's edges stay as sampled (evenly, at front_size) when the refinement can do
+  // without splitting them, i.e. when no chord joins two front points; else they are split.
+  auto chord_bad = [&](CDT::Vertex_handle a, CDT::Vertex_handle b) { return on_front(a) && on_front(b); };
+  build(true);
+  refine_keeping(cdt, GradedCriteria(cdt, crack_size, chord_bad), {});
+  bool chord = false;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end() && !chord; ++f)
+    if (f->is_in_domain())
+      for (int i = 0; i < 3; ++i)
+        chord |= !f->is_constrained(i) && chord_bad(f->vertex(CDT::cw(i)), f->vertex(CDT::ccw(i)));
+  if (chord) {
+    build(false);
+    CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, GradedCriteria(cdt, crack_size, chord_bad));
+    mesher.refine_mesh();
+  }
 
   BrokenCrack out;
   out.origin = o.origin;

@@ -65,15 +65,35 @@ CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params) {
     const double inward = std::max(0.0, 1.0 - std::sqrt(x * x + y * y)) * std::min(a, c);
     return std::min(far, hf + params.growth * inward);
   };
-  CDT cdt;
   const std::vector<Point2> ring = sample_ellipse(a, c, hf);
-  std::vector<CDT::Vertex_handle> handles;
-  for (const Point2& p : ring) handles.push_back(cdt.insert(p));
-  for (std::size_t k = 0; k < handles.size(); ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
-  // Every constrained point lies on the front: no chord may join two of them.
-  CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(
-      cdt, GradedCriteria(cdt, size, [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; }));
-  mesher.refine_mesh();
+  // Every constrained point lies on the front: no chord may join two of them. The front's
+  // edges are kept as sampled (evenly, at front_size) when the refinement can do without
+  // splitting them, i.e. when no chord is left; else they are split like any constraint.
+  CDT cdt;
+  for (const bool keep_front : {true, false}) {
+    cdt.clear();
+    std::vector<CDT::Vertex_handle> handles;
+    for (const Point2& p : ring) {
+      handles.push_back(cdt.insert(p));
+      handles.back()->info().keep = keep_front;
+    }
+    for (std::size_t k = 0; k < handles.size(); ++k)
+      cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
+    const GradedCriteria criteria(cdt, size, [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; });
+    if (!keep_front) {
+      CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, criteria);
+      mesher.refine_mesh();
+      break;
+    }
+    detail::refine_keeping(cdt, criteria, {});
+    bool chord = false;
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end() && !chord; ++f)
+      if (f->is_in_domain())
+        for (int i = 0; i < 3; ++i)
+          chord |= !f->is_constrained(i) && cdt.are_there_incident_constraints(f->vertex(CDT::cw(i))) &&
+                   cdt.are_there_incident_constraints(f->vertex(CDT::ccw(i)));
+    if (!chord) break;
+  }
 
   CrackSurface out;
   std::map<CDT::Vertex_handle, geometry::Index> id;

@@ -57,7 +57,7 @@ TEST(Sif, PennyCrackInACubeAgainstTheClosedForm) {
     EXPECT_LT(std::fabs(p.k3), 0.02 * exact);
   }
   const double mean = sum / static_cast<double>(r.fronts[0].points.size());
-  // Within 2 % at every front point and 1 % on average (measured 0.981 - 0.999, mean 0.994).
+  // Within 2 % at every front point and 1 % on average (measured 0.991 - 0.999, mean 0.995).
   EXPECT_GT(lo, 0.98);
   EXPECT_LT(hi, 1.02);
   EXPECT_NEAR(mean, 1.0, 0.01);
@@ -133,7 +133,7 @@ TEST(Sif, SemiEllipticalSurfaceCrackAgainstNewmanRaju) {
   const auto deepest = std::max_element(pts.begin(), pts.end(),
                                         [&](const auto& x, const auto& y) { return phi_of(x.at) < phi_of(y.at); });
   const double k_deep = newman_raju(3, 5, 10, 50, 100, M_PI / 2);
-  EXPECT_NEAR(deepest->k1 / k_deep, 1.0, 0.05);  // 0.972 measured
+  EXPECT_NEAR(deepest->k1 / k_deep, 1.0, 0.05);  // 0.971 measured
   // At the free surface the front meets the surface's vertex singularity: within about a
   // front edge of it the point values read 5-7 % high, and sif extrapolates them from the
   // interior. The surface points against Newman-Raju at phi = 0, and the first point past
