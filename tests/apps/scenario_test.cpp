@@ -470,7 +470,7 @@ TEST(Pipeline, ThroughCrackInACompactTensionSpecimen) {
   EXPECT_FALSE(c.closed);
   EXPECT_GE(c.front_points, 43);  // 12.5 thick at 0.3
   EXPECT_GT(c.twins, 100);
-  EXPECT_GT(sum.improved.alpha_min, 0.2);  // 0.41 measured
+  EXPECT_GT(sum.improved.alpha_min, 0.2);  // 0.38 measured
   const geometry::TetMesh mesh = geometry::read_volume(dir / "out/ct.msh");
   ASSERT_EQ(mesh.lines.size(), 1u);
   // The front: straight through the thickness at x = 22.5 + 5, from one side face to the other.
@@ -554,7 +554,7 @@ TEST(Pipeline, MouthInACurvedFace) {
                "outputs: [out/p.msh]\n");
   ASSERT_EQ(sum.cracks.size(), 1u);
   EXPECT_FALSE(sum.cracks[0].closed);
-  EXPECT_GT(sum.improved.alpha_min, 0.2);  // 0.40 measured
+  EXPECT_GT(sum.improved.alpha_min, 0.2);  // 0.43 measured
   const geometry::TetMesh mesh = geometry::read_volume(dir / "out/p.msh");
   ASSERT_EQ(mesh.lines.size(), 1u);
   // The front's ends lie on the side, at radius 5, in the plane z = 5.

@@ -270,14 +270,10 @@ TEST(CrackInsert, ThroughThicknessEdgeCrack) {
   const geometry::CrackedSurface cs = cracks::insert(plate, {spec}, {0.3, 0.1});
   ASSERT_EQ(cs.fronts.size(), 1u);
   const auto& f = cs.fronts[0].points;
-  // 0.5 thick at 0.025: 20 edges, a few halved where refinement met them.
-  ASSERT_GE(f.size(), 21u);
-  ASSERT_LE(f.size(), 25u);
-  for (std::size_t k = 0; k + 1 < f.size(); ++k) {
-    const double l = geometry::distance(cs.surface.points[f[k]], cs.surface.points[f[k + 1]]);
-    EXPECT_GT(l, 0.0125 - 1e-12);
-    EXPECT_LT(l, 0.025 + 1e-12);
-  }
+  // 0.5 thick at 0.025: 20 edges, kept even by the crack's refinement.
+  ASSERT_EQ(f.size(), 21u);
+  for (std::size_t k = 0; k + 1 < f.size(); ++k)
+    EXPECT_NEAR(geometry::distance(cs.surface.points[f[k]], cs.surface.points[f[k + 1]]), 0.025, 1e-12);
   for (geometry::Index v : f) {
     EXPECT_NEAR(cs.surface.points[v].x, 0.4, 1e-12);
     EXPECT_NEAR(cs.surface.points[v].y, 0.5, 1e-12);
@@ -285,7 +281,7 @@ TEST(CrackInsert, ThroughThicknessEdgeCrack) {
   EXPECT_EQ(std::min(cs.surface.points[f.front()].z, cs.surface.points[f.back()].z), 0.0);
   EXPECT_EQ(std::max(cs.surface.points[f.front()].z, cs.surface.points[f.back()].z), 0.5);
   const BrokenFigures b = expect_broken(plate, spec, 0.1);
-  EXPECT_GT(b.alpha_min, 0.2);  // 0.24 measured
+  EXPECT_GT(b.alpha_min, 0.2);  // 0.42 measured
   EXPECT_GT(b.alpha_mean, 0.78);
 }
 
