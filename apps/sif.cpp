@@ -30,8 +30,6 @@ using geometry::Index;
 using geometry::NO_INDEX;
 using geometry::Vec3;
 
-constexpr int C3D10_EDGES[6] = {0, 3, 1, 2, 4, 5};  // C3D10 nodes 5..10 as TET_EDGES indices
-
 // The band behind a front point whose crack-face openings are extrapolated to it, in front
 // edge lengths h: r in [R_MIN h, R_MAX h] (the first ring, where the quarter-point elements
 // are least accurate, is left out), |z| <= h along the front (2 h when that holds too few).
@@ -41,11 +39,7 @@ constexpr int C3D10_EDGES[6] = {0, 3, 1, 2, 4, 5};  // C3D10 nodes 5..10 as TET_
 // exact value, [0.9 h, 4 h] about 1 % less.
 constexpr double R_MIN = 1.5, R_MAX = 6.0;
 
-std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b);
-}
-
+using geometry::edge_key;
 // A number in at most 20 characters (CalculiX's field width).
 std::string num(double v) {
   char tmp[40];
@@ -88,7 +82,7 @@ std::string calculix_deck(const RunResult& run, const AnalysisSpec& analysis) {
   for (Index t = 0; t < m.nb_tets(); ++t) {
     out << t + 1;
     for (Index v : m.tets[t]) out << ", " << v + 1;
-    for (int e : C3D10_EDGES) out << ", " << m.edge_points[t][e] + 1;
+    for (int e : geometry::TET10_EDGE_ORDER) out << ", " << m.edge_points[t][e] + 1;
     out << '\n';
   }
   // The crack faces' nodes, corners and edge points, both sides.

@@ -26,11 +26,7 @@ using geometry::NO_INDEX;
 using geometry::SurfaceMesh;
 using geometry::Triangle;
 
-std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b);
-}
-
+using geometry::edge_key;
 // The crack plane with axes (e1, e2, n) right-handed, and the outline in it: the ellipse
 // (x / c)^2 + (y / a)^2 < 1 centred at the origin, or the half-plane x < length.
 struct Outline {
@@ -907,15 +903,12 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
   auto crack_size = [&](const Point2& p) { return sizes_.at(o.at(p.x(), p.y()), far); };
   // The front's edges stay as sampled (evenly, at front_size) when the refinement can do
   // without splitting them, i.e. when no chord joins two front points; else they are split.
-  auto chord_bad = [&](CDT::Vertex_handle a, CDT::Vertex_handle b) { return on_front(a) && on_front(b); };
+  const GradedCriteria::ChordFn chord_bad = [&](CDT::Vertex_handle a, CDT::Vertex_handle b) {
+    return on_front(a) && on_front(b);
+  };
   build(true);
   refine_keeping(cdt, GradedCriteria(cdt, crack_size, chord_bad), {});
-  bool chord = false;
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end() && !chord; ++f)
-    if (f->is_in_domain())
-      for (int i = 0; i < 3; ++i)
-        chord |= !f->is_constrained(i) && chord_bad(f->vertex(CDT::cw(i)), f->vertex(CDT::ccw(i)));
-  if (chord) {
+  if (leaves_chord(cdt, chord_bad)) {
     build(false);
     CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, GradedCriteria(cdt, crack_size, chord_bad));
     mesher.refine_mesh();

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "crack_frame.h"
-#include "mesh_2d.h"
 #include "crackmesh/cracks/insert.h"
 #include "crackmesh/geometry/error.h"
+#include "mesh_2d.h"
 #include "surface_crack.h"
 
 namespace crackmesh::cracks {
@@ -79,20 +79,15 @@ CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params) {
     }
     for (std::size_t k = 0; k < handles.size(); ++k)
       cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
-    const GradedCriteria criteria(cdt, size, [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; });
+    const GradedCriteria::ChordFn any_chord = [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; };
+    const GradedCriteria criteria(cdt, size, any_chord);
     if (!keep_front) {
       CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, criteria);
       mesher.refine_mesh();
       break;
     }
     detail::refine_keeping(cdt, criteria, {});
-    bool chord = false;
-    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end() && !chord; ++f)
-      if (f->is_in_domain())
-        for (int i = 0; i < 3; ++i)
-          chord |= !f->is_constrained(i) && cdt.are_there_incident_constraints(f->vertex(CDT::cw(i))) &&
-                   cdt.are_there_incident_constraints(f->vertex(CDT::ccw(i)));
-    if (!chord) break;
+    if (!detail::leaves_chord(cdt, any_chord)) break;
   }
 
   CrackSurface out;

@@ -145,6 +145,20 @@ class RefineEdgesKeeping : public CGAL::Mesh_2::Refine_edges_base<CDT, Conformin
   }
 };
 
+// True when an unconstrained edge of a face in the domain joins two constrained points that
+// `chord_bad` forbids to join (a refinement that kept the front leaves such chords).
+inline bool leaves_chord(const CDT& cdt, const GradedCriteria::ChordFn& chord_bad) {
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    if (f->is_in_domain())
+      for (int i = 0; i < 3; ++i) {
+        const CDT::Vertex_handle a = f->vertex(CDT::cw(i)), b = f->vertex(CDT::ccw(i));
+        if (!f->is_constrained(i) && cdt.are_there_incident_constraints(a) && cdt.are_there_incident_constraints(b) &&
+            chord_bad(a, b))
+          return true;
+      }
+  return false;
+}
+
 // Graded Delaunay refinement of the faces of `cdt` not reachable from the infinite face or
 // from a seed without crossing a constraint, kept edges never split.
 inline void refine_keeping(CDT& cdt, GradedCriteria criteria, const std::vector<Point2>& seeds) {

@@ -27,8 +27,6 @@ namespace crackmesh::geometry {
 namespace {
 
 constexpr int FACE_OF_LABEL[4] = {3, 2, 0, 1};  // S1..S4 -> local face (opposite vertex)
-// C3D10 nodes 5..10 lie on edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4: our TET_EDGES indices.
-constexpr int C3D10_EDGES[6] = {0, 3, 1, 2, 4, 5};
 constexpr int LABEL_OF_FACE[4] = {3, 4, 2, 1};  // local face -> S label
 
 struct FaceKey {
@@ -184,7 +182,7 @@ void write_inp(const TetMesh& mesh, const std::filesystem::path& path) {
       out << static_cast<std::int64_t>(t + 1) << ", " << k[0] + 1 << ", " << k[1] + 1 << ", " << k[2] + 1 << ", "
           << k[3] + 1;
       if (quadratic)
-        for (int e : C3D10_EDGES) out << ", " << mesh.edge_points[t][e] + 1;
+        for (int e : TET10_EDGE_ORDER) out << ", " << mesh.edge_points[t][e] + 1;
       out << '\n';
     }
   }
@@ -422,7 +420,7 @@ TetMesh read_inp(const std::filesystem::path& path) {
     const Tet k{k10[0], k10[1], k10[2], k10[3]};
     if (element_nodes == 10) {
       std::array<Index, 6> e;
-      for (int j = 0; j < 6; ++j) e[C3D10_EDGES[j]] = k10[4 + j];
+      for (int j = 0; j < 6; ++j) e[TET10_EDGE_ORDER[j]] = k10[4 + j];
       mesh.edge_points.push_back(e);
     }
     if (!tet_index.emplace(t.id, mesh.nb_tets()).second) {

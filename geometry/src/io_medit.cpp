@@ -21,11 +21,20 @@ struct MeditData {
 
 // Integers per record of the sections we skip.
 const std::map<std::string_view, int>& skipped_sections() {
-  static const std::map<std::string_view, int> sizes = {
-      {"Edges", 3},          {"Corners", 1},       {"RequiredVertices", 1}, {"Ridges", 1},
-      {"RequiredEdges", 1},  {"RequiredTriangles", 1}, {"Quadrilaterals", 5}, {"Hexahedra", 9},
-      {"Prisms", 7},         {"Normals", 3},       {"NormalAtVertices", 2}, {"Tangents", 3},
-      {"TangentAtVertices", 2}, {"RequiredTetrahedra", 1}};
+  static const std::map<std::string_view, int> sizes = {{"Edges", 3},
+                                                        {"Corners", 1},
+                                                        {"RequiredVertices", 1},
+                                                        {"Ridges", 1},
+                                                        {"RequiredEdges", 1},
+                                                        {"RequiredTriangles", 1},
+                                                        {"Quadrilaterals", 5},
+                                                        {"Hexahedra", 9},
+                                                        {"Prisms", 7},
+                                                        {"Normals", 3},
+                                                        {"NormalAtVertices", 2},
+                                                        {"Tangents", 3},
+                                                        {"TangentAtVertices", 2},
+                                                        {"RequiredTetrahedra", 1}};
   return sizes;
 }
 

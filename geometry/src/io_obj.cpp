@@ -58,8 +58,7 @@ SurfaceMesh read_obj(const std::filesystem::path& path) {
         if (ec != std::errc() || ptr != t.data() + t.size())
           fail("expected a number for vertex " + std::to_string(mesh.points.size()) + " coordinate " +
                std::to_string(k) + ", got " + io_detail::quoted(tokens[1 + k]));
-        if (!std::isfinite(c[k]))
-          fail("vertex " + std::to_string(mesh.points.size()) + " has a non-finite coordinate");
+        if (!std::isfinite(c[k])) fail("vertex " + std::to_string(mesh.points.size()) + " has a non-finite coordinate");
       }
       mesh.points.push_back({c[0], c[1], c[2]});
     } else if (key == "f") {

@@ -21,8 +21,8 @@ SurfaceMesh read_off(const std::filesystem::path& path) {
   SurfaceMesh mesh;
   mesh.points.reserve(nv);
   for (std::int64_t v = 0; v < nv; ++v) {
-    mesh.points.push_back(in.expect_point("vertex " + std::to_string(v) + " (the header declares " +
-                                          std::to_string(nv) + ")"));
+    mesh.points.push_back(
+        in.expect_point("vertex " + std::to_string(v) + " (the header declares " + std::to_string(nv) + ")"));
     in.skip_line();
   }
   mesh.triangles.reserve(nf);
@@ -31,8 +31,7 @@ SurfaceMesh read_off(const std::filesystem::path& path) {
     const std::int64_t n = in.expect_int(face + " vertex count (the header declares " + std::to_string(nf) + " faces)");
     if (n != 3) in.fail(face + " has " + std::to_string(n) + " vertices; only triangles are supported");
     Triangle tri;
-    for (int k = 0; k < 3; ++k)
-      tri[k] = static_cast<Index>(in.expect_int_in(face + " vertex index", 0, nv - 1));
+    for (int k = 0; k < 3; ++k) tri[k] = static_cast<Index>(in.expect_int_in(face + " vertex index", 0, nv - 1));
     in.skip_line();
     mesh.triangles.push_back(tri);
   }

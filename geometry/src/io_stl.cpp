@@ -100,16 +100,16 @@ SurfaceMesh read_ascii_stl(const std::filesystem::path& path, std::string data) 
 SurfaceMesh read_binary_stl(const std::filesystem::path& path, const std::string& data) {
   const std::string p = path.string();
   if (data.size() < 84)
-    throw Error(ErrorCode::FileFormat, p + ": truncated binary STL: " + std::to_string(data.size()) +
-                                           " bytes, the header alone needs 84");
+    throw Error(ErrorCode::FileFormat,
+                p + ": truncated binary STL: " + std::to_string(data.size()) + " bytes, the header alone needs 84");
   std::uint32_t count;
   std::memcpy(&count, data.data() + 80, 4);
   const std::uint64_t expected = 84ull + 50ull * count;
   if (data.size() < expected)
-    throw Error(ErrorCode::FileFormat,
-                p + ": truncated binary STL: the header declares " + std::to_string(count) + " triangles (" +
-                    std::to_string(expected) + " bytes) but the file has " + std::to_string(data.size()) +
-                    " bytes; triangle record " + std::to_string((data.size() - 84) / 50) + " is incomplete");
+    throw Error(ErrorCode::FileFormat, p + ": truncated binary STL: the header declares " + std::to_string(count) +
+                                           " triangles (" + std::to_string(expected) + " bytes) but the file has " +
+                                           std::to_string(data.size()) + " bytes; triangle record " +
+                                           std::to_string((data.size() - 84) / 50) + " is incomplete");
   if (data.size() > expected)
     throw Error(ErrorCode::FileFormat, p + ": binary STL declares " + std::to_string(count) + " triangles (" +
                                            std::to_string(expected) + " bytes) but the file has " +

@@ -188,7 +188,7 @@ void write_vtu(const TetMesh& mesh, const std::filesystem::path& path) {
     const Tet& k = mesh.tets[t];
     connectivity.insert(connectivity.end(), k.begin(), k.end());
     if (quadratic)  // VTK_QUADRATIC_TETRA: edges 0-1, 1-2, 2-0, 0-3, 1-3, 2-3
-      for (int e : {0, 3, 1, 2, 4, 5}) connectivity.push_back(mesh.edge_points[t][e]);
+      for (int e : TET10_EDGE_ORDER) connectivity.push_back(mesh.edge_points[t][e]);
     offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
     types.push_back(quadratic ? 24 : 10);
     region[t] = mesh.region.empty() ? 0 : mesh.region[t];
@@ -333,8 +333,7 @@ TetMesh read_vtu(const std::filesystem::path& path) {
       mesh.region.push_back(region.empty() ? 0 : static_cast<Index>(region[k]));
       if (type == 24) {
         std::array<Index, 6> e;
-        const int edge[6] = {0, 3, 1, 2, 4, 5};
-        for (int j = 0; j < 6; ++j) e[edge[j]] = ids[4 + j];
+        for (int j = 0; j < 6; ++j) e[TET10_EDGE_ORDER[j]] = ids[4 + j];
         mesh.edge_points.push_back(e);
       }
     } else if (type == 5 || type == 22) {

@@ -18,13 +18,20 @@ std::string patch_name(const std::map<Index, std::string>& names, Index id, cons
 
 const char* error_code_name(ErrorCode code) {
   switch (code) {
-    case ErrorCode::FileNotFound: return "file not found";
-    case ErrorCode::FileFormat: return "file format error";
-    case ErrorCode::UnsupportedFormat: return "unsupported format";
-    case ErrorCode::FileWrite: return "write error";
-    case ErrorCode::InvalidMesh: return "invalid mesh";
-    case ErrorCode::InvalidArgument: return "invalid argument";
-    case ErrorCode::MeshingFailed: return "meshing failed";
+    case ErrorCode::FileNotFound:
+      return "file not found";
+    case ErrorCode::FileFormat:
+      return "file format error";
+    case ErrorCode::UnsupportedFormat:
+      return "unsupported format";
+    case ErrorCode::FileWrite:
+      return "write error";
+    case ErrorCode::InvalidMesh:
+      return "invalid mesh";
+    case ErrorCode::InvalidArgument:
+      return "invalid argument";
+    case ErrorCode::MeshingFailed:
+      return "meshing failed";
   }
   return "error";
 }

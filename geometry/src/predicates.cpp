@@ -39,8 +39,7 @@ int orient2d_exact(double ax, double ay, double bx, double by, double cx, double
 }  // namespace detail
 
 PredicateStats predicate_stats() {
-  return {orient3d_exact_calls.load(std::memory_order_relaxed),
-          orient2d_exact_calls.load(std::memory_order_relaxed)};
+  return {orient3d_exact_calls.load(std::memory_order_relaxed), orient2d_exact_calls.load(std::memory_order_relaxed)};
 }
 
 }  // namespace crackmesh::geometry

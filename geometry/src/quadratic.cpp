@@ -11,11 +11,6 @@
 namespace crackmesh::geometry {
 namespace {
 
-std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b);
-}
-
 // Where the tet's Jacobian is tested: near each corner (not at it: a quarter-point tet is
 // singular at its crack-tip corner by design) and at the centre.
 constexpr double SAMPLES[5][3] = {

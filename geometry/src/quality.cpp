@@ -34,8 +34,8 @@ bool is_zero(const TetFrame& f) { return std::fabs(f.det / 6.0) <= 1e-12 * (f.s2
 double alpha_of(const TetFrame& f, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   if (is_zero(f)) return 0.0;
   const double volume = std::fabs(f.det) / 6.0;
-  const double area = 0.5 * (norm(cross(c - b, d - b)) + norm(cross(f.e3, f.e2)) + norm(cross(f.e1, f.e3)) +
-                             norm(cross(f.e2, f.e1)));
+  const double area =
+      0.5 * (norm(cross(c - b, d - b)) + norm(cross(f.e3, f.e2)) + norm(cross(f.e1, f.e3)) + norm(cross(f.e2, f.e1)));
   const double r_in = 3.0 * volume / area;
   // Circumcentre relative to a: (|e1|^2 e2 x e3 + |e2|^2 e3 x e1 + |e3|^2 e1 x e2) / (2 det).
   const Vec3 cc = (squared_norm(f.e1) * cross(f.e2, f.e3) + squared_norm(f.e2) * cross(f.e3, f.e1) +

@@ -8,11 +8,6 @@
 namespace crackmesh::geometry {
 namespace {
 
-std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
 bool is_collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
   return orient2d(a.x, a.y, b.x, b.y, c.x, c.y) == 0 && orient2d(a.y, a.z, b.y, b.z, c.y, c.z) == 0 &&
          orient2d(a.z, a.x, b.z, b.x, c.z, c.x) == 0;
@@ -29,14 +24,22 @@ struct EdgeUse {
 
 const char* defect_name(SurfaceDefectKind kind) {
   switch (kind) {
-    case SurfaceDefectKind::PointOutOfRange: return "point id out of range";
-    case SurfaceDefectKind::NonFinitePoint: return "non-finite point";
-    case SurfaceDefectKind::DegenerateTriangle: return "degenerate triangle";
-    case SurfaceDefectKind::DuplicateTriangle: return "duplicate triangle";
-    case SurfaceDefectKind::OpenEdge: return "open edge";
-    case SurfaceDefectKind::NonManifoldEdge: return "non-manifold edge";
-    case SurfaceDefectKind::InconsistentOrientation: return "inconsistent orientation";
-    case SurfaceDefectKind::InwardOrientation: return "inward orientation";
+    case SurfaceDefectKind::PointOutOfRange:
+      return "point id out of range";
+    case SurfaceDefectKind::NonFinitePoint:
+      return "non-finite point";
+    case SurfaceDefectKind::DegenerateTriangle:
+      return "degenerate triangle";
+    case SurfaceDefectKind::DuplicateTriangle:
+      return "duplicate triangle";
+    case SurfaceDefectKind::OpenEdge:
+      return "open edge";
+    case SurfaceDefectKind::NonManifoldEdge:
+      return "non-manifold edge";
+    case SurfaceDefectKind::InconsistentOrientation:
+      return "inconsistent orientation";
+    case SurfaceDefectKind::InwardOrientation:
+      return "inward orientation";
   }
   return "defect";
 }
@@ -57,11 +60,15 @@ std::string SurfaceCheck::describe(std::size_t max_lines) const {
       case SurfaceDefectKind::DuplicateTriangle:
         s += ": triangle " + std::to_string(d.triangle) + " repeats triangle " + std::to_string(d.other);
         break;
-      case SurfaceDefectKind::NonFinitePoint: s += ": point " + std::to_string(d.a); break;
+      case SurfaceDefectKind::NonFinitePoint:
+        s += ": point " + std::to_string(d.a);
+        break;
       case SurfaceDefectKind::InwardOrientation:
         s += ": the enclosed volume is " + std::to_string(enclosed_volume) + " (normals must point out of the solid)";
         break;
-      default: s += ": triangle " + std::to_string(d.triangle); break;
+      default:
+        s += ": triangle " + std::to_string(d.triangle);
+        break;
     }
   }
   if (defects.size() > max_lines) s += "\n... and " + std::to_string(defects.size() - max_lines) + " more";
@@ -111,8 +118,10 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
     for (int k = 0; k < 3; ++k) {
       const Index a = f[k], b = f[(k + 1) % 3];
       EdgeUse& e = edges[edge_key(a, b)];
-      if (e.first_triangle == NO_INDEX) e.first_triangle = t;
-      else if (e.second_triangle == NO_INDEX) e.second_triangle = t;
+      if (e.first_triangle == NO_INDEX)
+        e.first_triangle = t;
+      else if (e.second_triangle == NO_INDEX)
+        e.second_triangle = t;
       (a < b ? e.forward : e.backward) += 1;
     }
   }
@@ -128,7 +137,7 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
   for (const auto& [key, e] : bad) {
     const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xFFFFFFFFu);
     const int uses = e.forward + e.backward;
-    const SurfaceDefectKind kind = uses == 1   ? SurfaceDefectKind::OpenEdge
+    const SurfaceDefectKind kind = uses == 1  ? SurfaceDefectKind::OpenEdge
                                    : uses > 2 ? SurfaceDefectKind::NonManifoldEdge
                                               : SurfaceDefectKind::InconsistentOrientation;
     add({kind, e.first_triangle, uses >= 2 ? e.second_triangle : NO_INDEX, a, b});
@@ -138,8 +147,7 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
   for (const Vec3& p : P) c += p;
   if (!P.empty()) c = c / static_cast<double>(P.size());
   double volume = 0.0;
-  for (const Triangle& f : mesh.triangles)
-    volume += dot(P[f[0]] - c, cross(P[f[1]] - c, P[f[2]] - c)) / 6.0;
+  for (const Triangle& f : mesh.triangles) volume += dot(P[f[0]] - c, cross(P[f[1]] - c, P[f[2]] - c)) / 6.0;
   out.enclosed_volume = volume;
   if (out.ok() && !(volume > 0.0)) add({SurfaceDefectKind::InwardOrientation});
   return out;

@@ -7,8 +7,7 @@ namespace crackmesh::geometry::io_detail {
 
 std::string read_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw Error(ErrorCode::FileNotFound, path.string() + ": no such file");
+  if (!std::filesystem::exists(path, ec)) throw Error(ErrorCode::FileNotFound, path.string() + ": no such file");
   if (std::filesystem::is_directory(path, ec))
     throw Error(ErrorCode::FileNotFound, path.string() + ": is a directory, not a mesh file");
   std::ifstream in(path, std::ios::binary);

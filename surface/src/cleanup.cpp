@@ -22,11 +22,7 @@ using geometry::Vec3;
 
 constexpr double FLAT_COS = 0.97;  // two triangles count as one flat piece within ~14 degrees
 
-std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b);
-}
-
+using geometry::edge_key;
 double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) {  // at p
   const Vec3 u = q - p, v = r - p;
   const double d = geometry::norm(u) * geometry::norm(v);

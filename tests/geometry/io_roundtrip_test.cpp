@@ -253,7 +253,9 @@ TEST(Quadratic, RoundTripsThroughMshVtuInp) {
     const TetMesh r = read_volume(dir / ("q" + ext));
     expect_same_volume(m, r, ext != ".inp");
     EXPECT_EQ(r.edge_points, m.edge_points);
-    if (ext != ".inp") EXPECT_EQ(r.boundary_edge_points, m.boundary_edge_points);
+    if (ext != ".inp") {
+      EXPECT_EQ(r.boundary_edge_points, m.boundary_edge_points);
+    }
     write_volume(r, dir / ("r" + ext));
     EXPECT_EQ(crackmesh::test::read_text(dir / ("q" + ext)), crackmesh::test::read_text(dir / ("r" + ext)));
   }

@@ -8,9 +8,9 @@
 // paper. Each place back-tracked grows its deletion radius on every new visit, and a
 // place visited too often ends the run with a located error.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <sstream>
 #include <unordered_set>
 
@@ -25,11 +25,7 @@ namespace {
 constexpr int MAX_VISITS = 12;
 constexpr std::size_t MAX_STAR_FACES = 400;
 
-std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
+using geometry::edge_key;
 }  // namespace
 
 void FrontMesher::fail(Index f, const std::string& why) const {
@@ -69,13 +65,17 @@ void FrontMesher::backtrack(Index f) {
   const double edge = std::max({distance(a, b), distance(b, c), distance(c, a)});
   // Visits to this place, keyed by its position on a grid of the local size.
   const double cell = 2.0 * edge;
-  const auto q = [&](double v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) & 0x1FFFFF); };
+  const auto q = [&](double v) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) & 0x1FFFFF);
+  };
   const std::uint64_t place = (q(centre.x) << 42) | (q(centre.y) << 21) | q(centre.z);
   const int visits = ++backtrack_level_[place];
   if (std::getenv("CRACKMESH_DEBUG"))
-    std::fprintf(stderr, "[volume] backtrack %lld: face (%d %d %d) area %g near (%g %g %g), visit %d, %lld tets, %d front faces\n",
-                 static_cast<long long>(stats_.backtracks), seed.v[0], seed.v[1], seed.v[2], seed.area, centre.x,
-                 centre.y, centre.z, visits, static_cast<long long>(stats_.tets), nb_alive_faces_);
+    std::fprintf(
+        stderr,
+        "[volume] backtrack %lld: face (%d %d %d) area %g near (%g %g %g), visit %d, %lld tets, %d front faces\n",
+        static_cast<long long>(stats_.backtracks), seed.v[0], seed.v[1], seed.v[2], seed.area, centre.x, centre.y,
+        centre.z, visits, static_cast<long long>(stats_.tets), nb_alive_faces_);
   if (visits > MAX_VISITS) fail(f, "back-tracking did not resolve a cavity");
 
   // Delete the tets behind the front faces within a radius that grows with each visit.
@@ -183,7 +183,7 @@ bool FrontMesher::fill_star(const std::vector<Index>& component, std::vector<Ind
   const Index p = add_point(*kernel);
   for (Index g : component) {
     if (!faces_[g].alive) continue;
-    gather(region);  // afresh: each tet made changes the front in the region
+    gather(region);                        // afresh: each tet made changes the front in the region
     if (!is_valid_tet(g, p)) return true;  // the rest goes back to the front; what was made is valid
     make_tet(g, p);
     ++stats_.backtracking_tets;

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "crackmesh/geometry/vec3.h"
@@ -38,6 +39,9 @@ using Tet = std::array<Index, 4>;
 inline constexpr std::array<std::array<int, 3>, 4> TET_FACES = {{{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}};
 // The six edges of a tet as local vertex pairs.
 inline constexpr std::array<std::array<int, 2>, 6> TET_EDGES = {{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+// The edge points of a 10-node tet as VTK (quadratic tetra) and Abaqus (C3D10) order them,
+// on edges 0-1, 1-2, 2-0, 0-3, 1-3, 2-3: indices into TET_EDGES (and TetMesh::edge_points).
+inline constexpr std::array<int, 6> TET10_EDGE_ORDER = {0, 3, 1, 2, 4, 5};
 
 // A closed (or, for crack surfaces, open) triangulated surface.
 //   points     n by 3 coordinates
@@ -121,6 +125,12 @@ struct CrackedSurface {
 
   bool has_cracks() const { return !crack_names.empty(); }
 };
+
+// A key for the undirected edge (a, b): the same for (b, a).
+inline std::uint64_t edge_key(Index a, Index b) {
+  if (a > b) std::swap(a, b);
+  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32 | static_cast<std::uint32_t>(b);
+}
 
 // Bounding box of a point set.
 Box3 bounding_box(const std::vector<Vec3>& points);
