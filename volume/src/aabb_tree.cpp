@@ -83,6 +83,17 @@ void AabbTree::rebuild() {
   root_ = build(objects.data(), static_cast<std::int32_t>(objects.size()), NONE);
 }
 
+void AabbTree::assign(std::span<const Aabb> boxes) {
+  const std::size_t n = boxes.size();
+  present_.assign(n, 1);
+  object_parent_.assign(n, NONE);
+  object_box_.assign(boxes.begin(), boxes.end());
+  objects_ = n;
+  root_ = n == 0 ? EMPTY : 0;  // anything but EMPTY: rebuild() takes the objects in
+  rebuild();
+  if (n == 0) root_ = EMPTY;
+}
+
 void AabbTree::insert(std::int32_t id, const Aabb& box) {
   if (id >= static_cast<std::int32_t>(present_.size())) {
     const std::size_t n = std::max<std::size_t>(id + 1, present_.size() * 3 / 2);

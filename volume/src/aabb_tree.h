@@ -17,6 +17,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -86,11 +87,14 @@ class AabbTree {
   void insert(std::int32_t id, const Aabb& box);
   // Removes object `id` (in the tree).
   void remove(std::int32_t id);
+  // Replaces the content by objects 0..n-1 with boxes `boxes`, built top-down at once
+  // (for a fixed set: cheaper and tighter than n insertions).
+  void assign(std::span<const Aabb> boxes);
   std::size_t size() const { return objects_; }
 
   // Calls visit(id) or visit(id, box) for every object whose box overlaps `box`, until
-  // visit returns false; the box passed is the object's, rounded outward to single precision. `visit` may not modify the tree. Returns false when stopped.
-  // (Pruning is conservative in single precision: an object whose box only nearly
+  // visit returns false; the box passed is the object's, rounded outward to single precision. `visit` may not modify
+  // the tree. Returns false when stopped. (Pruning is conservative in single precision: an object whose box only nearly
   // touches may be reported too.)
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {

@@ -35,8 +35,10 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
     b.extend(P[t[2]]);
     return b;
   };
-  for (std::size_t t = 0; t < boundary.triangles.size(); ++t)
-    tree.insert(static_cast<std::int32_t>(t), box_of(boundary.triangles[t]));
+  std::vector<detail::Aabb> boxes;
+  boxes.reserve(boundary.triangles.size());
+  for (const auto& t : boundary.triangles) boxes.push_back(box_of(t));
+  tree.assign(boxes);
   int found = 0;
   for (std::size_t t = 0; t < boundary.triangles.size() && found < 5; ++t) {
     const auto& tri = boundary.triangles[t];

@@ -33,9 +33,10 @@ struct Located {
 
 struct SizeField::Impl {
   std::vector<Cell> cells;
+  std::vector<std::int32_t> parent;  // per cell; -1 for the root
   Vec3 origin;
   double root_edge = 1.0;
-  double scale = 1.0;  // target size = scale x leaf edge, for leaves no triangle refined
+  double scale = 1.0;            // target size = scale x leaf edge, for leaves no triangle refined
   std::vector<float> leaf_size;  // per cell: the target size of a leaf (model units)
   SizeFieldParams params;
   std::size_t leaves = 1;
@@ -63,6 +64,18 @@ struct SizeField::Impl {
     return at;
   }
 
+  // As descend() from the root, but from cell `at` up through the parents to the lowest
+  // cell holding both `at` and (x, y, z), then down: cheap for a point near `at`.
+  Located descend_near(const Located& at, std::int64_t x, std::int64_t y, std::int64_t z, int level) const {
+    const auto diff = static_cast<std::uint64_t>((at.ix ^ x) | (at.iy ^ y) | (at.iz ^ z));
+    const int common = diff == 0 ? DEPTH : DEPTH - 1 - (63 - __builtin_clzll(diff));
+    std::int32_t c = at.cell;
+    while (cells[c].level > common) c = parent[c];
+    const int shift = DEPTH - cells[c].level;
+    const Located ancestor{c, (at.ix >> shift) << shift, (at.iy >> shift) << shift, (at.iz >> shift) << shift};
+    return descend(ancestor, x, y, z, level);
+  }
+
   Located locate(std::int64_t x, std::int64_t y, std::int64_t z) const { return descend({0, 0, 0, 0}, x, y, z, DEPTH); }
   std::int32_t locate(const Vec3& p) const {
     return locate(to_int(p.x, origin.x), to_int(p.y, origin.y), to_int(p.z, origin.z)).cell;
@@ -72,6 +85,7 @@ struct SizeField::Impl {
     const std::int32_t first = static_cast<std::int32_t>(cells.size());
     const std::int32_t level = cells[c].level + 1;
     cells.resize(cells.size() + 8, Cell{-1, level});
+    parent.resize(cells.size(), c);
     cells[c].child = first;
     leaves += 7;
     max_level = std::max(max_level, level);
@@ -91,10 +105,84 @@ struct SizeField::Impl {
     while (!stack.empty()) {
       const Located at = stack.back();
       stack.pop_back();
-      if (cells[at.cell].child < 0) out.push_back(at);
-      else push_children(cells, at, stack);
+      if (cells[at.cell].child < 0)
+        out.push_back(at);
+      else
+        push_children(cells, at, stack);
     }
     return out;
+  }
+
+  // The leaves (in depth-first order) and their face neighbours, as CSR over that order.
+  // One depth-first pass keeps the current cell's ancestors (the last cell seen at each
+  // level), so the cell across each face is found by descending from the lowest common
+  // ancestor of the leaf and a point just across the face, not from the root.
+  struct LeafGraph {
+    std::vector<Located> leaves;
+    std::vector<std::int32_t> start, adjacent;  // leaf k's neighbours: adjacent[start[k] .. start[k + 1])
+  };
+  LeafGraph leaf_graph() const {
+    LeafGraph g;
+    g.leaves = all_leaves();
+    std::vector<std::int32_t> slot(cells.size(), -1);
+    for (std::size_t k = 0; k < g.leaves.size(); ++k) slot[g.leaves[k].cell] = static_cast<std::int32_t>(k);
+    g.start.assign(g.leaves.size() + 1, 0);
+    g.adjacent.reserve(g.leaves.size() * 7);
+    Located path[DEPTH + 1];
+    std::vector<Located> stack{{0, 0, 0, 0}}, finer;
+    while (!stack.empty()) {
+      const Located at = stack.back();
+      stack.pop_back();
+      const int level = cells[at.cell].level;
+      path[level] = at;
+      if (cells[at.cell].child >= 0) {
+        push_children(cells, at, stack);
+        continue;
+      }
+      const std::int32_t k = slot[at.cell];
+      g.start[k] = static_cast<std::int32_t>(g.adjacent.size());
+      const std::int64_t s = std::int64_t{1} << (DEPTH - level);
+      const std::int64_t h = s / 2;
+      for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side) {
+          std::int64_t q[3] = {at.ix + h, at.iy + h, at.iz + h};
+          q[axis] = side ? (axis == 0   ? at.ix
+                            : axis == 1 ? at.iy
+                                        : at.iz) +
+                               s
+                         : (axis == 0   ? at.ix
+                            : axis == 1 ? at.iy
+                                        : at.iz) -
+                               1;
+          if (q[axis] < 0 || q[axis] >= SPAN) continue;
+          const std::uint64_t diff = static_cast<std::uint64_t>((at.ix ^ q[0]) | (at.iy ^ q[1]) | (at.iz ^ q[2]));
+          const int top_bit = 63 - __builtin_clzll(diff);
+          const Located n = descend(path[DEPTH - 1 - top_bit], q[0], q[1], q[2], level);
+          if (cells[n.cell].child < 0) {
+            g.adjacent.push_back(slot[n.cell]);
+            continue;
+          }
+          // A finer neighbour: its leaves that touch the shared face.
+          finer.assign(1, n);
+          while (!finer.empty()) {
+            const Located f = finer.back();
+            finer.pop_back();
+            if (cells[f.cell].child < 0) {
+              g.adjacent.push_back(slot[f.cell]);
+              continue;
+            }
+            const std::int64_t half = std::int64_t{1} << (DEPTH - cells[f.cell].level - 1);
+            for (int c = 0; c < 8; ++c) {
+              if (((c >> axis) & 1) == side) continue;  // the far half from the leaf
+              finer.push_back({cells[f.cell].child + c, f.ix + ((c & 1) ? half : 0), f.iy + ((c & 2) ? half : 0),
+                               f.iz + ((c & 4) ? half : 0)});
+            }
+          }
+        }
+    }
+    g.start.back() = static_cast<std::int32_t>(g.adjacent.size());
+    // Leaves were met in the order of `leaves` (the same traversal), so start[] ascends.
+    return g;
   }
 
   // Step c: neighbours across a face differ by at most one level. One sweep from the
@@ -114,7 +202,7 @@ struct SizeField::Impl {
                                            {at.ix + h, at.iy + h, at.iz - 1}, {at.ix + h, at.iy + h, at.iz + s}};
         for (const auto& q : probes) {
           if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= SPAN || q[1] >= SPAN || q[2] >= SPAN) continue;
-          Located n = descend({0, 0, 0, 0}, q[0], q[1], q[2], level - 1);
+          Located n = descend_near(at, q[0], q[1], q[2], level - 1);
           while (cells[n.cell].level < level - 1) {
             split(n.cell);
             children.clear();
@@ -125,6 +213,55 @@ struct SizeField::Impl {
         }
       }
     }
+  }
+  // Sizes per leaf from the (leaf, mean edge) of every boundary triangle: see the constructor.
+  void grade(const std::vector<std::pair<std::int32_t, double>>& leaf_of_face) {
+    const LeafGraph graph = leaf_graph();
+    const std::vector<Located>& leaves = graph.leaves;
+    double cap = 0.0;
+    for (const auto& entry : leaf_of_face) cap = std::max(cap, entry.second);
+    std::vector<double> size(cells.size(), HUGE_VAL);
+    struct Mean {
+      double sum = 0.0;
+      int count = 0;
+    };
+    std::vector<Mean> mean(cells.size());
+    for (const auto& [cell, edge] : leaf_of_face) {
+      mean[cell].sum += edge;
+      mean[cell].count += 1;
+    }
+    using Entry = std::pair<double, std::int32_t>;  // (size, leaf index)
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    for (std::size_t k = 0; k < leaves.size(); ++k) {
+      const std::int32_t c = leaves[k].cell;
+      if (mean[c].count > 0) {
+        size[c] = std::min(cap, mean[c].sum / mean[c].count);
+        queue.push({size[c], static_cast<std::int32_t>(k)});
+      }
+    }
+    const double unit = root_edge / static_cast<double>(SPAN);
+    auto cell_centre = [&](const Located& at) {
+      const double half = 0.5 * edge(cells[at.cell].level);
+      return origin + unit * Vec3{double(at.ix), double(at.iy), double(at.iz)} + Vec3{half, half, half};
+    };
+    while (!queue.empty()) {
+      const auto [h, k] = queue.top();
+      queue.pop();
+      const Located at = leaves[k];
+      if (h > size[at.cell]) continue;
+      const Vec3 c0 = cell_centre(at);
+      for (std::int32_t e = graph.start[k]; e < graph.start[k + 1]; ++e) {
+        const Located& n = leaves[graph.adjacent[e]];
+        const double candidate = std::min(cap, h + params.grading * distance(c0, cell_centre(n)));
+        if (candidate < size[n.cell]) {
+          size[n.cell] = candidate;
+          queue.push({candidate, graph.adjacent[e]});
+        }
+      }
+    }
+    leaf_size.assign(cells.size(), 0.0f);
+    for (const Located& at : leaves)
+      leaf_size[at.cell] = static_cast<float>(size[at.cell] == HUGE_VAL ? cap : size[at.cell]);
   }
 };
 
@@ -147,6 +284,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   const Vec3 centre = (box.min + box.max) / 2.0;
   m.origin = centre - Vec3{m.root_edge / 2, m.root_edge / 2, m.root_edge / 2};
   m.cells.push_back(Cell{});
+  m.parent.push_back(-1);
 
   // Step a: refine at each triangle's centroid.
   int deepest_touched = 0;
@@ -202,60 +340,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   // The paper's interior limit is the largest boundary cell; a cell's edge is a power of
   // two, so the limit is taken as the size of the largest triangle rather than the
   // calibrated size of its (up to twice too large) cell.
-  double cap = 0.0;
-  for (const auto& entry : leaf_of_face) cap = std::max(cap, entry.second);
-  std::vector<double> size(m.cells.size(), HUGE_VAL);
-  std::vector<double> sum(m.cells.size(), 0.0);
-  std::vector<int> count(m.cells.size(), 0);
-  for (const auto& [cell, edge] : leaf_of_face) {
-    sum[cell] += edge;
-    count[cell] += 1;
-  }
-  std::vector<Located> leaves = m.all_leaves();
-  std::vector<std::int32_t> slot(m.cells.size(), -1);  // cell -> index in leaves
-  for (std::size_t k = 0; k < leaves.size(); ++k) slot[leaves[k].cell] = static_cast<std::int32_t>(k);
-  using Entry = std::pair<double, std::int32_t>;  // (size, leaf index)
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-  for (std::size_t k = 0; k < leaves.size(); ++k) {
-    const std::int32_t c = leaves[k].cell;
-    if (count[c] > 0) {
-      size[c] = std::min(cap, sum[c] / count[c]);
-      queue.push({size[c], static_cast<std::int32_t>(k)});
-    }
-  }
-  const double unit = m.root_edge / static_cast<double>(SPAN);
-  auto cell_centre = [&](const Located& at) {
-    const double half = 0.5 * m.edge(m.cells[at.cell].level);
-    return m.origin + unit * Vec3{double(at.ix), double(at.iy), double(at.iz)} + Vec3{half, half, half};
-  };
-  while (!queue.empty()) {
-    const auto [h, k] = queue.top();
-    queue.pop();
-    const Located at = leaves[k];
-    if (h > size[at.cell]) continue;
-    const std::int64_t s = std::int64_t{1} << (DEPTH - m.cells[at.cell].level);
-    const std::int64_t q1 = s / 4, q3 = 3 * s / 4;
-    const Vec3 c0 = cell_centre(at);
-    // Probe the four quadrants of each face: neighbours may be one level finer.
-    for (int axis = 0; axis < 3; ++axis)
-      for (int side = 0; side < 2; ++side)
-        for (int quad = 0; quad < 4; ++quad) {
-          std::int64_t q[3] = {at.ix, at.iy, at.iz};
-          q[axis] += side ? s : -1;
-          q[(axis + 1) % 3] += (quad & 1) ? q3 : q1;
-          q[(axis + 2) % 3] += (quad & 2) ? q3 : q1;
-          if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= SPAN || q[1] >= SPAN || q[2] >= SPAN) continue;
-          const Located n = m.locate(q[0], q[1], q[2]);
-          const double candidate = std::min(cap, h + params.grading * distance(c0, cell_centre(n)));
-          if (candidate < size[n.cell]) {
-            size[n.cell] = candidate;
-            queue.push({candidate, slot[n.cell]});
-          }
-        }
-  }
-  m.leaf_size.assign(m.cells.size(), 0.0f);
-  for (const Located& at : leaves)
-    m.leaf_size[at.cell] = static_cast<float>(size[at.cell] == HUGE_VAL ? cap : size[at.cell]);
+  m.grade(leaf_of_face);
 }
 
 SizeField::~SizeField() = default;
