@@ -28,7 +28,8 @@ crackmesh_test(geometry_tests
 )
 target_link_libraries(geometry_tests PRIVATE CGAL::CGAL)
 
-crackmesh_test(volume_tests volume/validate_test.cpp volume/mesher_test.cpp volume/improve_test.cpp)
+crackmesh_test(volume_tests volume/validate_test.cpp volume/mesher_test.cpp volume/improve_test.cpp
+  volume/aabb_tree_test.cpp)
 crackmesh_test(surface_tests surface/surface_test.cpp surface/cad_test.cpp)
 crackmesh_test(cracks_tests cracks/crack_spec_test.cpp cracks/insert_test.cpp)
 crackmesh_test(app_tests apps/cli_test.cpp apps/interop_test.cpp)

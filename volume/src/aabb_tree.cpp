@@ -76,7 +76,7 @@ void AabbTree::rebuild() {
   std::vector<std::int32_t> objects;
   objects.reserve(objects_);
   for (std::int32_t id = 0; id < static_cast<std::int32_t>(present_.size()); ++id)
-    if (present_[id]) objects.push_back(id);
+    if (present_[id] == IN_TREE) objects.push_back(id);
   nodes_.clear();
   free_.clear();
   nodes_.reserve(objects.size());
@@ -85,7 +85,10 @@ void AabbTree::rebuild() {
 
 void AabbTree::assign(std::span<const Aabb> boxes) {
   const std::size_t n = boxes.size();
-  present_.assign(n, 1);
+  present_.assign(n, IN_TREE);
+  recent_.clear();
+  recent_next_ = 0;
+  recent_slot_.assign(n, -1);
   object_parent_.assign(n, NONE);
   object_box_.assign(boxes.begin(), boxes.end());
   objects_ = n;
@@ -100,10 +103,29 @@ void AabbTree::insert(std::int32_t id, const Aabb& box) {
     present_.resize(n, 0);
     object_parent_.resize(n, NONE);
     object_box_.resize(n);
+    recent_slot_.resize(n, -1);
   }
   object_box_[id] = box;
-  present_[id] = 1;
   ++objects_;
+  const Recent entry{id, BoxF::outward(box)};
+  if (recent_.size() < RECENT) {
+    recent_slot_[id] = static_cast<std::int32_t>(recent_.size());
+    recent_.push_back(entry);
+    present_[id] = RECENT_OBJECT;
+    return;
+  }
+  // The ring is full: its oldest object (if still there) goes into the tree.
+  const std::size_t slot = recent_next_;
+  recent_next_ = (recent_next_ + 1) % RECENT;
+  const std::int32_t oldest = recent_[slot].id;
+  recent_[slot] = entry;
+  recent_slot_[id] = static_cast<std::int32_t>(slot);
+  present_[id] = RECENT_OBJECT;
+  if (oldest >= 0) insert_in_tree(oldest);
+}
+
+void AabbTree::insert_in_tree(std::int32_t id) {
+  present_[id] = IN_TREE;
   if (++inserts_since_rebuild_ > std::max<std::size_t>(2 * objects_, 1024)) {
     object_parent_[id] = NONE;
     if (root_ == EMPTY) {
@@ -114,6 +136,7 @@ void AabbTree::insert(std::int32_t id, const Aabb& box) {
     rebuild();  // takes the new object in with the others
     return;
   }
+  const Aabb& box = object_box_[id];
   const std::int32_t leaf = ~id;
   if (root_ == EMPTY) {
     root_ = leaf;
@@ -157,10 +180,19 @@ void AabbTree::insert(std::int32_t id, const Aabb& box) {
 }
 
 void AabbTree::remove(std::int32_t id) {
+  --objects_;
+  if (present_[id] == RECENT_OBJECT) {
+    present_[id] = 0;
+    recent_[recent_slot_[id]].id = -1;
+    return;
+  }
+  remove_from_tree(id);
+}
+
+void AabbTree::remove_from_tree(std::int32_t id) {
   const std::int32_t leaf = ~id;
   const std::int32_t parent = object_parent_[id];
   present_[id] = 0;
-  --objects_;
   if (parent == NONE) {
     root_ = EMPTY;
     return;

@@ -7,6 +7,11 @@
 // operation costs O(log n) whatever the size distribution of the objects (a uniform grid
 // would not cope with the 100:1 gradings of crack meshes).
 //
+// Most front faces live briefly: a tet's new faces are often closed by the next few tets.
+// So a new object first waits in a small ring of recent objects, scanned linearly by
+// queries, and enters the tree only when RECENT younger objects have come after it;
+// an object removed while recent never touches the tree.
+//
 // Incremental insertion slowly degrades the hierarchy while the front sweeps through
 // space, and scatters nodes in memory; so once twice as many objects have been inserted as the
 // tree holds, it is rebuilt top-down (median splits) with its nodes laid out in
@@ -98,7 +103,6 @@ class AabbTree {
   // touches may be reported too.)
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
-    if (root_ == EMPTY) return true;
     const BoxF q = BoxF::outward(box);
     auto report = [&](std::int32_t ref, const BoxF& fbox) {
       const std::int32_t id = ~ref;
@@ -107,6 +111,9 @@ class AabbTree {
       else
         return visit(id);
     };
+    for (const Recent& r : recent_)
+      if (r.id >= 0 && r.box.overlaps(q) && !report(~r.id, r.box)) return false;
+    if (root_ == EMPTY) return true;
     if (root_ < 0) {
       const BoxF b = BoxF::outward(object_box_[~root_]);
       return !b.overlaps(q) || report(root_, b);
@@ -144,6 +151,14 @@ class AabbTree {
     std::int32_t height = 1;  // objects have height 0
   };
 
+  static constexpr std::size_t RECENT = 64;
+  struct Recent {
+    std::int32_t id;  // -1: removed
+    BoxF box;
+  };
+
+  void insert_in_tree(std::int32_t id);
+  void remove_from_tree(std::int32_t id);
   std::int32_t allocate();
   BoxF box_of(std::int32_t ref) const;
   std::int32_t height_of(std::int32_t ref) const { return ref < 0 ? 0 : nodes_[ref].height; }
@@ -159,8 +174,12 @@ class AabbTree {
   std::vector<Node> nodes_;
   std::vector<std::int32_t> free_;
   std::vector<std::int32_t> object_parent_;  // object id -> parent node (NONE at the root)
-  std::vector<char> present_;                // object id -> in the tree
-  std::vector<Aabb> object_box_;             // object id -> exact box (valid while present)
+  std::vector<char> present_;                // object id -> IN_TREE, RECENT_OBJECT or 0
+  std::vector<std::int32_t> recent_slot_;    // object id -> its slot in recent_ (while recent)
+  std::vector<Recent> recent_;               // a ring: recent_next_ is the oldest slot
+  std::size_t recent_next_ = 0;
+  static constexpr char IN_TREE = 1, RECENT_OBJECT = 2;
+  std::vector<Aabb> object_box_;  // object id -> exact box (valid while present)
   std::int32_t root_ = EMPTY;
   std::size_t objects_ = 0;
   std::size_t inserts_since_rebuild_ = 0;

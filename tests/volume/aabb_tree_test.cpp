@@ -1,0 +1,116 @@
+// The front's box tree (private to volume/) against a brute-force list: random inserts,
+// removals and queries, with objects both in the ring of recent ones and in the tree,
+// through several rebuilds, and after a bulk assign().
+#include "../../volume/src/aabb_tree.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+namespace {
+
+using crackmesh::volume::detail::Aabb;
+using crackmesh::volume::detail::AabbTree;
+
+Aabb random_box(std::mt19937& rng) {
+  std::uniform_real_distribution<double> at(0.0, 100.0), extent(0.0, 3.0);
+  const crackmesh::geometry::Vec3 lo{at(rng), at(rng), at(rng)};
+  return {lo, lo + crackmesh::geometry::Vec3{extent(rng), extent(rng), extent(rng)}};
+}
+
+std::vector<std::int32_t> query(const AabbTree& tree, const Aabb& box) {
+  std::vector<std::int32_t> found;
+  tree.query(box, [&](std::int32_t id) {
+    found.push_back(id);
+    return true;
+  });
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+// Every box overlapping the query must be found; the tree may add boxes that only touch in
+// single precision, so those are checked to be within rounding of the query.
+void expect_same(const AabbTree& tree, const std::vector<Aabb>& boxes, const std::vector<char>& present,
+                 const Aabb& q) {
+  const std::vector<std::int32_t> found = query(tree, q);
+  EXPECT_TRUE(std::adjacent_find(found.begin(), found.end()) == found.end()) << "an object reported twice";
+  for (std::int32_t id : found) {
+    ASSERT_TRUE(present[id]) << "removed object " << id << " reported";
+    Aabb grown = q;
+    grown.lo -= crackmesh::geometry::Vec3{1e-4, 1e-4, 1e-4};
+    grown.hi += crackmesh::geometry::Vec3{1e-4, 1e-4, 1e-4};
+    EXPECT_TRUE(boxes[id].overlaps(grown)) << "object " << id << " reported but far from the query";
+  }
+  for (std::size_t id = 0; id < boxes.size(); ++id) {
+    if (!present[id] || !boxes[id].overlaps(q)) continue;
+    EXPECT_TRUE(std::binary_search(found.begin(), found.end(), static_cast<std::int32_t>(id)))
+        << "object " << id << " missed";
+  }
+}
+
+TEST(AabbTree, MatchesBruteForceThroughInsertsRemovalsAndRebuilds) {
+  std::mt19937 rng(7);
+  AabbTree tree;
+  const int n = 3000;
+  std::vector<Aabb> boxes(n);
+  std::vector<char> present(n, 0);
+  std::vector<std::int32_t> live;
+  std::uniform_int_distribution<int> coin(0, 99);
+  for (int step = 0; step < 40000; ++step) {
+    const int c = coin(rng);
+    if (c < 55 || live.empty()) {
+      // Insert a free id (ids are reused, as front faces are).
+      std::int32_t id = -1;
+      for (int tries = 0; tries < 10 && id < 0; ++tries) {
+        const std::int32_t k = std::uniform_int_distribution<std::int32_t>(0, n - 1)(rng);
+        if (!present[k]) id = k;
+      }
+      if (id < 0) continue;
+      boxes[id] = random_box(rng);
+      tree.insert(id, boxes[id]);
+      present[id] = 1;
+      live.push_back(id);
+    } else if (c < 90) {
+      // Remove, often one of the youngest (still in the ring of recent objects).
+      const std::size_t k = coin(rng) < 50 ? live.size() - 1 - std::min<std::size_t>(live.size() - 1, coin(rng) % 8)
+                                           : std::uniform_int_distribution<std::size_t>(0, live.size() - 1)(rng);
+      const std::int32_t id = live[k];
+      live.erase(live.begin() + static_cast<std::ptrdiff_t>(k));
+      tree.remove(id);
+      present[id] = 0;
+    } else {
+      Aabb q = random_box(rng);
+      q.hi += crackmesh::geometry::Vec3{8, 8, 8};
+      expect_same(tree, boxes, present, q);
+      if (HasFailure()) return;
+    }
+    ASSERT_EQ(tree.size(), live.size());
+  }
+  EXPECT_GT(live.size(), 500u);
+  // A query that stops early reports no more than asked.
+  int seen = 0;
+  EXPECT_FALSE(tree.query(Aabb{{-1, -1, -1}, {200, 200, 200}}, [&](std::int32_t) { return ++seen < 3; }));
+  EXPECT_EQ(seen, 3);
+}
+
+TEST(AabbTree, AssignBuildsAFixedSet) {
+  std::mt19937 rng(11);
+  std::vector<Aabb> boxes(2000);
+  for (Aabb& b : boxes) b = random_box(rng);
+  AabbTree tree;
+  tree.assign(boxes);
+  EXPECT_EQ(tree.size(), boxes.size());
+  const std::vector<char> present(boxes.size(), 1);
+  for (int k = 0; k < 200; ++k) {
+    Aabb q = random_box(rng);
+    q.hi += crackmesh::geometry::Vec3{5, 5, 5};
+    expect_same(tree, boxes, present, q);
+  }
+  tree.assign({});
+  EXPECT_EQ(tree.size(), 0u);
+  EXPECT_TRUE(query(tree, Aabb{{0, 0, 0}, {100, 100, 100}}).empty());
+}
+
+}  // namespace
