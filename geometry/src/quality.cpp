@@ -29,20 +29,18 @@ TetFrame frame(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return f;
 }
 
-bool is_zero(const TetFrame& f) { return std::fabs(f.det / 6.0) <= 1e-12 * (f.s2_mean * std::sqrt(f.s2_mean)); }
+// |V| <= 1e-12 (mean edge)^3, squared: no root needed.
+bool is_zero(const TetFrame& f) { return f.det * f.det <= 36e-24 * (f.s2_mean * f.s2_mean * f.s2_mean); }
 
-double alpha_of(const TetFrame& f, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+double alpha_of(const TetFrame& f, const Vec3& b, const Vec3& c, const Vec3& d) {
   if (is_zero(f)) return 0.0;
-  const double volume = std::fabs(f.det) / 6.0;
-  const double area =
-      0.5 * (norm(cross(c - b, d - b)) + norm(cross(f.e3, f.e2)) + norm(cross(f.e1, f.e3)) + norm(cross(f.e2, f.e1)));
-  const double r_in = 3.0 * volume / area;
-  // Circumcentre relative to a: (|e1|^2 e2 x e3 + |e2|^2 e3 x e1 + |e3|^2 e1 x e2) / (2 det).
-  const Vec3 cc = (squared_norm(f.e1) * cross(f.e2, f.e3) + squared_norm(f.e2) * cross(f.e3, f.e1) +
-                   squared_norm(f.e3) * cross(f.e1, f.e2)) /
-                  (2.0 * f.det);
-  const double r_circ = norm(cc);
-  const double alpha = 3.0 * r_in / r_circ;
+  // r_in = 3 V / A = |det| / S with S the sum of the face normals' lengths (twice the
+  // areas); r_circ = |N| / (2 |det|) with N = |e1|^2 e2 x e3 + |e2|^2 e3 x e1 + |e3|^2 e1 x e2
+  // (the circumcentre relative to a is N / (2 det)). So alpha = 6 det^2 / (S |N|).
+  const Vec3 n1 = cross(f.e2, f.e3), n2 = cross(f.e3, f.e1), n3 = cross(f.e1, f.e2);
+  const double s = norm(cross(c - b, d - b)) + norm(n1) + norm(n2) + norm(n3);
+  const Vec3 numerator = squared_norm(f.e1) * n1 + squared_norm(f.e2) * n2 + squared_norm(f.e3) * n3;
+  const double alpha = 6.0 * f.det * f.det / (s * norm(numerator));
   return std::isfinite(alpha) ? alpha : 0.0;
 }
 
@@ -53,7 +51,7 @@ double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
 }
 
 double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  return alpha_of(frame(a, b, c, d), a, b, c, d);
+  return alpha_of(frame(a, b, c, d), b, c, d);
 }
 
 double gamma_measure(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -67,7 +65,7 @@ TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
   TetQuality q;
   q.volume = f.det / 6.0;
   q.is_zero_volume = is_zero(f);
-  q.alpha = alpha_of(f, a, b, c, d);
+  q.alpha = alpha_of(f, b, c, d);
   q.gamma = q.is_zero_volume ? std::numeric_limits<double>::infinity()
                              : (f.s2_mean * std::sqrt(f.s2_mean)) / std::fabs(q.volume);
   // Outward normals of the four faces (for det > 0), face i opposite vertex i.
