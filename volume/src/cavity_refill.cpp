@@ -61,6 +61,7 @@ bool Improver::refill_cavity(Index t) {
   mesh_.points.push_back(*p);
   point_tets_.emplace_back();
   fixed_.push_back(0);
+  settled_.push_back(0);
   for (Index u : cavity) kill_tet(u);
   for (const Triangle& f : hull) add_tet({f[0], f[1], f[2], v}, region);
   ++stats_.cavity_refills;

@@ -28,6 +28,7 @@ Improver::Improver(geometry::TetMesh& mesh, const ImproveParams& params, Improve
   for (Index t = 0; t < mesh.nb_tets(); ++t)
     for (Index v : mesh.tets[t]) point_tets_[v].push_back(t);
   fixed_.assign(mesh.points.size(), 0);
+  settled_.assign(mesh.points.size(), 0);
   for (const Triangle& f : mesh.boundary) {
     for (Index v : f) fixed_[v] = 1;
     boundary_faces_.insert(sorted3(f[0], f[1], f[2]));
@@ -66,11 +67,13 @@ Index Improver::add_tet(const Tet& t, Index region) {
   alive_.push_back(1);
   tet_quality_.push_back(static_cast<float>(quality(t)));
   for (Index v : t) point_tets_[v].push_back(id);
+  unsettle(t);
   return id;
 }
 
 void Improver::kill_tet(Index t) {
   alive_[t] = 0;
+  unsettle(mesh_.tets[t]);
   for (Index v : mesh_.tets[t]) {
     auto& list = point_tets_[v];
     list.erase(std::find(list.begin(), list.end(), t));
@@ -86,9 +89,7 @@ std::vector<Index> Improver::tets_with(Index a, Index b) const {
   return out;
 }
 
-bool Improver::is_boundary_face(Index a, Index b, Index c) const {
-  return boundary_faces_.count(sorted3(a, b, c)) > 0;
-}
+bool Improver::is_boundary_face(Index a, Index b, Index c) const { return boundary_faces_.count(sorted3(a, b, c)) > 0; }
 
 void Improver::run() {
   for (int round = 0; round < params_.rounds; ++round) {
@@ -96,7 +97,7 @@ void Improver::run() {
     for (int pass = 0; pass < params_.smoothing_passes; ++pass) {
       std::int64_t moved = 0;
       for (Index v = 0; v < mesh_.nb_points(); ++v)
-        if (!fixed_[v] && !point_tets_[v].empty() && smooth_laplacian(v)) ++moved;
+        if (!fixed_[v] && !settled_[v] && !point_tets_[v].empty() && smooth_laplacian(v)) ++moved;
       stats_.smoothing_moves += moved;
       if (moved == 0) break;
     }

@@ -60,6 +60,12 @@ class Improver {
   mutable Vec3 ball_at_;                            // moved here
   std::vector<std::vector<Index>> point_tets_;
   std::vector<char> fixed_;
+  // A point whose last Laplacian attempt changed nothing (left alone or refused) and whose
+  // ball has not changed since: the next attempt would give the same answer, so none is made.
+  std::vector<char> settled_;
+  void unsettle(const Tet& t) {
+    for (Index u : t) settled_[u] = 0;
+  }
   struct TripleHash {
     std::size_t operator()(const std::array<Index, 3>& k) const {
       std::uint64_t h = static_cast<std::uint64_t>(k[0]) * 0x9E3779B97F4A7C15ull;

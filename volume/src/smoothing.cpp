@@ -49,26 +49,33 @@ void Improver::move_point(Index v, const Vec3& to) {
   mesh_.points[v] = to;
   const auto& tets = point_tets_[v];
   const bool cached = ball_vertex_ == v && ball_at_ == to && ball_quality_.size() == tets.size();
-  for (std::size_t k = 0; k < tets.size(); ++k)
+  for (std::size_t k = 0; k < tets.size(); ++k) {
     tet_quality_[tets[k]] = cached ? ball_quality_[k] : static_cast<float>(quality(mesh_.tets[tets[k]]));
+    unsettle(mesh_.tets[tets[k]]);
+  }
 }
 
 bool Improver::smooth_laplacian(Index v) {
   // Eq. 2 with unit weights over the points connected to v; balls already good enough
   // are left alone.
+  settled_[v] = 1;  // until a move or a change of its ball unsettles it (this move included)
   const double before = ball_min_cached(v);
   if (before >= params_.smooth_below) return false;
   const auto& P = mesh_.points;
   Vec3 sum{};
+  double length = 0.0;
   int count = 0;
   for (Index t : point_tets_[v])
     for (Index u : mesh_.tets[t])
       if (u != v) {
         sum += P[u];
+        length += distance(P[u], P[v]);
         ++count;
       }
   if (count == 0) return false;
   const Vec3 target = P[v] + params_.phi * (sum / static_cast<double>(count) - P[v]);
+  // Converged: the relaxation would only creep on (phi < 1 never quite arrives).
+  if (squared_distance(target, P[v]) < std::pow(params_.smooth_tolerance * length / count, 2)) return false;
   bool valid;
   const double floor = std::min(before, params_.floor_alpha);
   const double after = ball_min_quality(v, target, valid, floor);
