@@ -3,12 +3,13 @@
 #include "crackmesh/volume/improve.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <set>
-#include <algorithm>
-#include <unistd.h>
 
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/quality.h"
@@ -51,7 +52,8 @@ int count_pinned_slivers(const geometry::TetMesh& mesh) {
   return pinned;
 }
 
-void improve_and_check(const char* name, const SurfaceMesh& s, const Expect& e, int pinned_allowed = 0) {
+volume::ImproveStats improve_and_check(const char* name, const SurfaceMesh& s, const Expect& e,
+                                       int pinned_allowed = 0) {
   geometry::TetMesh mesh = volume::generate(s);
   const auto before = geometry::quality_stats(mesh);
   volume::ImproveStats stats;
@@ -72,6 +74,7 @@ void improve_and_check(const char* name, const SurfaceMesh& s, const Expect& e, 
   if (before.alpha_below_01 > 0) {
     EXPECT_GT(stats.smoothing_moves + stats.edge_removals, 0) << name;
   }
+  return stats;
 }
 
 }  // namespace
@@ -121,9 +124,61 @@ TEST(Improve, Deterministic) {
 TEST(Improve, BenchmarkCorpusSmall) {
   const auto dir = test::small_corpus();
   if (!dir) GTEST_SKIP() << "make_corpus.py did not run (no ../shared, or gmsh's python module missing)";
+  volume::ImproveStats all;
   for (const char* name : {"sphere", "torus", "cube_void", "bracket", "plate", "graded"}) {
     const SurfaceMesh s = geometry::read_surface(*dir / (std::string(name) + "_s.off"));
     const bool graded = std::string(name) == "graded";
-    improve_and_check(name, s, {graded ? 0.79 : 0.80, 0.2, 12.0});
+    const volume::ImproveStats stats = improve_and_check(name, s, {graded ? 0.79 : 0.80, 0.2, 12.0});
+    all.face_removals += stats.face_removals;
+    all.front_refill_attempts += stats.front_refill_attempts;
   }
+  // Every operation is exercised on these (and validate above passed after each).
+  EXPECT_GT(all.face_removals, 0);
+  EXPECT_GT(all.front_refill_attempts, 0);
+}
+
+// Multi-face removal: a flat pentagonal bipyramid tiled as a fan of three faces between
+// its apexes (six flat tets) has only one good tiling, the five tets around the axis;
+// the apexes and the ring are all boundary points, so only a topological change helps,
+// and with edge removal off, only multi-face removal makes it in one step.
+TEST(Improve, MultiFaceRemovalRetilesAFlatBipyramid) {
+  geometry::TetMesh mesh;
+  const double pi = 3.14159265358979323846;
+  for (int k = 0; k < 5; ++k) mesh.points.push_back({std::cos(2 * pi * k / 5), std::sin(2 * pi * k / 5), 0.0});
+  const geometry::Index d = 5, e = 6;
+  mesh.points.push_back({0.0, 0.0, -0.45});
+  mesh.points.push_back({0.0, 0.0, 0.45});
+  // Fan faces (0, k, k + 1), counter-clockwise seen from e: tets (0, k, k + 1, e) and
+  // (0, k + 1, k, d) are positive.
+  for (geometry::Index k = 1; k <= 3; ++k) {
+    mesh.tets.push_back({0, k, k + 1, e});
+    mesh.tets.push_back({0, k + 1, k, d});
+  }
+  for (geometry::Index k = 0; k < 5; ++k) {
+    const geometry::Index n = (k + 1) % 5;
+    mesh.boundary.push_back({k, n, e});
+    mesh.boundary.push_back({n, k, d});
+  }
+  mesh.region.assign(mesh.tets.size(), 0);
+  mesh.boundary_patch.assign(mesh.boundary.size(), 0);
+  SurfaceMesh s;
+  s.points = mesh.points;
+  s.triangles = mesh.boundary;
+  ASSERT_TRUE(volume::validate(mesh, s).ok()) << volume::validate(mesh, s).describe();
+  const double before = geometry::quality_stats(mesh).alpha_min;
+
+  volume::ImproveStats stats;
+  volume::ImproveParams params;
+  params.edge_removal = false;  // a sequence of edge removals can reach the same tiling
+  volume::improve(mesh, params, &stats);
+  const auto r = volume::validate(mesh, s);
+  EXPECT_TRUE(r.ok()) << r.describe();
+  EXPECT_EQ(stats.face_removals, 1);
+  EXPECT_EQ(stats.face_flips, 0);
+  ASSERT_EQ(mesh.tets.size(), 5u);
+  for (const auto& k : mesh.tets) {
+    EXPECT_TRUE(std::count(k.begin(), k.end(), d) == 1 && std::count(k.begin(), k.end(), e) == 1)
+        << "a tet off the axis";
+  }
+  EXPECT_GT(geometry::quality_stats(mesh).alpha_min, before + 0.2);
 }

@@ -1,12 +1,15 @@
 // Quality-driven local back-tracking with element deletion (paper 2.3.2): a bad tet and
 // the tets across its faces are deleted and the cavity they leave is refilled by joining
-// its faces to a point of its kernel, when that raises the worst quality there.
+// its faces to a point of its kernel, when that raises the worst quality there; else by the
+// advancing front, as the paper falls back to the volume mesher's face deletion.
 #include <algorithm>
 #include <cmath>
 #include <map>
 
+#include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/volume/mesher.h"
 #include "improver.h"
 
 namespace crackmesh::volume::detail {
@@ -50,22 +53,67 @@ bool Improver::refill_cavity(Index t) {
     for (Index v : mesh_.tets[u])
       if (!std::binary_search(on_hull.begin(), on_hull.end(), v)) return false;
   const std::optional<Vec3> p = find_kernel_point(mesh_.points, hull);
-  if (!p) return false;
+  if (p) {
+    double new_worst = HUGE_VAL;
+    for (const Triangle& f : hull) {
+      const auto& P = mesh_.points;
+      new_worst = std::min(new_worst, geometry::radius_ratio(P[f[0]], P[f[1]], P[f[2]], *p));
+    }
+    if (new_worst > old_worst + 1e-9) {
+      const Index v = add_point(*p);
+      for (Index u : cavity) kill_tet(u);
+      for (const Triangle& f : hull) add_tet({f[0], f[1], f[2], v}, region);
+      ++stats_.cavity_refills;
+      return true;
+    }
+  }
+  return refill_by_front(cavity, hull, old_worst, region);
+}
+
+// The paper's fallback: the cavity is meshed again by the advancing front itself (with
+// its back-tracking by face deletion), its boundary kept; taken when its worst tet is
+// better than the worst of the deleted ones.
+bool Improver::refill_by_front(const std::vector<Index>& cavity, const std::vector<Triangle>& hull, double old_worst,
+                               Index region) {
+  geometry::SurfaceMesh sub;
+  std::map<Index, Index> local;  // mesh point -> sub point
+  std::vector<Index> global;
+  for (const Triangle& f : hull)
+    for (Index v : f)
+      if (local.emplace(v, static_cast<Index>(global.size())).second) {
+        global.push_back(v);
+        sub.points.push_back(mesh_.points[v]);
+      }
+  for (const Triangle& f : hull) sub.triangles.push_back({local[f[0]], local[f[2]], local[f[1]]});  // outward
+  geometry::TetMesh filled;
+  try {
+    filled = generate(sub);
+  } catch (const geometry::Error&) {
+    return false;
+  }
+  ++stats_.front_refill_attempts;
+  // Points the front inserted get ids after the mesh's own.
+  std::vector<Index> id(filled.points.size());
+  for (std::size_t v = 0; v < filled.points.size(); ++v)
+    id[v] = v < global.size() ? global[v] : mesh_.nb_points() + static_cast<Index>(v - global.size());
   double new_worst = HUGE_VAL;
-  for (const Triangle& f : hull) {
-    const auto& P = mesh_.points;
-    new_worst = std::min(new_worst, geometry::radius_ratio(P[f[0]], P[f[1]], P[f[2]], *p));
+  for (const Tet& k : filled.tets) {
+    const Vec3& a = filled.points[k[0]];
+    new_worst =
+        std::min(new_worst, geometry::radius_ratio(a, filled.points[k[1]], filled.points[k[2]], filled.points[k[3]]));
   }
   if (!(new_worst > old_worst + 1e-9)) return false;
-  const Index v = mesh_.nb_points();
-  mesh_.points.push_back(*p);
-  point_tets_.emplace_back();
-  fixed_.push_back(0);
-  settled_.push_back(0);
+  for (std::size_t v = global.size(); v < filled.points.size(); ++v) add_point(filled.points[v]);
+  for (const Tet& k : filled.tets)
+    if (!positive({id[k[0]], id[k[1]], id[k[2]], id[k[3]]})) {
+      // (cannot happen for a cavity inside one crack side; kept exact all the same)
+      for (std::size_t v = global.size(); v < filled.points.size(); ++v) drop_last_point();
+      return false;
+    }
   for (Index u : cavity) kill_tet(u);
-  for (const Triangle& f : hull) add_tet({f[0], f[1], f[2], v}, region);
+  for (const Tet& k : filled.tets) add_tet({id[k[0]], id[k[1]], id[k[2]], id[k[3]]}, region);
   ++stats_.cavity_refills;
-  ++stats_.inserted_points;
+  ++stats_.front_refills;
   return true;
 }
 

@@ -1,7 +1,7 @@
 // Topological improvement: edge removal (the 3-2 flip and its generalisation to rings
 // of up to 7 tets; the best triangulation of the ring by dynamic programming, as in
 // Shewchuk's "Two discrete optimization algorithms for the topological improvement of
-// tetrahedral meshes") and the 2-3 face flip.
+// tetrahedral meshes"), the 2-3 face flip and its generalisation, multi-face removal.
 #include <algorithm>
 #include <cmath>
 
@@ -12,7 +12,8 @@
 namespace crackmesh::volume::detail {
 namespace {
 constexpr int MAX_RING = 7;
-}
+constexpr int MAX_REMOVED_FACES = 8;  // multi-face removal: at most this many faces (ring of 10)
+}  // namespace
 
 bool Improver::remove_edge(Index a, Index b) {
   const std::vector<Index> ring_tets = tets_with(a, b);
@@ -127,6 +128,105 @@ bool Improver::flip_face(Index t, int local) {
   kill_tet(other);
   for (const Tet& f : fresh) add_tet(f, region);
   ++stats_.face_flips;
+  return true;
+}
+
+// Multi-face removal (the inverse of edge removal; Shewchuk, ibid.): faces lying between
+// two apexes d and e, each the base of a tet with d and of one with e, form a triangulated
+// disk; its 2n tets are replaced by the tets (p, q, d, e) over the disk's boundary edges
+// p -> q, around the new edge d-e. Starting from face `local` of t (d = t's own apex), the
+// disk grows greedily across its boundary edges while that raises the worst new tet; the
+// best disk whose new tets beat the worst removed one is taken. All new tets positive and
+// the same boundary as the removed ones: they fill exactly the same space.
+bool Improver::remove_faces(Index t, int local) {
+  const Tet k = mesh_.tets[t];
+  const auto& lf = geometry::TET_FACES[local];
+  const Index a = k[lf[0]], b = k[lf[1]], c = k[lf[2]];  // outward from t
+  if (is_boundary_face(a, b, c)) return false;
+  const Index d = k[local];
+  const Index region = mesh_.region[t];
+  // The tet over face (p, q, x) (any order) with apex `apex`, or NO_INDEX.
+  auto tet_on = [&](Index p, Index q, Index x, Index apex) {
+    for (Index u : tets_with(p, q)) {
+      const Tet& w = mesh_.tets[u];
+      const bool has_x = w[0] == x || w[1] == x || w[2] == x || w[3] == x;
+      const bool has_apex = w[0] == apex || w[1] == apex || w[2] == apex || w[3] == apex;
+      if (has_x && has_apex) return u;
+    }
+    return geometry::NO_INDEX;
+  };
+  Index e = geometry::NO_INDEX;
+  {
+    for (Index u : tets_with(a, b)) {
+      if (u == t) continue;
+      const Tet& w = mesh_.tets[u];
+      if (w[0] != c && w[1] != c && w[2] != c && w[3] != c) continue;
+      for (Index v : w)
+        if (v != a && v != b && v != c) e = v;
+    }
+  }
+  if (e == geometry::NO_INDEX) return false;
+  // The disk: its boundary as directed edges p -> q (the new tets are (p, q, d, e)), the
+  // tets it removes, their worst quality.
+  struct Disk {
+    std::vector<std::pair<Index, Index>> edges;
+    std::vector<Index> removed;
+    double old_worst = HUGE_VAL;
+    double new_worst = -1.0;
+  };
+  auto new_quality = [&](Index p, Index q) {
+    const Tet fresh{p, q, d, e};
+    return positive(fresh) ? quality(fresh) : -1.0;
+  };
+  auto evaluate = [&](Disk& disk) {
+    disk.new_worst = HUGE_VAL;
+    for (const auto& [p, q] : disk.edges) disk.new_worst = std::min(disk.new_worst, new_quality(p, q));
+  };
+  Disk disk;
+  disk.edges = {{a, b}, {b, c}, {c, a}};
+  disk.removed = {t, tet_on(a, b, c, e)};
+  if (disk.removed[1] == geometry::NO_INDEX || mesh_.region[disk.removed[1]] != region) return false;
+  disk.old_worst = std::min(quality(k), quality(mesh_.tets[disk.removed[1]]));
+  evaluate(disk);
+  Disk best = disk;
+  for (int faces = 1; faces < MAX_REMOVED_FACES; ++faces) {
+    // Grow across the boundary edge that gives the best worst new tet.
+    Disk next;
+    for (std::size_t i = 0; i < disk.edges.size(); ++i) {
+      const auto [p, q] = disk.edges[i];
+      // The face (q, p, x) beyond p -> q: x shared by a tet on (p, q) with d and one with e.
+      for (Index u : tets_with(p, q)) {
+        const Tet& w = mesh_.tets[u];
+        if (w[0] != d && w[1] != d && w[2] != d && w[3] != d) continue;
+        Index x = geometry::NO_INDEX;
+        for (Index v : w)
+          if (v != p && v != q && v != d) x = v;
+        if (x == e || x == geometry::NO_INDEX || is_boundary_face(p, q, x)) continue;
+        bool in_disk = false;
+        for (const auto& edge : disk.edges) in_disk |= edge.first == x;
+        if (in_disk) continue;  // the disk would pinch
+        const Index under = tet_on(p, q, x, e);
+        if (under == geometry::NO_INDEX || mesh_.region[u] != region || mesh_.region[under] != region) continue;
+        Disk grown;
+        grown.edges = disk.edges;
+        grown.edges[i] = {p, x};
+        grown.edges.insert(grown.edges.begin() + static_cast<std::ptrdiff_t>(i) + 1, {x, q});
+        grown.removed = disk.removed;
+        grown.removed.push_back(u);
+        grown.removed.push_back(under);
+        grown.old_worst = std::min({disk.old_worst, quality(w), quality(mesh_.tets[under])});
+        evaluate(grown);
+        if (grown.new_worst > next.new_worst) next = std::move(grown);
+      }
+    }
+    if (next.edges.empty() || next.new_worst <= 0.0) break;
+    disk = std::move(next);
+    if (disk.new_worst - disk.old_worst > best.new_worst - best.old_worst) best = disk;
+  }
+  if (best.edges.size() < 4 || !(best.new_worst > best.old_worst + 1e-9)) return false;  // 3 edges: a 2-3 flip
+  for (Index u : best.removed) kill_tet(u);
+  for (const auto& [p, q] : best.edges) add_tet({p, q, d, e}, region);
+  ++stats_.face_removals;
   return true;
 }
 

@@ -71,6 +71,24 @@ Index Improver::add_tet(const Tet& t, Index region) {
   return id;
 }
 
+Index Improver::add_point(const Vec3& p) {
+  const Index v = mesh_.nb_points();
+  mesh_.points.push_back(p);
+  point_tets_.emplace_back();
+  fixed_.push_back(0);
+  settled_.push_back(0);
+  ++stats_.inserted_points;
+  return v;
+}
+
+void Improver::drop_last_point() {
+  mesh_.points.pop_back();
+  point_tets_.pop_back();
+  fixed_.pop_back();
+  settled_.pop_back();
+  --stats_.inserted_points;
+}
+
 void Improver::kill_tet(Index t) {
   alive_[t] = 0;
   unsettle(mesh_.tets[t]);
@@ -112,8 +130,9 @@ void Improver::run() {
       const Tet k = mesh_.tets[t];
       bool done = false;
       for (const auto& e : geometry::TET_EDGES)
-        if (!done && alive_[t]) done = remove_edge(k[e[0]], k[e[1]]);
-      for (int f = 0; f < 4 && !done && alive_[t]; ++f) done = flip_face(t, f);
+        if (params_.edge_removal && !done && alive_[t]) done = remove_edge(k[e[0]], k[e[1]]);
+      for (int f = 0; f < 4 && params_.face_removal && !done && alive_[t]; ++f) done = flip_face(t, f);
+      for (int f = 0; f < 4 && params_.face_removal && !done && alive_[t]; ++f) done = remove_faces(t, f);
       for (int i = 0; i < 4 && !done && alive_[t]; ++i)
         if (!fixed_[k[i]]) done = smooth_optimise(k[i]) && !is_bad(t);
       if (!done && alive_[t]) refill_cavity(t);

@@ -40,11 +40,16 @@ class Improver {
   bool is_boundary_face(Index a, Index b, Index c) const;
 
   // ---- Operations (one file each) ----
-  bool smooth_laplacian(Index v);      // smoothing.cpp
-  bool smooth_optimise(Index v);       // smoothing.cpp
-  bool remove_edge(Index a, Index b);  // edge_removal.cpp
-  bool flip_face(Index t, int local);  // edge_removal.cpp
-  bool refill_cavity(Index t);         // cavity_refill.cpp
+  bool smooth_laplacian(Index v);         // smoothing.cpp
+  bool smooth_optimise(Index v);          // smoothing.cpp
+  bool remove_edge(Index a, Index b);     // edge_removal.cpp
+  bool flip_face(Index t, int local);     // edge_removal.cpp
+  bool remove_faces(Index t, int local);  // edge_removal.cpp: multi-face removal
+  bool refill_cavity(Index t);            // cavity_refill.cpp
+  bool refill_by_front(const std::vector<Index>& cavity, const std::vector<Triangle>& hull, double old_worst,
+                       Index region);  // cavity_refill.cpp
+  Index add_point(const Vec3& p);      // a new free point
+  void drop_last_point();              // undoes add_point (the point is in no tet)
   double ball_min_quality(Index v, const Vec3& at, bool& valid, double stop_below = -HUGE_VAL) const;
   double ball_min_cached(Index v) const;
   void move_point(Index v, const Vec3& to);

@@ -7,9 +7,12 @@
 //   * optimisation-based smoothing: an interior point of a bad tet moves to the position
 //     that maximises the worst radius ratio of its ball (pattern search);
 //   * topological improvement: edge removal (3-2 flips and their generalisation to rings
-//     of up to 7 tets, best triangulation by dynamic programming) and 2-3 face flips;
+//     of up to 7 tets, best triangulation by dynamic programming), 2-3 face flips and
+//     multi-face removal (the faces between two apexes, up to 8, replaced by the tets
+//     around the new edge joining the apexes);
 //   * quality-driven local back-tracking (paper 2.3.2): a bad tet and its neighbours are
-//     deleted and the cavity refilled from a point of its kernel, when that is better;
+//     deleted and the cavity refilled from a point of its kernel, or else by the advancing
+//     front (with its face deletion), when that is better;
 // interleaved `rounds` times (paper: five). "Bad" is a gamma outside [gamma_low,
 // gamma_high] (paper: 5.0 and 8.5 x 30) or a radius ratio below `alpha_target`.
 #pragma once
@@ -30,6 +33,8 @@ struct ImproveParams {
   double floor_alpha = 0.2;        // a smoothing move may not leave an incident tet below this (or below its old worst)
   double gamma_low = 5.0;          // paper's bad range for gamma = S_rms^3 / V
   double gamma_high = 8.48528137423857 * 30.0;
+  bool edge_removal = true;   // edge removal (3-2 flips and rings up to 7)
+  bool face_removal = true;   // 2-3 face flips and multi-face removal
   double alpha_target = 0.5;  // tets below this radius ratio are bad too (beyond the paper)
   // Cracks (CrackedSurface::point_side, by point id; empty without cracks): no operation
   // makes a tet with points of both sides of a crack.
@@ -41,7 +46,10 @@ struct ImproveStats {
   std::int64_t optimisation_moves = 0;
   std::int64_t edge_removals = 0;
   std::int64_t face_flips = 0;
-  std::int64_t cavity_refills = 0;
+  std::int64_t face_removals = 0;          // multi-face removals (more than the 2-3 flip's one face)
+  std::int64_t cavity_refills = 0;         // from a kernel point or by the advancing front
+  std::int64_t front_refill_attempts = 0;  // cavities without a good kernel refill given to the front
+  std::int64_t front_refills = 0;          // ... and kept
   std::int64_t inserted_points = 0;
   double seconds = 0.0;
 };

@@ -49,10 +49,10 @@ class SizeField {
   double size(const geometry::Vec3& p) const;
 
   // ---- Information ----
-  std::size_t nb_cells() const;   // all octree cells, leaves included
+  std::size_t nb_cells() const;  // all octree cells, leaves included
   std::size_t nb_leaves() const;
   int max_level() const;
-  double calibration() const;     // target size / leaf edge
+  double calibration() const;  // target size / leaf edge
 
  private:
   struct Impl;

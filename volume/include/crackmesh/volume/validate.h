@@ -24,19 +24,19 @@ namespace crackmesh::volume {
 
 struct ValidationReport {
   std::int64_t tets = 0;
-  std::int64_t inverted_tets = 0;       // orient3d < 0
-  std::int64_t flat_tets = 0;           // orient3d == 0
-  std::int64_t bad_faces = 0;           // shared by > 2 tets, or twice in one direction
-  std::int64_t missing_boundary = 0;    // input triangles that are not a boundary face
-  std::int64_t extra_boundary = 0;      // boundary faces that are not input triangles
-  std::int64_t moved_points = 0;        // input points whose coordinates changed
-  std::int64_t orphan_points = 0;       // points used by no tet
-  std::int64_t bad_ids = 0;             // point ids out of range
-  std::int64_t two_sided_tets = 0;      // tets with points of both sides of a crack
-  double tet_volume = 0.0;              // sum of tet volumes
-  double enclosed_volume = 0.0;         // volume enclosed by the boundary
+  std::int64_t inverted_tets = 0;     // orient3d < 0
+  std::int64_t flat_tets = 0;         // orient3d == 0
+  std::int64_t bad_faces = 0;         // shared by > 2 tets, or twice in one direction
+  std::int64_t missing_boundary = 0;  // input triangles that are not a boundary face
+  std::int64_t extra_boundary = 0;    // boundary faces that are not input triangles
+  std::int64_t moved_points = 0;      // input points whose coordinates changed
+  std::int64_t orphan_points = 0;     // points used by no tet
+  std::int64_t bad_ids = 0;           // point ids out of range
+  std::int64_t two_sided_tets = 0;    // tets with points of both sides of a crack
+  double tet_volume = 0.0;            // sum of tet volumes
+  double enclosed_volume = 0.0;       // volume enclosed by the boundary
   double relative_volume_error = 0.0;
-  std::vector<std::string> problems;    // the first problems found, with ids
+  std::vector<std::string> problems;  // the first problems found, with ids
 
   bool ok() const { return problems.empty(); }
   // The problems, one per line (at most `max_lines`).
