@@ -40,6 +40,8 @@ const char* defect_name(SurfaceDefectKind kind) {
       return "inconsistent orientation";
     case SurfaceDefectKind::InwardOrientation:
       return "inward orientation";
+    case SurfaceDefectKind::SelfIntersection:
+      return "self-intersection";
   }
   return "defect";
 }
@@ -59,6 +61,9 @@ std::string SurfaceCheck::describe(std::size_t max_lines) const {
         break;
       case SurfaceDefectKind::DuplicateTriangle:
         s += ": triangle " + std::to_string(d.triangle) + " repeats triangle " + std::to_string(d.other);
+        break;
+      case SurfaceDefectKind::SelfIntersection:
+        s += ": triangle " + std::to_string(d.triangle) + " crosses triangle " + std::to_string(d.other);
         break;
       case SurfaceDefectKind::NonFinitePoint:
         s += ": point " + std::to_string(d.a);

@@ -23,6 +23,7 @@ enum class SurfaceDefectKind {
   NonManifoldEdge,          // an edge used by more than two triangles
   InconsistentOrientation,  // an edge traversed twice in the same direction
   InwardOrientation,        // the enclosed volume is negative or zero
+  SelfIntersection,         // two triangles meet beyond the points and edges they share (surface::check)
 };
 
 const char* defect_name(SurfaceDefectKind kind);

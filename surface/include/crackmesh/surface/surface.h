@@ -21,7 +21,10 @@ namespace crackmesh::surface {
 geometry::SurfaceMesh read_closed_surface(const std::filesystem::path& path);
 
 // ---- Checks -----------------------------------------------------------------------------
-// The checks of read_closed_surface on a mesh in memory.
+// The checks of read_closed_surface on a mesh in memory: closed, manifold, consistently
+// and outward oriented, no degenerate or duplicate triangle (geometry::check_closed_surface),
+// then, when all that holds, no two triangles crossing (CGAL Polygon Mesh Processing; a
+// SelfIntersection defect names both triangles).
 geometry::SurfaceCheck check(const geometry::SurfaceMesh& mesh);
 
 }  // namespace crackmesh::surface
