@@ -127,6 +127,7 @@ class AabbTree {
         if (!node.box[k].overlaps(q)) continue;
         const std::int32_t c = node.child[k];
         if (c >= 0) {
+          __builtin_prefetch(&nodes_[c]);
           stack[top++] = c;
         } else if (!report(c, node.box[k])) {
           return false;
