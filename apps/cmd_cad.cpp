@@ -72,7 +72,9 @@ void add_surface(CLI::App& app, Command& run) {
       if (!check.ok())
         throw geometry::Error(
             geometry::ErrorCode::MeshingFailed,
-            opt->input + ": the triangulation is not a closed, outward surface:\n" + check.describe());
+            opt->input +
+                ": the triangulation is not the boundary of a solid (closed, outward, free of self-intersections):\n" +
+                check.describe());
       geometry::write_surface(mesh, opt->output);
       const double cad_volume = model.info().volume;
       std::printf("crackmesh surface: %s -> %s\n  %d faces, %lld triangles, %lld points\n", opt->input.c_str(),

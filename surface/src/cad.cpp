@@ -6,6 +6,7 @@
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
@@ -38,6 +39,8 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <optional>
 #include <set>
 
 #include "cad_impl.h"
@@ -186,13 +189,78 @@ CadModel import_cad(const std::filesystem::path& path) {
   return model;
 }
 
+namespace {
+
+// Projection of points onto single CAD faces. A projection that fails, lands on the
+// bounds of the face's parameter box (on top of its border points: flat or doubled
+// triangles) or outside the face's trimmed domain (a point near the border of a partial
+// cylinder can land beyond it, folding its triangles) gives nothing: the caller keeps its
+// point, which lies on the BRepMesh facets within the deflection.
+class FaceProjector {
+ public:
+  explicit FaceProjector(const TopoDS_Shape& shape) { TopExp::MapShapes(shape, TopAbs_FACE, faces_); }
+  const TopTools_IndexedMapOfShape& faces() const { return faces_; }
+
+  std::optional<geometry::Vec3> onto(int face_id, const geometry::Vec3& p) {
+    try {
+      Face& f = face(face_id);
+      if (!f.projector) return std::nullopt;
+      f.projector->Perform(gp_Pnt(p.x, p.y, p.z).Transformed(f.to_local));
+      if (!f.projector->IsDone() || f.projector->NbPoints() == 0) return std::nullopt;
+      double u, v;
+      f.projector->LowerDistanceParameters(u, v);
+      auto at_bound = [](double x, double lo, double hi) {
+        const double tol = 1e-9 * std::max(1.0, std::fabs(hi - lo));
+        return std::fabs(x - lo) <= tol || std::fabs(x - hi) <= tol;
+      };
+      // (A seam is no border: a periodic direction has no bound to land on.)
+      if ((!f.u_periodic && at_bound(u, f.u0, f.u1)) || (!f.v_periodic && at_bound(v, f.v0, f.v1))) return std::nullopt;
+      if (f.classifier->Perform(gp_Pnt2d(u, v)) != TopAbs_IN) return std::nullopt;
+      const gp_Pnt r = f.projector->NearestPoint().Transformed(f.to_global);
+      return geometry::Vec3{r.X(), r.Y(), r.Z()};
+    } catch (const Standard_Failure&) {
+      return std::nullopt;
+    }
+  }
+
+ private:
+  // Per face, made on first use: a projector over the face's parameter box (its sample
+  // grid is built once), and a classifier of parameters against the trimmed domain.
+  struct Face {
+    std::unique_ptr<GeomAPI_ProjectPointOnSurf> projector;
+    std::unique_ptr<BRepTopAdaptor_FClass2d> classifier;
+    gp_Trsf to_local, to_global;
+    double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+    bool u_periodic = false, v_periodic = false;
+  };
+  Face& face(int id) {
+    Face& f = by_id_[id];
+    if (f.classifier) return f;
+    const TopoDS_Face shape = TopoDS::Face(faces_(id));
+    TopLoc_Location loc;
+    const Handle(Geom_Surface) surface = BRep_Tool::Surface(shape, loc);
+    f.to_global = loc.Transformation();
+    f.to_local = f.to_global.Inverted();
+    f.classifier = std::make_unique<BRepTopAdaptor_FClass2d>(shape, Precision::PConfusion());
+    BRepTools::UVBounds(shape, f.u0, f.u1, f.v0, f.v1);
+    if (!surface.IsNull()) {
+      f.u_periodic = surface->IsUPeriodic();
+      f.v_periodic = surface->IsVPeriodic();
+      f.projector = std::make_unique<GeomAPI_ProjectPointOnSurf>();
+      f.projector->Init(surface, f.u0, f.u1, f.v0, f.v1, Precision::Confusion());
+    }
+    return f;
+  }
+  TopTools_IndexedMapOfShape faces_;
+  std::map<int, Face> by_id_;
+};
+
 // Puts every point back on its exact CAD geometry: a point inside one face onto the face's
 // surface, a point on the border of two faces onto the CAD edge they share; points on
 // three or more faces (CAD vertices) stay.
-void project_onto_cad(const CadModel& model, geometry::SurfaceMesh& mesh) {
+void project_onto_cad(const CadModel& model, FaceProjector& projector, geometry::SurfaceMesh& mesh) {
   const TopoDS_Shape& shape = model.impl().shape;
-  TopTools_IndexedMapOfShape faces_map;
-  TopExp::MapShapes(shape, TopAbs_FACE, faces_map);
+  const TopTools_IndexedMapOfShape& faces_map = projector.faces();
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
   std::map<std::pair<int, int>, std::vector<TopoDS_Edge>> shared_edges;
@@ -206,50 +274,37 @@ void project_onto_cad(const CadModel& model, geometry::SurfaceMesh& mesh) {
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (geometry::Index v : mesh.triangles[t]) around[v].insert(mesh.patch[t]);
   for (std::size_t v = 0; v < mesh.points.size(); ++v) {
+    if (around[v].size() == 1) {
+      if (const auto q = projector.onto(*around[v].begin(), mesh.points[v])) mesh.points[v] = *q;
+      continue;
+    }
+    if (around[v].size() != 2) continue;
     gp_Pnt q(mesh.points[v].x, mesh.points[v].y, mesh.points[v].z);
     try {
-      if (around[v].size() == 1) {
-        const TopoDS_Face face = TopoDS::Face(faces_map(*around[v].begin()));
-        TopLoc_Location loc;
-        const Handle(Geom_Surface) surface = BRep_Tool::Surface(face, loc);
-        GeomAPI_ProjectPointOnSurf proj(q.Transformed(loc.Transformation().Inverted()), surface);
-        if (proj.NbPoints() > 0) {
-          // A projection clamped to the surface's parameter bounds lands on the face's
-          // border, on top of the border points (flat or doubled triangles): keep the
-          // remeshed position then (it lies on the BRepMesh facets, within the deflection).
-          double u, v, u0, u1, v0, v1;
-          proj.LowerDistanceParameters(u, v);
-          surface->Bounds(u0, u1, v0, v1);
-          auto at_bound = [](double x, double lo, double hi) {
-            const double tol = 1e-9 * std::max(1.0, std::fabs(hi - lo));
-            return (std::isfinite(lo) && std::fabs(x - lo) <= tol) || (std::isfinite(hi) && std::fabs(x - hi) <= tol);
-          };
-          if (!at_bound(u, u0, u1) && !at_bound(v, v0, v1)) q = proj.NearestPoint().Transformed(loc.Transformation());
-        }
-      } else if (around[v].size() == 2) {
-        const auto it = shared_edges.find({*around[v].begin(), *around[v].rbegin()});
-        double best = HUGE_VAL;
-        gp_Pnt best_point = q;
-        if (it != shared_edges.end())
-          for (const TopoDS_Edge& edge : it->second) {
-            TopLoc_Location loc;
-            double first, last;
-            const Handle(Geom_Curve) curve = BRep_Tool::Curve(edge, loc, first, last);
-            if (curve.IsNull()) continue;
-            GeomAPI_ProjectPointOnCurve proj(q.Transformed(loc.Transformation().Inverted()), curve, first, last);
-            if (proj.NbPoints() > 0 && proj.LowerDistance() < best) {
-              best = proj.LowerDistance();
-              best_point = proj.NearestPoint().Transformed(loc.Transformation());
-            }
+      const auto it = shared_edges.find({*around[v].begin(), *around[v].rbegin()});
+      double best = HUGE_VAL;
+      gp_Pnt best_point = q;
+      if (it != shared_edges.end())
+        for (const TopoDS_Edge& edge : it->second) {
+          TopLoc_Location loc;
+          double first, last;
+          const Handle(Geom_Curve) curve = BRep_Tool::Curve(edge, loc, first, last);
+          if (curve.IsNull()) continue;
+          GeomAPI_ProjectPointOnCurve proj(q.Transformed(loc.Transformation().Inverted()), curve, first, last);
+          if (proj.NbPoints() > 0 && proj.LowerDistance() < best) {
+            best = proj.LowerDistance();
+            best_point = proj.NearestPoint().Transformed(loc.Transformation());
           }
-        q = best_point;
-      }
+        }
+      q = best_point;
     } catch (const Standard_Failure&) {
       // Keep the remeshed position: it lies on the BRepMesh triangulation, within the deflection.
     }
     mesh.points[v] = {q.X(), q.Y(), q.Z()};
   }
 }
+
+}  // namespace
 
 geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params) {
   silence_occt();
@@ -394,8 +449,14 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     if (params.max_size > 0) h = std::min(h, params.max_size);
   }
   geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
-  clean_up_triangles(remeshed, patch_size, size);
-  project_onto_cad(model, remeshed);
+  FaceProjector projector(shape);
+  // Points the cleanup makes or moves inside a face go onto the face at once, so that its
+  // angle decisions see the surface (midpoints of chords across a small cylinder lie far
+  // inside it).
+  clean_up_triangles(remeshed, patch_size, size, [&](geometry::Index face, const geometry::Vec3& p) {
+    return projector.onto(static_cast<int>(face), p).value_or(p);
+  });
+  project_onto_cad(model, projector, remeshed);
   return remeshed;
 }
 

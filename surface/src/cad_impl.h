@@ -17,5 +17,4 @@ struct CadModel::Impl {
 // Throws geometry::Error{FileFormat} when no solid results or one has zero volume.
 void adopt_shape(CadModel& model, TopoDS_Shape shape);
 
-
 }  // namespace crackmesh::surface

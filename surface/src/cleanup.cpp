@@ -10,6 +10,7 @@
 #include <optional>
 #include <queue>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -21,6 +22,7 @@ using geometry::Triangle;
 using geometry::Vec3;
 
 constexpr double FLAT_COS = 0.97;  // two triangles count as one flat piece within ~14 degrees
+constexpr double EAR_COS = 0.5;    // an ear's flip: the new triangles within 60 degrees of its neighbour
 
 using geometry::edge_key;
 double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) {  // at p
@@ -32,7 +34,9 @@ double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) {  // at p
 
 class Cleaner {
  public:
-  explicit Cleaner(geometry::SurfaceMesh& mesh) : m_(mesh) { rebuild(); }
+  Cleaner(geometry::SurfaceMesh& mesh, const PatchProjection& onto_patch) : m_(mesh), onto_patch_(onto_patch) {
+    rebuild();
+  }
 
   // Returns the number of changes.
   std::int64_t flip_pass() {
@@ -61,6 +65,38 @@ class Cleaner {
         }
     }
     return changes;
+  }
+
+  // Chords: an edge inside a patch between two points of one patch border (the points of
+  // one CAD edge pair) lies off the face, and once its points are projected onto the CAD
+  // edge, its triangles fold against the neighbouring face. Each is flipped toward the
+  // point across it that lies inside the patch, when the new triangles face within 60
+  // degrees of the triangle holding that point. Returns the number of flips.
+  std::int64_t chord_pass() {
+    std::int64_t flips = 0;
+    for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const Triangle f = m_.triangles[t];
+        const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
+        if (is_border(a, b) || patches_of(a).size() < 2 || patches_of(b).size() < 2 || !share_border(a, b)) continue;
+        const auto other = across(t, a, b);
+        if (!other) continue;
+        const Index d = other->second;
+        // Flip toward an inner point only (the new edge c-d must not be a chord again).
+        if (patches_of(c).size() >= 2 && patches_of(d).size() >= 2) continue;
+        const Index inner_tri = patches_of(d).size() < 2 ? other->first : t;
+        const Vec3 reference = normal(m_.triangles[inner_tri]);
+        const auto cd = edge_tris_.find(edge_key(c, d));
+        if (cd != edge_tris_.end() && !cd->second.empty()) continue;
+        const Triangle t1{a, d, c}, t2{b, c, d};
+        if (!facing(normal(t1), reference, EAR_COS) || !facing(normal(t2), reference, EAR_COS)) continue;
+        const Index u = other->first;
+        replace(t, t1);
+        replace(u, t2);
+        ++flips;
+        break;
+      }
+    return flips;
   }
 
   // The size wanted at each point: within a patch, at most the patch's target, and
@@ -148,6 +184,7 @@ class Cleaner {
 
  private:
   geometry::SurfaceMesh& m_;
+  const PatchProjection& onto_patch_;
   std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris_;
   std::vector<double> size_;     // compute_sizes(), by point
   std::vector<char> on_border_;  // compute_sizes(): the point is on a patch border
@@ -188,10 +225,11 @@ class Cleaner {
     const Vec3 &a = m_.points[f[0]], &b = m_.points[f[1]], &c = m_.points[f[2]];
     return std::min({corner_angle(a, b, c), corner_angle(b, c, a), corner_angle(c, a, b)});
   }
-  static bool same_side(const Vec3& n0, const Vec3& n1) {
+  static bool facing(const Vec3& n0, const Vec3& n1, double cos_limit) {
     const double d = geometry::norm(n0) * geometry::norm(n1);
-    return d > 0.0 && geometry::dot(n0, n1) >= FLAT_COS * d;
+    return d > 0.0 && geometry::dot(n0, n1) >= cos_limit * d;
   }
+  static bool same_side(const Vec3& n0, const Vec3& n1) { return facing(n0, n1, FLAT_COS); }
   bool is_border(Index a, Index b) const {
     const auto it = edge_tris_.find(edge_key(a, b));
     if (it == edge_tris_.end() || it->second.size() != 2) return true;
@@ -236,7 +274,9 @@ class Cleaner {
       return true;
     }
     if (ear) {
-      if (!same_side(normal(t1), normal(g)) || !same_side(normal(t2), normal(g))) return false;
+      // Kept, the ear folds onto the neighbouring face once projected: any flip whose
+      // triangles face within 60 degrees of the neighbour's is better.
+      if (!facing(normal(t1), normal(g), EAR_COS) || !facing(normal(t2), normal(g), EAR_COS)) return false;
       replace(t, t1);
       replace(u, t2);
       return true;
@@ -275,7 +315,20 @@ class Cleaner {
     if (!other) return false;
     const auto [u, d] = *other;
     const Index m = static_cast<Index>(m_.points.size());
-    m_.points.push_back(0.5 * (m_.points[a] + m_.points[b]));
+    const Vec3 at = onto_patch_(m_.patch[t], 0.5 * (m_.points[a] + m_.points[b]));
+    // On its surface, the midpoint must leave four proper triangles facing as before:
+    // t = (a, b, c) becomes (a, m, c) and (m, b, c), u = (b, a, d) becomes (b, m, d), (m, a, d).
+    constexpr double MIN_SPLIT_ANGLE = 1.0 * M_PI / 180.0;
+    const Vec3 n_t = normal(f), n_u = normal(m_.triangles[u]);
+    const auto& P = m_.points;
+    const std::array<std::tuple<Vec3, Vec3, Vec3, Vec3>, 4> pieces = {
+        std::tuple{P[a], at, P[c], n_t}, std::tuple{at, P[b], P[c], n_t}, std::tuple{P[b], at, P[d], n_u},
+        std::tuple{at, P[a], P[d], n_u}};
+    for (const auto& [p0, p1, p2, n] : pieces) {
+      const double smallest = std::min({corner_angle(p0, p1, p2), corner_angle(p1, p2, p0), corner_angle(p2, p0, p1)});
+      if (smallest < MIN_SPLIT_ANGLE || !facing(geometry::cross(p1 - p0, p2 - p0), n, 0.0)) return false;
+    }
+    m_.points.push_back(at);
     size_.push_back(0.5 * (size_[a] + size_[b]));
     on_border_.push_back(0);
     vertex_tris_.resize(m_.points.size());
@@ -342,9 +395,14 @@ class Cleaner {
 }  // namespace
 
 CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Index, double>& patch_target,
-                                double default_target, double grading, int passes) {
+                                double default_target, const PatchProjection& onto_patch, double grading, int passes) {
   CleanupStats stats;
-  Cleaner cleaner(mesh);
+  Cleaner cleaner(mesh, onto_patch);
+  for (int pass = 0; pass < 8; ++pass) {
+    const std::int64_t flips = cleaner.chord_pass();
+    stats.flips += flips;
+    if (flips == 0) break;
+  }
   cleaner.compute_sizes(patch_target, default_target, grading);
   for (int pass = 0; pass < passes; ++pass) {
     const std::int64_t refined = cleaner.refine_pass();

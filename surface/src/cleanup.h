@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 
 #include "crackmesh/geometry/mesh.h"
@@ -22,7 +23,11 @@ struct CleanupStats {
 // when that raises the minimum angle around them. Every change must raise the minimum
 // angle of the triangles it touches and keep them within ~14 degrees of the triangles
 // they replace. Stops after `passes` rounds or when a round changes nothing.
+// `onto_patch(patch, p)` puts a point made or moved inside a patch onto its surface (the
+// CAD face), or returns p.
+using PatchProjection = std::function<geometry::Vec3(geometry::Index, const geometry::Vec3&)>;
 CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<geometry::Index, double>& patch_target,
-                                double default_target, double grading = 0.3, int passes = 8);
+                                double default_target, const PatchProjection& onto_patch, double grading = 0.3,
+                                int passes = 8);
 
 }  // namespace crackmesh::surface

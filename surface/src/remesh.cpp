@@ -1,6 +1,8 @@
 // Isotropic remeshing of a patch-tagged triangulation with CGAL: edges between two
 // patches stay on their polylines (constrained), points where three or more patches meet
 // never move. (No OpenCASCADE here: its Handle macro and CGAL's do not mix.)
+#include "remesh.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Surface_mesh.h>
@@ -8,7 +10,6 @@
 #include <map>
 #include <set>
 
-#include "remesh.h"
 #include "crackmesh/geometry/error.h"
 
 namespace crackmesh::surface {

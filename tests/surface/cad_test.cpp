@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -152,6 +153,49 @@ TEST(Cad, RemeshedSamplePartsVolumeMesh) {
     const auto report = volume::validate(tets, mesh);
     EXPECT_TRUE(report.ok()) << report.describe();
   }
+}
+
+// Every corpus part, remeshed as the pipeline does, is a sound boundary (closed, outward,
+// no self-intersection) within 1.5% of the CAD volume, and fills with validated tets;
+// except those named here, which fail for the reason given (and are checked to).
+TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
+  const auto parts = corpus_parts();
+  if (parts.empty()) GTEST_SKIP() << "no ../shared/corpus";
+  const std::map<std::string, std::string> known = {
+      {"occt_OCC23123-test.step", "touching solids (an assembly): no shared interface faces yet"},
+      {"b123d_M6-1x12-countersunk-screw.step", "thread surface: projection leaves self-intersections"},
+      {"pyocc_eight_cyl.stp", "slivers on the remeshed cylinders: the front does not close"},
+  };
+  int meshed = 0;
+  for (const auto& part : parts) {
+    const std::string name = part.filename().string();
+    SCOPED_TRACE(name);
+    const surface::CadModel model = surface::import_cad(part);
+    surface::TriangulationParams params;
+    params.remesh = true;
+    const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
+    const geometry::SurfaceCheck check = surface::check(mesh);
+    bool ok = check.ok();
+    if (ok) {
+      EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.015 * model.info().volume);
+      try {
+        const geometry::TetMesh tets = volume::generate(mesh);
+        const auto report = volume::validate(tets, mesh);
+        EXPECT_TRUE(report.ok()) << report.describe();
+      } catch (const geometry::Error& e) {
+        ok = false;
+        if (!known.count(name)) ADD_FAILURE() << e.what();
+      }
+    } else if (!known.count(name)) {
+      ADD_FAILURE() << check.describe();
+    }
+    if (known.count(name)) {
+      std::printf("  %s: %s (%s)\n", name.c_str(), ok ? "meshes now" : "fails", known.at(name).c_str());
+      EXPECT_FALSE(ok) << name << " meshes now: take it off the list of known failures";
+    }
+    meshed += ok ? 1 : 0;
+  }
+  EXPECT_EQ(meshed, static_cast<int>(parts.size() - known.size()));
 }
 
 namespace {
