@@ -107,7 +107,10 @@ std::vector<Index> Improver::tets_with(Index a, Index b) const {
   return out;
 }
 
-bool Improver::is_boundary_face(Index a, Index b, Index c) const { return boundary_faces_.count(sorted3(a, b, c)) > 0; }
+bool Improver::is_boundary_face(Index a, Index b, Index c) const {
+  if (!fixed_[a] || !fixed_[b] || !fixed_[c]) return false;  // boundary faces have fixed points only
+  return boundary_faces_.count(sorted3(a, b, c)) > 0;
+}
 
 void Improver::run() {
   for (int round = 0; round < params_.rounds; ++round) {

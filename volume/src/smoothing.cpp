@@ -63,19 +63,21 @@ bool Improver::smooth_laplacian(Index v) {
   if (before >= params_.smooth_below) return false;
   const auto& P = mesh_.points;
   Vec3 sum{};
-  double length = 0.0;
+  double length2 = 0.0;
   int count = 0;
   for (Index t : point_tets_[v])
     for (Index u : mesh_.tets[t])
       if (u != v) {
         sum += P[u];
-        length += distance(P[u], P[v]);
+        length2 += squared_distance(P[u], P[v]);
         ++count;
       }
   if (count == 0) return false;
   const Vec3 target = P[v] + params_.phi * (sum / static_cast<double>(count) - P[v]);
-  // Converged: the relaxation would only creep on (phi < 1 never quite arrives).
-  if (squared_distance(target, P[v]) < std::pow(params_.smooth_tolerance * length / count, 2)) return false;
+  // Converged: the relaxation would only creep on (phi < 1 never quite arrives). The
+  // local edge is the root mean square of the edges at v.
+  const double tolerance = params_.smooth_tolerance;
+  if (squared_distance(target, P[v]) < tolerance * tolerance * length2 / count) return false;
   bool valid;
   const double floor = std::min(before, params_.floor_alpha);
   const double after = ball_min_quality(v, target, valid, floor);

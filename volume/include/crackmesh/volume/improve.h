@@ -29,7 +29,7 @@ struct ImproveParams {
   int smoothing_passes = 5;        // Laplacian passes per round (paper: 5)
   double phi = 0.5;                // relaxation of eq. 2 (paper: 0.5)
   double smooth_below = 0.6;       // Laplacian smoothing moves only points whose worst incident tet is below this
-  double smooth_tolerance = 1e-2;  // a Laplacian step shorter than this x the mean edge at the point is not made
+  double smooth_tolerance = 1e-2;  // a Laplacian step shorter than this x the (RMS) edge at the point is not made
   double floor_alpha = 0.2;        // a smoothing move may not leave an incident tet below this (or below its old worst)
   double gamma_low = 5.0;          // paper's bad range for gamma = S_rms^3 / V
   double gamma_high = 8.48528137423857 * 30.0;
