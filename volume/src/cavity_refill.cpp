@@ -85,13 +85,13 @@ bool Improver::refill_by_front(const std::vector<Index>& cavity, const std::vect
         sub.points.push_back(mesh_.points[v]);
       }
   for (const Triangle& f : hull) sub.triangles.push_back({local[f[0]], local[f[2]], local[f[1]]});  // outward
+  ++stats_.front_refill_attempts;
   geometry::TetMesh filled;
   try {
     filled = generate(sub);
   } catch (const geometry::Error&) {
-    return false;
+    return false;  // the front could not close it
   }
-  ++stats_.front_refill_attempts;
   // Points the front inserted get ids after the mesh's own.
   std::vector<Index> id(filled.points.size());
   for (std::size_t v = 0; v < filled.points.size(); ++v)

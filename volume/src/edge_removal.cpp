@@ -135,9 +135,10 @@ bool Improver::flip_face(Index t, int local) {
 // two apexes d and e, each the base of a tet with d and of one with e, form a triangulated
 // disk; its 2n tets are replaced by the tets (p, q, d, e) over the disk's boundary edges
 // p -> q, around the new edge d-e. Starting from face `local` of t (d = t's own apex), the
-// disk grows greedily across its boundary edges while that raises the worst new tet; the
-// best disk whose new tets beat the worst removed one is taken. All new tets positive and
-// the same boundary as the removed ones: they fill exactly the same space.
+// disk grows one face at a time, across the boundary edge whose growth leaves the best worst
+// new tet, up to MAX_REMOVED_FACES faces; of the disks met, the one whose worst new tet beats
+// the worst removed one by most is taken (one face is the 2-3 flip, done elsewhere). All new
+// tets positive and the same boundary as the removed ones: they fill exactly the same space.
 bool Improver::remove_faces(Index t, int local) {
   const Tet k = mesh_.tets[t];
   const auto& lf = geometry::TET_FACES[local];
@@ -155,15 +156,13 @@ bool Improver::remove_faces(Index t, int local) {
     }
     return geometry::NO_INDEX;
   };
-  Index e = geometry::NO_INDEX;
-  {
-    for (Index u : tets_with(a, b)) {
-      if (u == t) continue;
-      const Tet& w = mesh_.tets[u];
-      if (w[0] != c && w[1] != c && w[2] != c && w[3] != c) continue;
-      for (Index v : w)
-        if (v != a && v != b && v != c) e = v;
-    }
+  Index e = geometry::NO_INDEX;  // the apex across face (a, b, c)
+  for (Index u : tets_with(a, b)) {
+    if (u == t) continue;
+    const Tet& w = mesh_.tets[u];
+    if (w[0] != c && w[1] != c && w[2] != c && w[3] != c) continue;
+    for (Index v : w)
+      if (v != a && v != b && v != c) e = v;
   }
   if (e == geometry::NO_INDEX) return false;
   // The disk: its boundary as directed edges p -> q (the new tets are (p, q, d, e)), the
