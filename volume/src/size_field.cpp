@@ -113,10 +113,9 @@ struct SizeField::Impl {
     return out;
   }
 
-  // The leaves (in depth-first order) and their face neighbours, as CSR over that order.
-  // One depth-first pass keeps the current cell's ancestors (the last cell seen at each
-  // level), so the cell across each face is found by descending from the lowest common
-  // ancestor of the leaf and a point just across the face, not from the root.
+  // The leaves (in depth-first order) and their face neighbours, as CSR over that order;
+  // the cell across each face is found from the leaf's lowest common ancestor with a point
+  // just across it (descend_near), not from the root.
   struct LeafGraph {
     std::vector<Located> leaves;
     std::vector<std::int32_t> start, adjacent;  // leaf k's neighbours: adjacent[start[k] .. start[k + 1])
@@ -128,41 +127,21 @@ struct SizeField::Impl {
     for (std::size_t k = 0; k < g.leaves.size(); ++k) slot[g.leaves[k].cell] = static_cast<std::int32_t>(k);
     g.start.assign(g.leaves.size() + 1, 0);
     g.adjacent.reserve(g.leaves.size() * 7);
-    Located path[DEPTH + 1];
-    std::vector<Located> stack{{0, 0, 0, 0}}, finer;
-    while (!stack.empty()) {
-      const Located at = stack.back();
-      stack.pop_back();
-      const int level = cells[at.cell].level;
-      path[level] = at;
-      if (cells[at.cell].child >= 0) {
-        push_children(cells, at, stack);
-        continue;
-      }
-      const std::int32_t k = slot[at.cell];
+    std::vector<Located> finer;
+    for (std::size_t k = 0; k < g.leaves.size(); ++k) {
+      const Located& at = g.leaves[k];
       g.start[k] = static_cast<std::int32_t>(g.adjacent.size());
+      const int level = cells[at.cell].level;
       const std::int64_t s = std::int64_t{1} << (DEPTH - level);
-      const std::int64_t h = s / 2;
+      const std::int64_t corner[3] = {at.ix, at.iy, at.iz};
       for (int axis = 0; axis < 3; ++axis)
         for (int side = 0; side < 2; ++side) {
-          std::int64_t q[3] = {at.ix + h, at.iy + h, at.iz + h};
-          q[axis] = side ? (axis == 0   ? at.ix
-                            : axis == 1 ? at.iy
-                                        : at.iz) +
-                               s
-                         : (axis == 0   ? at.ix
-                            : axis == 1 ? at.iy
-                                        : at.iz) -
-                               1;
+          // A point just across the face, at its centre.
+          std::int64_t q[3] = {at.ix + s / 2, at.iy + s / 2, at.iz + s / 2};
+          q[axis] = side ? corner[axis] + s : corner[axis] - 1;
           if (q[axis] < 0 || q[axis] >= SPAN) continue;
-          const std::uint64_t diff = static_cast<std::uint64_t>((at.ix ^ q[0]) | (at.iy ^ q[1]) | (at.iz ^ q[2]));
-          const int top_bit = 63 - __builtin_clzll(diff);
-          const Located n = descend(path[DEPTH - 1 - top_bit], q[0], q[1], q[2], level);
-          if (cells[n.cell].child < 0) {
-            g.adjacent.push_back(slot[n.cell]);
-            continue;
-          }
-          // A finer neighbour: its leaves that touch the shared face.
+          const Located n = descend_near(at, q[0], q[1], q[2], level);
+          // The neighbour itself, or the leaves of a finer one that touch the shared face.
           finer.assign(1, n);
           while (!finer.empty()) {
             const Located f = finer.back();
@@ -181,7 +160,6 @@ struct SizeField::Impl {
         }
     }
     g.start.back() = static_cast<std::int32_t>(g.adjacent.size());
-    // Leaves were met in the order of `leaves` (the same traversal), so start[] ascends.
     return g;
   }
 
