@@ -4,5 +4,6 @@ crackmesh_library(cracks
   src/insert.cpp
   src/breaking.cpp
   src/surface_crack.cpp
+  src/surface_chart.cpp
 )
 target_link_libraries(cracks PUBLIC geometry surface PRIVATE CGAL::CGAL)

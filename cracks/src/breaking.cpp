@@ -7,14 +7,19 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/intersect.h"
 #include "crackmesh/surface/cad.h"
 #include "mesh_2d.h"
+#include "surface_chart.h"
+#include "surface_crack.h"
 
 namespace crackmesh::cracks::detail {
 namespace {
@@ -29,19 +34,37 @@ using geometry::Triangle;
 using geometry::edge_key;
 // The crack plane with axes (e1, e2, n) right-handed, and the outline in it: the ellipse
 // (x / c)^2 + (y / a)^2 < 1 centred at the origin, or the half-plane x < length.
+// For a crack surface from a file, `chart` holds the surface over its mean plane (origin,
+// e1, e2, n are the chart's): the outline is the surface's border, heights are taken over
+// the surface, and plane points are lifted onto it.
 struct Outline {
   Vec3 origin, e1, e2, n;
   bool ellipse = true;
   double a = 0.0, c = 0.0, length = 0.0;
+  const SurfaceChart* chart = nullptr;
 
   double x(const Vec3& p) const { return dot(p - origin, e1); }
   double y(const Vec3& p) const { return dot(p - origin, e2); }
-  double height(const Vec3& p) const { return dot(p - origin, n); }
-  Vec3 at(double px, double py) const { return origin + px * e1 + py * e2; }
+  double height(const Vec3& p) const { return chart ? chart->height(p) : dot(p - origin, n); }
+  Vec3 at(double px, double py) const { return chart ? chart->at(px, py) : origin + px * e1 + py * e2; }
+  Vec3 normal_at(const Vec3& p) const { return chart ? chart->normal_at(x(p), y(p)) : n; }
+  // Negative inside the outline.
   double f(double px, double py) const {
+    if (chart) return chart->signed_distance(px, py);
     return ellipse ? (px / c) * (px / c) + (py / a) * (py / a) - 1.0 : px - length;
   }
 };
+
+Outline outline_of(const SurfaceChart& chart) {
+  Outline o;
+  o.origin = chart.origin;
+  o.e1 = chart.e1;
+  o.e2 = chart.e2;
+  o.n = chart.n;
+  o.ellipse = false;
+  o.chart = &chart;
+  return o;
+}
 
 Vec3 in_plane(const Vec3& v, const Vec3& n) { return geometry::normalized(v - dot(v, n) * n); }
 
@@ -110,7 +133,18 @@ std::vector<Loop> section(const SurfaceMesh& body, const Outline& o) {
     c.u = static_cast<Index>(key >> 32);
     c.v = static_cast<Index>(key & 0xffffffffu);
     c.t = h[c.u] / (h[c.u] - h[c.v]);
-    c.p = body.points[c.u] + c.t * (body.points[c.v] - body.points[c.u]);
+    const Vec3 pu = body.points[c.u], pv = body.points[c.v];
+    if (o.chart) {
+      // Over a curved surface the height is not linear along the edge: bisect its sign.
+      double lo = 0.0, hi = 1.0;
+      const bool u_above = above(c.u);
+      for (int k = 0; k < 60 && hi - lo > 1e-15; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        ((o.height(pu + mid * (pv - pu)) >= 0.0) == u_above ? lo : hi) = mid;
+      }
+      c.t = 0.5 * (lo + hi);
+    }
+    c.p = pu + c.t * (pv - pu);
     return c;
   };
   std::vector<Loop> loops;
@@ -155,6 +189,8 @@ struct OutlineHit {
   double s = 0.0;  // along the segment
   bool entering = false;
   Vec3 p;
+  std::size_t border = 0;  // a surface's outline: the border edge crossed, and where
+  double border_t = 0.0;
 };
 
 std::vector<OutlineHit> outline_hits(const std::vector<Loop>& loops, const Outline& o) {
@@ -167,7 +203,10 @@ std::vector<OutlineHit> outline_hits(const std::vector<Loop>& loops, const Outli
       const double x0 = o.x(P), y0 = o.y(P), dx = o.x(Q) - x0, dy = o.y(Q) - y0;
       const bool in0 = o.f(x0, y0) < 0.0, in1 = o.f(x0 + dx, y0 + dy) < 0.0;
       std::vector<std::pair<double, bool>> roots;  // (s, entering)
-      if (o.ellipse) {
+      if (o.chart) {
+        for (const SurfaceChart::BorderCrossing& b : o.chart->border_crossings(x0, y0, x0 + dx, y0 + dy))
+          roots.push_back({b.s, b.entering});
+      } else if (o.ellipse) {
         const double A = (dx / o.c) * (dx / o.c) + (dy / o.a) * (dy / o.a);
         const double B = 2.0 * (x0 * dx / (o.c * o.c) + y0 * dy / (o.a * o.a));
         const double C = o.f(x0, y0);
@@ -192,7 +231,11 @@ std::vector<OutlineHit> outline_hits(const std::vector<Loop>& loops, const Outli
                                            ? 0
                                            : static_cast<std::ptrdiff_t>(roots.size() - 1)));
       }
-      for (const auto& [s, entering] : roots) hits.push_back({l, i, s, entering, P + s * (Q - P)});
+      for (const auto& [s, entering] : roots) {
+        OutlineHit hit{l, i, s, entering, P + s * (Q - P)};
+        if (o.chart) std::tie(hit.border, hit.border_t) = o.chart->nearest_border(x0 + s * dx, y0 + s * dy);
+        hits.push_back(hit);
+      }
     }
   }
   return hits;
@@ -545,7 +588,13 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
       }
     mouth_normal = geometry::normalized(mouth_normal);
   }
-  if (!mouth.empty() && std::fabs(dot(mouth_normal, o.n)) > std::cos(15.0 * M_PI / 180.0))
+  Vec3 crack_normal = o.n;
+  if (o.chart && !mouth.empty()) {
+    crack_normal = Vec3{0, 0, 0};
+    for (const Constraint& c : mouth) crack_normal += o.normal_at(0.5 * (position(c.a) + position(c.b)));
+    crack_normal = geometry::normalized(crack_normal);
+  }
+  if (!mouth.empty() && std::fabs(dot(mouth_normal, crack_normal)) > std::cos(15.0 * M_PI / 180.0))
     throw Error(ErrorCode::InvalidArgument,
                 name(spec) + ": its plane meets " + face + " at a grazing angle (less than 15 degrees)");
 
@@ -680,8 +729,15 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
 }
 
 BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
-  const Outline o = outline_of(spec);
+  std::shared_ptr<const SurfaceChart> chart;
+  if (const auto* file = std::get_if<SurfaceCrack>(&spec.shape))
+    chart = std::make_shared<const SurfaceChart>(read_crack_surface(spec.name, file->file), name(spec));
+  const Outline o = chart ? outline_of(*chart) : outline_of(spec);
   const double hf = spec.front_size;
+  if (chart && hf > 0.1 * chart->extent())
+    throw Error(ErrorCode::InvalidArgument, name(spec) + ": front_size " + std::to_string(hf) +
+                                                " is too large for a crack surface of extent " +
+                                                std::to_string(chart->extent()) + " (at most a tenth of it)");
   if (o.ellipse && hf > 0.5 * std::min(o.a, o.c))
     throw Error(ErrorCode::InvalidArgument, name(spec) + ": front_size " + std::to_string(hf) +
                                                 " is too large for a crack of smaller semi-axis " +
@@ -748,6 +804,56 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
       const double fr = arc[j + 1] > arc[j] ? (s - arc[j]) / (arc[j + 1] - arc[j]) : 0.0;
       const double t = tb + sweep * (j + fr) / FINE;
       front.push_back(o.at(o.c * std::cos(t), o.a * std::sin(t)));
+    }
+    front.push_back(A.p);
+  } else if (o.chart) {
+    // Along the surface's border from B to A, one way round or the other: the way whose
+    // middle lies in the body.
+    const std::vector<Vec3>& border = o.chart->border();
+    const std::size_t nb = border.size();
+    auto path = [&](bool forward) {
+      std::vector<Vec3> out{B.p};
+      if (forward) {
+        if (!(A.border == B.border && A.border_t > B.border_t))
+          for (std::size_t k = (B.border + 1) % nb;; k = (k + 1) % nb) {
+            out.push_back(border[k]);
+            if (k == A.border) break;
+          }
+      } else if (!(A.border == B.border && A.border_t < B.border_t)) {
+        for (std::size_t k = B.border;; k = (k + nb - 1) % nb) {
+          out.push_back(border[k]);
+          if (k == (A.border + 1) % nb) break;
+        }
+      }
+      out.push_back(A.p);
+      return out;
+    };
+    auto middle = [](const std::vector<Vec3>& line) {
+      double total = 0.0;
+      for (std::size_t k = 0; k + 1 < line.size(); ++k) total += geometry::distance(line[k], line[k + 1]);
+      double run = 0.0;
+      for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+        const double d = geometry::distance(line[k], line[k + 1]);
+        if (run + d >= 0.5 * total && d > 0.0) return line[k] + ((0.5 * total - run) / d) * (line[k + 1] - line[k]);
+        run += d;
+      }
+      return line.front();
+    };
+    std::vector<Vec3> line = path(true);
+    if (!inside_section(loops, o, o.x(middle(line)), o.y(middle(line)))) line = path(false);
+    if (!inside_section(loops, o, o.x(middle(line)), o.y(middle(line))))
+      throw Error(ErrorCode::InvalidArgument, name(spec) + ": neither way along its border runs through the body");
+    std::vector<double> along{0.0};
+    for (std::size_t k = 0; k + 1 < line.size(); ++k) along.push_back(along.back() + geometry::distance(line[k], line[k + 1]));
+    const int m = std::max(2, static_cast<int>(std::ceil(along.back() / hf)));
+    front.push_back(B.p);
+    std::size_t j = 0;
+    for (int k = 1; k < m; ++k) {
+      const double target = along.back() * k / m;
+      while (j + 2 < along.size() && along[j + 1] < target) ++j;
+      const double d = along[j + 1] - along[j];
+      const double fr = d > 0 ? (target - along[j]) / d : 0.0;
+      front.push_back(line[j] + fr * (line[j + 1] - line[j]));
     }
     front.push_back(A.p);
   } else {
@@ -917,6 +1023,7 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
   BrokenCrack out;
   out.origin = o.origin;
   out.normal = o.n;
+  out.chart = chart;
   std::map<CDT::Vertex_handle, Index> id;
   std::vector<Index> crack_body;
   std::vector<Index> original(ns, NO_INDEX);  // crack point of each sample
@@ -1102,9 +1209,48 @@ void MouthCutter::compact() {
 
 }  // namespace
 
+double BrokenCrack::height(const Vec3& p) const {
+  return chart ? chart->height(p) : geometry::dot(p - origin, normal);
+}
+
 bool is_surface_breaking(const CrackShape& shape) {
   return std::holds_alternative<SemiEllipticalCrack>(shape) || std::holds_alternative<QuarterEllipticalCrack>(shape) ||
          std::holds_alternative<ThroughCrack>(shape);
+}
+
+namespace {
+bool boxes_meet(const geometry::Box3& a, const geometry::Box3& b) {
+  return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y && a.min.z <= b.max.z &&
+         b.min.z <= a.max.z;
+}
+}  // namespace
+
+bool breaks_surface(const SurfaceMesh& body, const CrackSpec& spec) {
+  const auto* file = std::get_if<SurfaceCrack>(&spec.shape);
+  if (!file) return is_surface_breaking(spec.shape);
+  const CrackSurface crack = read_crack_surface(spec.name, file->file);
+  const std::vector<Vec3>& cp = crack.mesh.points;
+  geometry::Box3 crack_box;
+  for (const Vec3& p : cp) crack_box.extend(p);
+  std::vector<Index> near;
+  for (Index t = 0; t < body.nb_triangles(); ++t) {
+    geometry::Box3 b;
+    for (Index v : body.triangles[t]) b.extend(body.points[v]);
+    if (boxes_meet(b, crack_box)) near.push_back(t);
+  }
+  for (const Triangle& ct : crack.mesh.triangles) {
+    geometry::Box3 cb;
+    for (Index v : ct) cb.extend(cp[v]);
+    for (Index t : near) {
+      const Triangle& bt = body.triangles[t];
+      geometry::Box3 b;
+      for (Index v : bt) b.extend(body.points[v]);
+      if (boxes_meet(b, cb) && geometry::triangle_triangle_intersect(cp[ct[0]], cp[ct[1]], cp[ct[2]], body.points[bt[0]],
+                                                                  body.points[bt[1]], body.points[bt[2]]))
+        return true;
+    }
+  }
+  return false;
 }
 
 std::vector<BrokenCrack> cut_mouths(SurfaceMesh& body, const std::vector<CrackSpec>& specs,

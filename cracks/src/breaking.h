@@ -2,6 +2,7 @@
 // their outlines clipped by the body and their mouths cut into the body's triangulation.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "crackmesh/cracks/insert.h"
@@ -9,8 +10,14 @@
 
 namespace crackmesh::cracks::detail {
 
-// True for the shapes cut_mouths handles.
+class SurfaceChart;
+
+// True for the planar shapes that always break the surface (semi- and quarter-elliptical,
+// through).
 bool is_surface_breaking(const CrackShape& shape);
+// True for the cracks cut_mouths handles in `body`: the shapes above, and a crack surface
+// from a file that meets the body's surface (it is read to see).
+bool breaks_surface(const geometry::SurfaceMesh& body, const CrackSpec& spec);
 
 // A surface-breaking crack after its mouth is cut: its surface (normal = the crack
 // normal), which of its points are body points (the mouth and the two ends of the front),
@@ -20,7 +27,10 @@ struct BrokenCrack {
   std::vector<geometry::Triangle> triangles;
   std::vector<geometry::Index> body_id;  // per point: the body point it is, or NO_INDEX
   std::vector<geometry::Index> front;    // crack point ids
-  Vec3 origin, normal;                   // the crack plane
+  Vec3 origin, normal;                   // the crack plane (a surface's mean plane)
+  std::shared_ptr<const SurfaceChart> chart;  // a crack surface from a file, else null
+  // Signed height of p over the crack (its plane, or its surface), along `normal`.
+  double height(const Vec3& p) const;
 };
 
 // For each spec (surface-breaking shapes only), in order: clips the crack's outline (the

@@ -56,7 +56,11 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& input_body, const s
                                 const CrackMeshParams& params, const surface::CadModel* cad) {
   // Surface-breaking cracks first: their mouths change the body's triangulation.
   std::vector<CrackSpec> breaking, specs;
-  for (const CrackSpec& spec : all_specs) (detail::is_surface_breaking(spec.shape) ? breaking : specs).push_back(spec);
+  std::vector<char> breaks;
+  for (const CrackSpec& spec : all_specs) {
+    breaks.push_back(detail::breaks_surface(input_body, spec));
+    (breaks.back() ? breaking : specs).push_back(spec);
+  }
   geometry::SurfaceMesh body = input_body;
   if (body.patch.empty()) body.patch.assign(body.triangles.size(), 0);
   const std::vector<detail::BrokenCrack> broken = detail::cut_mouths(body, breaking, params, cad);
@@ -112,8 +116,9 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& input_body, const s
   std::vector<Placed> placed;
   {
     std::size_t e = 0, k = 0;
-    for (const CrackSpec& spec : all_specs) {
-      if (detail::is_surface_breaking(spec.shape)) {
+    for (std::size_t i = 0; i < all_specs.size(); ++i) {
+      const CrackSpec& spec = all_specs[i];
+      if (breaks[i]) {
         const detail::BrokenCrack& c = broken[k++];
         placed.push_back({&spec, &c.points, &c.triangles, &c.body_id, &c.front, false});
       } else {
@@ -191,7 +196,7 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& input_body, const s
         Triangle& f = s.triangles[t];
         if (!(mouth[f[0]] || mouth[f[1]] || mouth[f[2]])) continue;
         const Vec3 centre = (s.points[f[0]] + s.points[f[1]] + s.points[f[2]]) / 3.0;
-        if (geometry::dot(centre - b.origin, b.normal) >= 0.0) continue;
+        if (b.height(centre) >= 0.0) continue;
         for (Index& v : f)
           if (mouth[v]) v = out.twin[v];
       }

@@ -353,6 +353,100 @@ TEST(CrackInsert, CurvedCrackFromAFileMeshesAndOpens) {
   EXPECT_GT(geometry::quality_stats(mesh).alpha_min, 0.1);
 }
 
+namespace {
+// A curved crack surface with an elliptical border: over the disk (y, z) of semi-axes c (y)
+// and a (z) about (y0, z0), at x = x0 + bend (y - y0)^2; polar grid of `rings` rings and
+// `sectors` sectors, as OBJ, wound with its normal toward -x.
+std::string bent_ellipse_obj(double x0, double bend, double y0, double z0, double c, double a, int rings,
+                             int sectors) {
+  std::string s;
+  auto vertex = [&](double y, double z) {
+    s += "v " + std::to_string(x0 + bend * (y - y0) * (y - y0)) + " " + std::to_string(y) + " " + std::to_string(z) +
+         "\n";
+  };
+  vertex(y0, z0);
+  for (int r = 1; r <= rings; ++r)
+    for (int k = 0; k < sectors; ++k) {
+      const double t = 2.0 * M_PI * k / sectors, f = static_cast<double>(r) / rings;
+      vertex(y0 + c * f * std::cos(t), z0 + a * f * std::sin(t));
+    }
+  auto id = [&](int r, int k) { return std::to_string(r == 0 ? 1 : 2 + (r - 1) * sectors + (k % sectors)); };
+  for (int k = 0; k < sectors; ++k) s += "f 1 " + id(1, k + 1) + " " + id(1, k) + "\n";
+  for (int r = 1; r < rings; ++r)
+    for (int k = 0; k < sectors; ++k) {
+      s += "f " + id(r, k) + " " + id(r, k + 1) + " " + id(r + 1, k + 1) + "\n";
+      s += "f " + id(r, k) + " " + id(r + 1, k + 1) + " " + id(r + 1, k) + "\n";
+    }
+  return s;
+}
+}  // namespace
+
+TEST(CrackInsert, CurvedSurfaceBreakingCrackFromAFile) {
+  // Half of the surface sticks out of the plate's top face z = 1: a curved semi-elliptical
+  // crack, depth 0.3, half length 0.4, read from a file.
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "crackmesh_bent_crack.obj";
+  {
+    std::ofstream out(file);
+    out << bent_ellipse_obj(1.03, 0.3, 0.5, 1.0, 0.4, 0.3, 12, 96);
+  }
+  const geometry::SurfaceMesh plate = samples::box_surface({2, 1, 1}, 20, 10, 10);
+  const CrackSpec spec{"bent", cracks::SurfaceCrack{file.string()}, 0.03};
+  const geometry::CrackedSurface cs = cracks::insert(plate, {spec}, {0.3, 0.1});
+  ASSERT_EQ(cs.fronts.size(), 1u);
+  EXPECT_FALSE(cs.fronts[0].closed);
+  const auto& f = cs.fronts[0].points;
+  const auto& P = cs.surface.points;
+  auto on_surface = [](const geometry::Vec3& p) { return p.x - (1.03 + 0.3 * (p.y - 0.5) * (p.y - 0.5)); };
+  // The front follows the lower half of the border (its chords sag by 1 - cos(pi / 96)).
+  for (geometry::Index v : f) {
+    const double u = (P[v].y - 0.5) / 0.4, w = (P[v].z - 1.0) / 0.3;
+    EXPECT_NEAR(std::sqrt(u * u + w * w), 1.0, 1e-3);
+    EXPECT_NEAR(on_surface(P[v]), 0.0, 1e-3);
+    EXPECT_LE(P[v].z, 1.0);
+  }
+  EXPECT_EQ(P[f.front()].z, 1.0);
+  EXPECT_EQ(P[f.back()].z, 1.0);
+  EXPECT_NEAR(std::min(P[f.front()].y, P[f.back()].y), 0.1, 1e-3);
+  EXPECT_NEAR(std::max(P[f.front()].y, P[f.back()].y), 0.9, 1e-3);
+  // Every crack point lies on the surface; the mouth's on the top face.
+  std::size_t mouth = 0;
+  for (std::size_t t = 0; t < cs.surface.triangles.size(); ++t)
+    if (cs.side[t] != 0)
+      for (geometry::Index v : cs.surface.triangles[t]) {
+        EXPECT_NEAR(on_surface(P[v]), 0.0, 2e-3) << "point " << v;
+        EXPECT_LE(P[v].z, 1.0);
+      }
+  for (std::size_t v = 0; v < cs.twin.size(); ++v) mouth += cs.twin[v] != geometry::NO_INDEX && P[v].z == 1.0;
+  EXPECT_GE(mouth, 2u * 10u);
+  const BrokenFigures b = expect_broken(plate, spec, 0.1);
+  std::filesystem::remove(file);
+  // Half the border's perimeter (1.11) at 0.03: at least 37 front edges.
+  EXPECT_GE(b.front_points, 38u);
+  EXPECT_LE(b.front_points, 80u);
+  EXPECT_GE(b.mouth_points, 10u);
+  EXPECT_GT(b.alpha_min, 0.2);
+  EXPECT_GT(b.alpha_mean, 0.78);
+}
+
+TEST(CrackInsert, SurfaceBreakingCrackSurfaceMustBeAHeightField) {
+  // Bent so much that its sides turn about 83 degrees from its mean plane.
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "crackmesh_steep_crack.obj";
+  {
+    std::ofstream out(file);
+    out << bent_ellipse_obj(1.0, 10.0, 0.5, 1.0, 0.4, 0.3, 12, 96);
+  }
+  const geometry::SurfaceMesh plate = samples::box_surface({2, 1, 1}, 20, 10, 10);
+  std::string message = "no error";
+  try {
+    cracks::insert(plate, {{"steep", cracks::SurfaceCrack{file.string()}, 0.03}}, {0.3, 0.1});
+  } catch (const geometry::Error& e) {
+    message = e.what();
+  }
+  std::filesystem::remove(file);
+  EXPECT_EQ(message.rfind("crack steep: its surface is not a height field over its mean plane (triangle ", 0), 0u)
+      << message;
+}
+
 TEST(CrackInsert, BadCrackSurfacesAreRefused) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
   const geometry::SurfaceMesh block = samples::box_surface({4, 4, 4}, 8, 8, 8);

@@ -38,7 +38,8 @@ CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params);
 // - embedded ones (penny, ellipse, surface): each crack's triangles twice (upper side with
 //   the original points, lower side with twins, wound against each other), front points
 //   shared, the front a closed loop;
-// - surface-breaking ones (semi_ellipse, quarter_ellipse, through): the outline clipped to
+// - surface-breaking ones (semi_ellipse, quarter_ellipse, through, and a surface from a file
+//   that meets the body's surface, seen over its mean plane): the outline clipped to
 //   the body, its mouth (where it meets the body's surface) cut into the body's triangles,
 //   which are re-triangulated around it graded toward the front; the mouth's points are
 //   twinned like the crack's, so the mouth opens, and the body's triangles below the crack
