@@ -257,6 +257,15 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   const Index tv[4] = {a, b, c, p};
   if (has_cracks_ && !on_crack_sides(tv)) return false;
   const Index ctv[4] = {canon(a), canon(b), canon(c), canon(p)};
+  // A new face of three crack points must be one the tet closes: any other lies along the
+  // crack and leaves a sliver between itself and the crack's faces that only a flat tet of
+  // crack points could fill. Such a face clears the crack's faces where a crack is curved
+  // (in its hollows), and where rounding puts a point a hair off a planar crack (a front
+  // point 1e-16 off the plane), so the crossing tests alone do not refuse it.
+  int must_close = 0;
+  if (has_cracks_ && on_crack(p))
+    for (int i = 0; i < 3; ++i)
+      if (on_crack(fresh[i][0]) && on_crack(fresh[i][1]) && on_crack(fresh[i][2])) must_close |= 1 << i;
   for (const NearFace& f : near_faces_) {
     if (f.id == base || !f.box.overlaps(fbox)) continue;
     // Only a face through p can be one the tet closes (all three new faces hold p).
@@ -269,6 +278,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     if (closing >= 0) {
       // A face the tet would close: the tet must lie on its open side.
       if (geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[opposite[closing]]) <= 0) return false;
+      must_close &= ~(1 << closing);
       continue;
     }
     // Quick accept: a plane of the tet with every vertex of f that is not a tet vertex
@@ -312,6 +322,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       if (geometry::triangles_cross(P, ct, other)) return false;
     }
   }
+  if (must_close != 0) return false;
   for (const Index q : near_points_) {
     if (q == a || q == b || q == c || q == p) continue;
     if (has_cracks_) {

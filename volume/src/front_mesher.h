@@ -106,6 +106,7 @@ class FrontMesher {
   Index canon(Index v) const { return v < static_cast<Index>(canon_.size()) ? canon_[v] : v; }
   Triangle canon(const Triangle& t) const { return {canon(t[0]), canon(t[1]), canon(t[2])}; }
   int side(Index v) const { return v < static_cast<Index>(point_side_.size()) ? point_side_[v] : 0; }
+  bool on_crack(Index v) const { return v < static_cast<Index>(on_crack_.size()) && on_crack_[v]; }
   void wake_gathered();
 
   // ---- Phases (advancing_front.cpp) ----
