@@ -4,12 +4,14 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "crack_frame.h"
 #include "crackmesh/cracks/insert.h"
 #include "crackmesh/geometry/error.h"
 #include "mesh_2d.h"
+#include "surface_chart.h"
 #include "surface_crack.h"
 
 namespace crackmesh::cracks {
@@ -40,6 +42,119 @@ std::vector<Point2> sample_ellipse(double a, double c, double spacing) {
   return out;
 }
 
+// The border of a crack surface resampled at `spacing`: its corners (turning by more than
+// 30 degrees in the chart's plane) kept, the pieces between them split evenly by length
+// into edges no longer than `spacing`.
+std::vector<Vec3> sample_border(const detail::SurfaceChart& chart, double spacing) {
+  const std::vector<Vec3>& b = chart.border();
+  const std::size_t n = b.size();
+  std::vector<std::size_t> corners;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 &p = b[(k + n - 1) % n], &q = b[k], &r = b[(k + 1) % n];
+    const double ux = chart.x(q) - chart.x(p), uy = chart.y(q) - chart.y(p);
+    const double vx = chart.x(r) - chart.x(q), vy = chart.y(r) - chart.y(q);
+    const double turn = std::atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+    if (std::fabs(turn) > 30.0 * M_PI / 180.0) corners.push_back(k);
+  }
+  const bool smooth = corners.empty();
+  if (smooth) corners.push_back(0);
+  std::vector<Vec3> out;
+  for (std::size_t c = 0; c < corners.size(); ++c) {
+    // The piece from this corner to the next (all the way round when there is one).
+    std::vector<Vec3> piece{b[corners[c]]};
+    const std::size_t end = corners[(c + 1) % corners.size()];
+    for (std::size_t k = (corners[c] + 1) % n;; k = (k + 1) % n) {
+      piece.push_back(b[k]);
+      if (k == end) break;
+    }
+    std::vector<double> along{0.0};
+    for (std::size_t k = 0; k + 1 < piece.size(); ++k)
+      along.push_back(along.back() + geometry::distance(piece[k], piece[k + 1]));
+    // No edge longer than the spacing (but for rounding).
+    const int m = std::max(smooth ? 8 : 1, static_cast<int>(std::ceil(along.back() / spacing * (1.0 - 1e-9))));
+    out.push_back(piece.front());
+    std::size_t j = 0;
+    for (int k = 1; k < m; ++k) {
+      const double target = along.back() * k / m;
+      while (j + 2 < along.size() && along[j + 1] < target) ++j;
+      const double d = along[j + 1] - along[j];
+      out.push_back(piece[j] + (d > 0 ? (target - along[j]) / d : 0.0) * (piece[j + 1] - piece[j]));
+    }
+  }
+  return out;
+}
+
+// A crack surface from a file meshed again over its mean plane: the border resampled at
+// front_size, the inside graded from it, every point lifted back onto the surface.
+CrackSurface remesh_surface(const CrackSpec& spec, const detail::SurfaceChart& chart, const CrackMeshParams& params) {
+  using geometry::Error;
+  using geometry::ErrorCode;
+  const double hf = spec.front_size, far = std::max(hf, params.far_size);
+  if (hf > 0.1 * chart.extent())
+    throw Error(ErrorCode::InvalidArgument, "crack " + spec.name + ": front_size " + std::to_string(hf) +
+                                                " is too large for a crack surface of extent " +
+                                                std::to_string(chart.extent()) + " (at most a tenth of it)");
+  const std::vector<Vec3> ring = sample_border(chart, hf);
+  auto size = [&](const Point2& p) {
+    const double inward = std::max(0.0, -chart.signed_distance(CGAL::to_double(p.x()), CGAL::to_double(p.y())));
+    return std::min(far, hf + params.growth * inward);
+  };
+  CDT cdt;
+  for (const bool keep_front : {true, false}) {
+    cdt.clear();
+    std::vector<CDT::Vertex_handle> handles;
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      handles.push_back(cdt.insert(Point2(chart.x(ring[k]), chart.y(ring[k]))));
+      if (handles.back()->info().id != geometry::NO_INDEX)
+        throw Error(ErrorCode::MeshingFailed, "crack " + spec.name + ": two points of its border coincide");
+      handles.back()->info().id = static_cast<geometry::Index>(k);
+      handles.back()->info().keep = keep_front;
+    }
+    for (std::size_t k = 0; k < handles.size(); ++k)
+      cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
+    const GradedCriteria::ChordFn any_chord = [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; };
+    const GradedCriteria criteria(cdt, size, any_chord);
+    if (!keep_front) {
+      CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, criteria);
+      mesher.refine_mesh();
+      break;
+    }
+    detail::refine_keeping(cdt, criteria, {});
+    if (!detail::leaves_chord(cdt, any_chord)) break;
+  }
+  CrackSurface out;
+  std::map<CDT::Vertex_handle, geometry::Index> id;
+  auto point_id = [&](CDT::Vertex_handle v) {
+    auto [it, fresh] = id.try_emplace(v, out.mesh.nb_points());
+    if (fresh) {
+      const geometry::Index sample = v->info().id;
+      out.mesh.points.push_back(sample != geometry::NO_INDEX
+                                    ? ring[sample]
+                                    : chart.at(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())));
+    }
+    return it->second;
+  };
+  std::map<geometry::Index, geometry::Index> next;  // along the front, inside on the left
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    const geometry::Index v0 = point_id(f->vertex(0)), v1 = point_id(f->vertex(1)), v2 = point_id(f->vertex(2));
+    out.mesh.triangles.push_back({v0, v1, v2});
+    out.mesh.patch.push_back(0);
+    const geometry::Index ids[3] = {v0, v1, v2};
+    for (int i = 0; i < 3; ++i)
+      if (f->is_constrained(i)) next[ids[CDT::ccw(i)]] = ids[CDT::cw(i)];
+  }
+  geometry::Index start = next.begin()->first, v = start;
+  do {
+    out.front.points.push_back(v);
+    v = next.at(v);
+  } while (v != start && out.front.points.size() <= next.size());
+  if (out.front.points.size() != next.size())
+    throw Error(ErrorCode::MeshingFailed, "crack " + spec.name + ": its front is not one loop");
+  out.front.closed = true;
+  return out;
+}
+
 }  // namespace
 
 CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params) {
@@ -49,7 +164,17 @@ CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params) {
   if (!problems.empty()) throw Error(ErrorCode::InvalidArgument, problems.front());
   if (!(std::isfinite(params.growth) && params.growth > 0) || !(std::isfinite(params.far_size) && params.far_size > 0))
     throw Error(ErrorCode::InvalidArgument, "crack " + spec.name + ": growth and far size must be positive");
-  if (const auto* file = std::get_if<SurfaceCrack>(&spec.shape)) return read_crack_surface(spec.name, file->file);
+  if (const auto* file = std::get_if<SurfaceCrack>(&spec.shape)) {
+    CrackSurface given = read_crack_surface(spec.name, file->file);
+    // A surface that is not a height field over its mean plane is used as given.
+    std::optional<detail::SurfaceChart> chart;
+    try {
+      chart.emplace(given, "crack " + spec.name);
+    } catch (const Error&) {
+      return given;
+    }
+    return remesh_surface(spec, *chart, params);
+  }
   const std::optional<PlanarFrame> frame = planar_frame(spec);
   if (!frame)
     throw Error(ErrorCode::UnsupportedFormat, "crack " + spec.name + ": inserting a " + type_name(spec.shape) +

@@ -486,7 +486,7 @@ TEST(Pipeline, CurvedCracksFromFiles) {
   // A bent semi-elliptical crack surface, half of it above the plate's top face, then a bent
   // embedded one: the front must never build on a face of crack points lying along a curved
   // crack (it once did, leaving slivers only flat tets of crack points could fill: the
-  // front stuck on both of these).
+  // front stuck on the first).
   test::TempDir dir;
   test::write_text(dir / "breaking.obj", bent_crack(50, 0.02, 50, 10, 5, 3.9, 16, 128));
   test::write_text(dir / "embedded.obj", bent_crack(50, 0.05, 50, 5, 4, 3, 8, 48));
@@ -506,9 +506,10 @@ TEST(Pipeline, CurvedCracksFromFiles) {
                         "outputs: [out/e.msh]\n");
   ASSERT_EQ(embedded.cracks.size(), 1u);
   EXPECT_TRUE(embedded.cracks[0].closed);
-  EXPECT_EQ(embedded.cracks[0].front_points, 48);  // used as given
+  EXPECT_GE(embedded.cracks[0].front_points, 111);  // meshed again: the border, 22.1 long, at 0.2
+  EXPECT_LE(embedded.cracks[0].front_edge_max, 0.2 + 1e-9);
   EXPECT_EQ(embedded.improved.alpha_below_01, 0);
-  EXPECT_GT(embedded.improved.alpha_min, 0.15);  // its own 7.5-degree triangles at the centre limit it
+  EXPECT_GT(embedded.improved.alpha_min, 0.25);
 }
 
 TEST(Pipeline, ThroughCrackInACompactTensionSpecimen) {

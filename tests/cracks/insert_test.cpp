@@ -344,7 +344,33 @@ TEST(CrackInsert, CurvedCrackFromAFileMeshesAndOpens) {
   const geometry::CrackedSurface cs = cracks::insert(block, {spec}, {0.3, 0.25});
   std::filesystem::remove(file);
   ASSERT_EQ(cs.fronts.size(), 1u);
-  EXPECT_EQ(cs.fronts[0].points.size(), 2u * (24 + 12));  // the grid's border, corners split off by no chord
+  // Meshed again over its mean plane: the border, 2.09 by 0.6 with four corners, at 0.05;
+  // every point on the surface (the file's facets sag from the cylinder by 5e-4 at most).
+  const auto& f = cs.fronts[0].points;
+  const auto& P = cs.surface.points;
+  EXPECT_EQ(f.size(), 2u * (42 + 12));
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const double len = geometry::distance(P[f[k]], P[f[(k + 1) % f.size()]]);
+    EXPECT_GT(len, 0.045);
+    EXPECT_LT(len, 0.0505);
+  }
+  int corners = 0;
+  for (geometry::Index v : f) corners += std::fabs(P[v].z - 2.0) > 0.3 - 1e-5 &&
+                                         std::fabs(std::atan2(P[v].y - 2.0, P[v].x)) > M_PI / 6 - 1e-5;
+  EXPECT_EQ(corners, 4);
+  double longest = 0.0;
+  for (std::size_t t = 0; t < cs.surface.triangles.size(); ++t) {
+    if (cs.side[t] <= 0) continue;
+    const auto& tri = cs.surface.triangles[t];
+    for (int i = 0; i < 3; ++i) {
+      const geometry::Vec3& p = P[tri[i]];
+      const double r = std::hypot(p.x, p.y - 2.0);
+      EXPECT_LE(r, 2.0 + 2e-6);  // the file has six decimals
+      EXPECT_GE(r, 2.0 - 5e-4);
+      longest = std::max(longest, geometry::distance(p, P[tri[(i + 1) % 3]]));
+    }
+  }
+  EXPECT_GT(longest, 0.09);  // graded: growing from 0.05 at the front to 0.14 in the middle
   geometry::TetMesh mesh = volume::generate(cs);
   expect_opens(mesh, cs);
   improve_cracked(mesh, cs);

@@ -26,8 +26,12 @@ struct CrackSurface {
 // Delaunay refinement: the front sampled at the spec's front_size, sizes growing by
 // `growth` per unit distance inward up to `far_size`, angles of at least 20 degrees, no
 // edge joining two front points other than the front's own. A SurfaceCrack is read from
-// its file as it is (an open, manifold, consistently oriented surface with one border
-// loop, its normal side the upper side; edges joining two border points are split).
+// its file (an open, manifold, consistently oriented surface with one border loop, its
+// normal side the upper side) and meshed again the same way over its mean plane: its border
+// (the front) resampled at front_size with its corners (turns over 30 degrees) kept, every
+// point lifted back onto the file's surface; a surface that is no height field over its
+// mean plane (a triangle turning more than 78 degrees from it) is used as it is (edges
+// joining two border points split).
 // Throws geometry::Error: InvalidArgument for an invalid spec (check()) or parameters,
 // InvalidMesh (naming the file) for a crack surface that is not as above,
 // UnsupportedFormat for a crack type that this version cannot insert yet.
