@@ -1,5 +1,7 @@
 // Writes a procedural sample surface: make_surface KIND OUT [resolution]
-//   KIND: box, sphere, torus, cube_void, hollow_sphere, two_boxes, plate, graded
+//   KIND: box, sphere, torus, cube_void, hollow_sphere, two_boxes, plate, graded (closed), or
+//   bent_crack (an open crack surface: samples/cracks/bent_semi_ellipse.obj is
+//   `make_surface bent_crack samples/cracks/bent_semi_ellipse.obj 16`)
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -12,7 +14,8 @@ using namespace crackmesh;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: make_surface box|sphere|torus|cube_void|hollow_sphere|two_boxes|plate|graded OUT [resolution]\n";
+    std::cerr << "usage: make_surface box|sphere|torus|cube_void|hollow_sphere|two_boxes|plate|graded|bent_crack OUT "
+                 "[resolution]\n";
     return 2;
   }
   const std::string kind = argv[1];
@@ -43,6 +46,9 @@ int main(int argc, char** argv) {
     s = samples::box_surface({20, 20, 1}, 20 * n / 4, 20 * n / 4, std::max(1, n / 4));
   } else if (kind == "graded") {
     s = samples::box_surface({1, 1, 1}, n, n, n, 100.0);
+  } else if (kind == "bent_crack") {
+    // For a 100 x 100 x 10 plate: centred on its top face, 3.9 deep, 10 long, bent by 0.5.
+    s = samples::bent_ellipse_crack(50, 0.02, 50, 10, 5, 3.9, n, 8 * n);
   } else {
     std::cerr << "make_surface: unknown kind " << kind << '\n';
     return 2;

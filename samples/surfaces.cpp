@@ -213,6 +213,27 @@ SurfaceMesh cylinder_surface(const Vec3& base, const Vec3& axis_in, double radiu
   return m;
 }
 
+SurfaceMesh bent_ellipse_crack(double x0, double bend, double y0, double z0, double c, double a, int rings,
+                               int sectors) {
+  SurfaceMesh m;
+  auto vertex = [&](double y, double z) { m.points.push_back({x0 + bend * (y - y0) * (y - y0), y, z}); };
+  vertex(y0, z0);
+  for (int r = 1; r <= rings; ++r)
+    for (int k = 0; k < sectors; ++k) {
+      const double t = 2.0 * M_PI * k / sectors, f = static_cast<double>(r) / rings;
+      vertex(y0 + c * f * std::cos(t), z0 + a * f * std::sin(t));
+    }
+  auto id = [&](int r, int k) { return r == 0 ? Index{0} : static_cast<Index>(1 + (r - 1) * sectors + k % sectors); };
+  for (int k = 0; k < sectors; ++k) m.triangles.push_back({0, id(1, k + 1), id(1, k)});
+  for (int r = 1; r < rings; ++r)
+    for (int k = 0; k < sectors; ++k) {
+      m.triangles.push_back({id(r, k), id(r, k + 1), id(r + 1, k + 1)});
+      m.triangles.push_back({id(r, k), id(r + 1, k + 1), id(r + 1, k)});
+    }
+  m.patch.assign(m.triangles.size(), 0);
+  return m;
+}
+
 void flip(SurfaceMesh& mesh) {
   for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
 }

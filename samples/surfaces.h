@@ -26,6 +26,12 @@ geometry::SurfaceMesh torus_surface(double R, double r, int nu, int nv);
 geometry::SurfaceMesh cylinder_surface(const geometry::Vec3& base, const geometry::Vec3& axis, double radius,
                                        double length, int n);
 
+// An open, curved crack surface with an elliptical border: over the disk of semi-axes c
+// (along y) and a (along z) about (y0, z0), at x = x0 + bend (y - y0)^2; a polar grid of
+// `rings` rings and `sectors` sectors, wound with its normal toward -x. Patch 0.
+geometry::SurfaceMesh bent_ellipse_crack(double x0, double bend, double y0, double z0, double c, double a, int rings,
+                                         int sectors);
+
 // Reverses every triangle (a solid's surface becomes a void's).
 void flip(geometry::SurfaceMesh& mesh);
 

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -14,6 +13,7 @@
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/volume/validate.h"
 #include "pipeline.h"
+#include "surfaces.h"
 #include "test_support.h"
 
 namespace crackmesh {
@@ -376,9 +376,10 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
     }
   }
   // The five: penny in a cube, semi-elliptical in a plate, corner crack at a bolt
-  // hole (the demo), gear tooth root, CT specimen.
+  // hole (the demo), gear tooth root, CT specimen; and a curved crack surface from a file.
   EXPECT_EQ(cracked,
-            (std::set<std::string>{"ct_specimen", "demo", "gear_root_crack", "penny_cube", "semi_elliptical_plate"}));
+            (std::set<std::string>{"bent_surface_crack", "ct_specimen", "demo", "gear_root_crack", "penny_cube",
+                                   "semi_elliptical_plate"}));
 }
 
 }  // namespace
@@ -458,38 +459,14 @@ TEST(Pipeline, SemiEllipticalCrackScenario) {
   EXPECT_GE(doubled, 10);
 }
 
-// A bent elliptical crack surface as OBJ: over the disk (y, z) of semi-axes c (y) and a (z)
-// about (y0, z0), at x = x0 + bend (y - y0)^2 (a polar grid).
-std::string bent_crack(double x0, double bend, double y0, double z0, double c, double a, int rings, int sectors) {
-  std::string s;
-  auto vertex = [&](double y, double z) {
-    char line[96];
-    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", x0 + bend * (y - y0) * (y - y0), y, z);
-    s += line;
-  };
-  vertex(y0, z0);
-  for (int r = 1; r <= rings; ++r)
-    for (int k = 0; k < sectors; ++k) {
-      const double t = 2.0 * M_PI * k / sectors, f = static_cast<double>(r) / rings;
-      vertex(y0 + c * f * std::cos(t), z0 + a * f * std::sin(t));
-    }
-  auto id = [&](int r, int k) { return std::to_string(r == 0 ? 1 : 2 + (r - 1) * sectors + (k % sectors)); };
-  for (int k = 0; k < sectors; ++k) s += "f 1 " + id(1, k + 1) + " " + id(1, k) + "\n";
-  for (int r = 1; r < rings; ++r)
-    for (int k = 0; k < sectors; ++k)
-      s += "f " + id(r, k) + " " + id(r, k + 1) + " " + id(r + 1, k + 1) + "\nf " + id(r, k) + " " + id(r + 1, k + 1) +
-           " " + id(r + 1, k) + "\n";
-  return s;
-}
-
 TEST(Pipeline, CurvedCracksFromFiles) {
   // A bent semi-elliptical crack surface, half of it above the plate's top face, then a bent
   // embedded one: the front must never build on a face of crack points lying along a curved
   // crack (it once did, leaving slivers only flat tets of crack points could fill: the
   // front stuck on the first).
   test::TempDir dir;
-  test::write_text(dir / "breaking.obj", bent_crack(50, 0.02, 50, 10, 5, 3.9, 16, 128));
-  test::write_text(dir / "embedded.obj", bent_crack(50, 0.05, 50, 5, 4, 3, 8, 48));
+  geometry::write_surface(samples::bent_ellipse_crack(50, 0.02, 50, 10, 5, 3.9, 16, 128), dir / "breaking.obj");
+  geometry::write_surface(samples::bent_ellipse_crack(50, 0.05, 50, 5, 4, 3, 8, 48), dir / "embedded.obj");
   const std::string plate = "model: {primitive: plate, size: [100, 100, 10]}\nmesh: {size: 4}\n";
   const app::RunSummary breaking =
       run_yaml(dir, plate + "cracks: [{name: bent, type: surface, file: breaking.obj, front_size: 0.2}]\n" +

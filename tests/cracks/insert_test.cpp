@@ -11,6 +11,7 @@
 #include <set>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/quality.h"
 #include "crackmesh/surface/cad.h"
 #include "crackmesh/volume/improve.h"
@@ -379,42 +380,11 @@ TEST(CrackInsert, CurvedCrackFromAFileMeshesAndOpens) {
   EXPECT_GT(geometry::quality_stats(mesh).alpha_min, 0.1);
 }
 
-namespace {
-// A curved crack surface with an elliptical border: over the disk (y, z) of semi-axes c (y)
-// and a (z) about (y0, z0), at x = x0 + bend (y - y0)^2; polar grid of `rings` rings and
-// `sectors` sectors, as OBJ, wound with its normal toward -x.
-std::string bent_ellipse_obj(double x0, double bend, double y0, double z0, double c, double a, int rings,
-                             int sectors) {
-  std::string s;
-  auto vertex = [&](double y, double z) {
-    s += "v " + std::to_string(x0 + bend * (y - y0) * (y - y0)) + " " + std::to_string(y) + " " + std::to_string(z) +
-         "\n";
-  };
-  vertex(y0, z0);
-  for (int r = 1; r <= rings; ++r)
-    for (int k = 0; k < sectors; ++k) {
-      const double t = 2.0 * M_PI * k / sectors, f = static_cast<double>(r) / rings;
-      vertex(y0 + c * f * std::cos(t), z0 + a * f * std::sin(t));
-    }
-  auto id = [&](int r, int k) { return std::to_string(r == 0 ? 1 : 2 + (r - 1) * sectors + (k % sectors)); };
-  for (int k = 0; k < sectors; ++k) s += "f 1 " + id(1, k + 1) + " " + id(1, k) + "\n";
-  for (int r = 1; r < rings; ++r)
-    for (int k = 0; k < sectors; ++k) {
-      s += "f " + id(r, k) + " " + id(r, k + 1) + " " + id(r + 1, k + 1) + "\n";
-      s += "f " + id(r, k) + " " + id(r + 1, k + 1) + " " + id(r + 1, k) + "\n";
-    }
-  return s;
-}
-}  // namespace
-
 TEST(CrackInsert, CurvedSurfaceBreakingCrackFromAFile) {
   // Half of the surface sticks out of the plate's top face z = 1: a curved semi-elliptical
   // crack, depth 0.3, half length 0.4, read from a file.
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "crackmesh_bent_crack.obj";
-  {
-    std::ofstream out(file);
-    out << bent_ellipse_obj(1.03, 0.3, 0.5, 1.0, 0.4, 0.3, 12, 96);
-  }
+  geometry::write_surface(samples::bent_ellipse_crack(1.03, 0.3, 0.5, 1.0, 0.4, 0.3, 12, 96), file);
   const geometry::SurfaceMesh plate = samples::box_surface({2, 1, 1}, 20, 10, 10);
   const CrackSpec spec{"bent", cracks::SurfaceCrack{file.string()}, 0.03};
   const geometry::CrackedSurface cs = cracks::insert(plate, {spec}, {0.3, 0.1});
@@ -457,10 +427,7 @@ TEST(CrackInsert, CurvedSurfaceBreakingCrackFromAFile) {
 TEST(CrackInsert, SurfaceBreakingCrackSurfaceMustBeAHeightField) {
   // Bent so much that its sides turn about 83 degrees from its mean plane.
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "crackmesh_steep_crack.obj";
-  {
-    std::ofstream out(file);
-    out << bent_ellipse_obj(1.0, 10.0, 0.5, 1.0, 0.4, 0.3, 12, 96);
-  }
+  geometry::write_surface(samples::bent_ellipse_crack(1.0, 10.0, 0.5, 1.0, 0.4, 0.3, 12, 96), file);
   const geometry::SurfaceMesh plate = samples::box_surface({2, 1, 1}, 20, 10, 10);
   std::string message = "no error";
   try {
