@@ -289,8 +289,59 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
     ratios.push_back(mean_edge / leaf_edge);
     leaf_of_face.push_back({cell, mean_edge});
   }
-  // Step b: no cell larger than the largest boundary cell (cells outside the boundary's
-  // bounding box hold no element and stay as they are).
+  // Step b: no cell larger than the largest boundary cell, in the material. Cells outside
+  // the boundary's bounding box, and leaves outside the boundary, hold no element and stay
+  // as they are: those reached from the root's faces without crossing a leaf that meets a
+  // boundary triangle's box (such leaves wall the surface in: every leaf the surface passes
+  // through meets the box of a triangle through it).
+  std::vector<char> outside(m.cells.size(), 0);
+  {
+    std::vector<char> wall(m.cells.size(), 0);
+    std::vector<Located> stack;
+    for (const auto& t : boundary.triangles) {
+      geometry::Box3 tb;
+      for (auto v : t) tb.extend(P[v]);
+      const std::int64_t lo[3] = {m.to_int(tb.min.x, m.origin.x) - 1, m.to_int(tb.min.y, m.origin.y) - 1,
+                                  m.to_int(tb.min.z, m.origin.z) - 1};
+      const std::int64_t hi[3] = {m.to_int(tb.max.x, m.origin.x) + 1, m.to_int(tb.max.y, m.origin.y) + 1,
+                                  m.to_int(tb.max.z, m.origin.z) + 1};
+      stack.assign(1, Located{0, 0, 0, 0});
+      while (!stack.empty()) {
+        const Located at = stack.back();
+        stack.pop_back();
+        const std::int64_t size = std::int64_t{1} << (DEPTH - m.cells[at.cell].level);
+        if (at.ix > hi[0] || at.ix + size < lo[0] || at.iy > hi[1] || at.iy + size < lo[1] || at.iz > hi[2] ||
+            at.iz + size < lo[2])
+          continue;
+        if (m.cells[at.cell].child < 0)
+          wall[at.cell] = 1;
+        else
+          Impl::push_children(m.cells, at, stack);
+      }
+    }
+    const Impl::LeafGraph graph = m.leaf_graph();
+    std::vector<std::int32_t> front;
+    for (std::size_t k = 0; k < graph.leaves.size(); ++k) {
+      const Located& at = graph.leaves[k];
+      const std::int64_t size = std::int64_t{1} << (DEPTH - m.cells[at.cell].level);
+      const bool on_root = at.ix == 0 || at.iy == 0 || at.iz == 0 || at.ix + size == SPAN || at.iy + size == SPAN ||
+                           at.iz + size == SPAN;
+      if (on_root && !wall[at.cell]) {
+        outside[at.cell] = 1;
+        front.push_back(static_cast<std::int32_t>(k));
+      }
+    }
+    while (!front.empty()) {
+      const std::int32_t k = front.back();
+      front.pop_back();
+      for (std::int32_t e = graph.start[k]; e < graph.start[k + 1]; ++e) {
+        const std::int32_t c = graph.leaves[graph.adjacent[e]].cell;
+        if (wall[c] || outside[c]) continue;
+        outside[c] = 1;
+        front.push_back(graph.adjacent[e]);
+      }
+    }
+  }
   auto meets_box = [&](const Located& at) {
     const double s = m.edge(m.cells[at.cell].level);
     const double unit = m.root_edge / static_cast<double>(SPAN);
@@ -301,7 +352,8 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   for (std::vector<Located> work = m.all_leaves(); !work.empty();) {
     const Located at = work.back();
     work.pop_back();
-    if (m.edge(m.cells[at.cell].level) > largest_boundary_edge * (1 + 1e-12) && meets_box(at)) {
+    if (m.edge(m.cells[at.cell].level) > largest_boundary_edge * (1 + 1e-12) &&
+        !(at.cell < static_cast<std::int32_t>(outside.size()) && outside[at.cell]) && meets_box(at)) {
       m.split(at.cell);
       Impl::push_children(m.cells, at, work);
     }

@@ -10,7 +10,9 @@
 //      0.4 times the area) would give cells of a third of the triangle's edge and
 //      sixteen octree cells per tet;
 //   b. every cell larger than the largest cell touched in step a is split, so no interior
-//      cell is bigger than the largest boundary cell;
+//      cell is bigger than the largest boundary cell; leaves outside the boundary (reached
+//      from the root's faces without crossing a leaf that meets a boundary triangle's box)
+//      hold no element and are left as they are;
 //   c. neighbouring cells (sharing a face) are balanced to differ by at most one level.
 // size(p) is the target edge length at p, constant over each leaf: in a leaf holding
 // triangle centroids, the mean edge length of those triangles; elsewhere it grows from
