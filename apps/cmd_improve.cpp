@@ -56,6 +56,7 @@ void add_improve(CLI::App& app, Command& run) {
       print_quality_row("before", before);
       print_quality_row("after", geometry::quality_stats(mesh));
       print_improve_stats("", stats);
+      print_bad_tets(mesh);
       return 0;
     };
   });

@@ -44,6 +44,24 @@ void print_improve_stats(const char* prefix, const volume::ImproveStats& s) {
       static_cast<long long>(s.front_refills), static_cast<long long>(s.front_refill_attempts));
 }
 
+void print_bad_tets(const geometry::TetMesh& mesh) {
+  std::size_t count = 0;
+  const std::vector<volume::BadTet> bad = volume::bad_tets(mesh, 0.1, 5, &count);
+  if (count == 0) return;
+  std::printf("  %zu tets below alpha 0.1 remain; the worst, with the boundary triangle that limits each:\n", count);
+  for (const volume::BadTet& b : bad) {
+    std::printf("    alpha %.4f at (%g, %g, %g)", b.alpha, b.centre.x, b.centre.y, b.centre.z);
+    if (b.boundary_triangle == geometry::NO_INDEX) {
+      std::printf(": away from the boundary\n");
+      continue;
+    }
+    std::printf(": boundary triangle %lld (%s, smallest angle %.1f deg)%s\n",
+                static_cast<long long>(b.boundary_triangle),
+                geometry::patch_name(mesh.patch_names, b.patch, "patch").c_str(), b.triangle_min_angle,
+                b.fixed ? ", all four points on the boundary" : "");
+  }
+}
+
 void add_volume(CLI::App& app, Command& run) {
   auto* cmd = app.add_subcommand("volume", "Fill a closed surface mesh with tetrahedra (advancing front)");
   struct Options {
@@ -132,6 +150,7 @@ void add_volume(CLI::App& app, Command& run) {
           print_quality_row("improved", q);
           print_histograms(before, q);
           print_improve_stats("improvement ", istats);
+          print_bad_tets(mesh);
         }
         std::printf("  validated: exact boundary conformity, positive orientation, volume error %.2e\n",
                     report.relative_volume_error);

@@ -16,6 +16,8 @@ using Command = std::function<int()>;  // returns the exit code
 void print_quality_row(const char* label, const geometry::QualityStats& q);
 void print_histograms(const geometry::QualityStats& before, const geometry::QualityStats& after);
 void print_improve_stats(const char* prefix, const volume::ImproveStats& s);
+// The tets left below alpha 0.1, the worst with the boundary triangle that limits each.
+void print_bad_tets(const geometry::TetMesh& mesh);
 
 void add_quality(CLI::App& app, Command& run);
 void add_convert(CLI::App& app, Command& run);

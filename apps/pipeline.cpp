@@ -323,6 +323,14 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     if (has_cracks) ip.point_side = cracked.point_side;
     volume::improve(mesh, ip, &is);
     sum.improved = geometry::quality_stats(mesh);
+    std::size_t count = 0;
+    for (const volume::BadTet& b : volume::bad_tets(mesh, 0.1, 5, &count))
+      sum.worst_tets.push_back({b.alpha, b.centre, b.boundary_triangle == geometry::NO_INDEX ? -1 : b.boundary_triangle,
+                                b.boundary_triangle == geometry::NO_INDEX
+                                    ? std::string()
+                                    : geometry::patch_name(mesh.patch_names, b.patch, "patch"),
+                                b.triangle_min_angle, b.fixed});
+    sum.limited_tets = static_cast<std::int64_t>(count);
     return fmt("alpha min %.3f -> %.3f, mean %.3f -> %.3f, below 0.1: %lld -> %lld", sum.generated.alpha_min,
                sum.improved.alpha_min, sum.generated.alpha_mean, sum.improved.alpha_mean,
                static_cast<long long>(sum.generated.alpha_below_01),
@@ -435,6 +443,15 @@ std::string summary_json(const RunSummary& s) {
                  {"backtracking_tets", s.backtracking_tets},
                  {"backtracks", s.backtracks}}}};
   j["quality"] = {{"generated", quality_json(s.generated)}, {"improved", quality_json(s.improved)}};
+  nlohmann::json worst = nlohmann::json::array();
+  for (const LimitedTet& t : s.worst_tets)
+    worst.push_back({{"alpha", t.alpha},
+                     {"centre", {t.centre.x, t.centre.y, t.centre.z}},
+                     {"boundary_triangle", t.boundary_triangle},
+                     {"patch", t.patch},
+                     {"triangle_min_angle", t.triangle_min_angle},
+                     {"all_points_on_boundary", t.fixed}});
+  j["below_alpha_01"] = {{"count", s.limited_tets}, {"worst", worst}};
   j["improve"] = s.improve;
   j["cracks"] = nlohmann::json::array();
   for (const CrackSummary& c : s.cracks)

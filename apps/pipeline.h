@@ -44,6 +44,17 @@ struct SifCurve {
   std::vector<double> s, k1, k2, k3;  // arc length along the front, K_I, K_II, K_III
 };
 
+// A tet left below alpha 0.1 after improvement and the boundary triangle that limits it
+// (volume::bad_tets).
+struct LimitedTet {
+  double alpha = 0.0;
+  geometry::Vec3 centre;
+  std::int64_t boundary_triangle = -1;  // -1: away from the boundary
+  std::string patch;
+  double triangle_min_angle = 0.0;  // degrees
+  bool fixed = false;               // all four points on the boundary
+};
+
 struct RunSummary {
   std::string scenario;
   std::string model;  // the file, or "box primitive", ...
@@ -54,6 +65,8 @@ struct RunSummary {
   std::int64_t points = 0, tets = 0, regions = 0;
   std::int64_t inserted_points = 0, geometry_tets = 0, topology_tets = 0, backtracking_tets = 0, backtracks = 0;
   geometry::QualityStats generated, improved;  // improved == generated without improvement
+  std::int64_t limited_tets = 0;               // tets below alpha 0.1 in the final mesh
+  std::vector<LimitedTet> worst_tets;          // the worst of them (up to 5)
   bool improve = true;
   double volume_error = 0.0;  // |mesh volume - enclosed volume| / enclosed volume
   std::vector<std::string> outputs;

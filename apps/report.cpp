@@ -357,6 +357,19 @@ std::string html_report(const RunSummary& s, const geometry::TetMesh& mesh) {
     << ", back-tracking " << s.backtracking_tets << " (" << s.backtracks << " steps).</p>\n";
   h << "<h2>Quality (Table 1)</h2>\n";
   table_one(h, s);
+  if (s.limited_tets > 0) {
+    h << "<p class=\"note\">" << s.limited_tets
+      << " tets below &alpha; 0.1 remain; the worst, with the boundary triangle that limits each:</p>\n"
+         "<table><tr><th>&alpha;</th><th>at</th><th>boundary triangle</th><th>patch</th><th>its smallest angle</th>"
+         "<th>all points on the boundary</th></tr>";
+    for (const LimitedTet& t : s.worst_tets)
+      h << "<tr><td>" << num(t.alpha, "%.4f") << "</td><td>(" << num(t.centre.x, "%g") << ", " << num(t.centre.y, "%g")
+        << ", " << num(t.centre.z, "%g") << ")</td><td>"
+        << (t.boundary_triangle < 0 ? std::string("none") : std::to_string(t.boundary_triangle)) << "</td><td>"
+        << escape(t.patch) << "</td><td>" << (t.boundary_triangle < 0 ? std::string() : num(t.triangle_min_angle, "%.1f"))
+        << "</td><td>" << (t.fixed ? "yes" : "no") << "</td></tr>";
+    h << "</table>\n";
+  }
   h << "<h2>&alpha; histogram</h2>\n";
   histogram_svg(h, s);
   h << "<h2>Cracks</h2>\n";

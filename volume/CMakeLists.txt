@@ -9,6 +9,7 @@ crackmesh_library(volume
   src/kernel_point.cpp
   src/improver.cpp
   src/smoothing.cpp
+  src/bad_tets.cpp
   src/edge_removal.cpp
   src/cavity_refill.cpp
 )

@@ -366,6 +366,13 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
     EXPECT_EQ(sum.improved.inverted, 0);
     EXPECT_EQ(sum.improved.zero_volume, 0);
     EXPECT_LT(sum.volume_error, 1e-9);
+    // Tets left below alpha 0.1 are reported, each with the boundary triangle that limits it.
+    EXPECT_EQ(sum.limited_tets, sum.improved.alpha_below_01);
+    EXPECT_EQ(sum.worst_tets.size(), std::min<std::size_t>(5, static_cast<std::size_t>(sum.limited_tets)));
+    for (const app::LimitedTet& t : sum.worst_tets) {
+      EXPECT_LT(t.alpha, 0.1);
+      EXPECT_GE(t.boundary_triangle, 0);
+    }
     EXPECT_EQ(geometry::read_volume(dir / (stem + ".msh")).nb_tets(), sum.tets);
     EXPECT_TRUE(fs::exists(dir / (stem + ".html")));
     // A cracked sample: every crack in the summary, its front as a line of the file.

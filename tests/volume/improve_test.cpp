@@ -182,3 +182,39 @@ TEST(Improve, MultiFaceRemovalRetilesAFlatBipyramid) {
   }
   EXPECT_GT(geometry::quality_stats(mesh).alpha_min, before + 0.2);
 }
+
+// Tets left below alpha 0.1 are reported with the boundary triangle that limits them.
+TEST(Improve, BadTetsNameTheBoundaryTriangleThatLimitsThem) {
+  geometry::TetMesh mesh;
+  mesh.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.45, 0.5, 0.01}};
+  mesh.tets = {{0, 1, 2, 3}};
+  for (const auto& f : geometry::TET_FACES) mesh.boundary.push_back({f[0], f[1], f[2]});
+  mesh.boundary_patch = {0, 1, 2, 3};
+  // The face with the smallest angle, computed here independently.
+  auto smallest_angle = [&](const geometry::Triangle& t) {
+    double best = 180.0;
+    for (int i = 0; i < 3; ++i) {
+      const auto u = mesh.points[t[(i + 1) % 3]] - mesh.points[t[i]], v = mesh.points[t[(i + 2) % 3]] - mesh.points[t[i]];
+      best = std::min(best, std::acos(geometry::dot(u, v) / (geometry::norm(u) * geometry::norm(v))) * 180.0 / M_PI);
+    }
+    return best;
+  };
+  geometry::Index worst = 0;
+  for (geometry::Index b = 1; b < 4; ++b)
+    if (smallest_angle(mesh.boundary[b]) < smallest_angle(mesh.boundary[worst])) worst = b;
+  std::size_t count = 0;
+  const auto bad = volume::bad_tets(mesh, 0.1, 10, &count);
+  ASSERT_EQ(count, 1u);
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_EQ(bad[0].tet, 0);
+  EXPECT_LT(bad[0].alpha, 0.1);
+  EXPECT_TRUE(bad[0].fixed);
+  EXPECT_EQ(bad[0].boundary_triangle, worst);
+  EXPECT_EQ(bad[0].patch, worst);
+  EXPECT_NEAR(bad[0].triangle_min_angle, smallest_angle(mesh.boundary[worst]), 1e-9);
+  // A regular tet is not reported.
+  mesh.points[2] = {0.5, std::sqrt(3.0) / 2, 0};
+  mesh.points[3] = {0.5, std::sqrt(3.0) / 6, std::sqrt(2.0 / 3)};
+  EXPECT_TRUE(volume::bad_tets(mesh, 0.1, 10, &count).empty());
+  EXPECT_EQ(count, 0u);
+}

@@ -60,4 +60,23 @@ struct ImproveStats {
 // (inserted points only; ids of points used by the boundary never change).
 void improve(geometry::TetMesh& mesh, const ImproveParams& params = {}, ImproveStats* stats = nullptr);
 
+// A tet left below a radius-ratio threshold, with the boundary triangle that limits it.
+struct BadTet {
+  geometry::Index tet = geometry::NO_INDEX;
+  double alpha = 0.0;
+  geometry::Vec3 centre;
+  // The worst-shaped boundary triangle among its faces, else among the boundary
+  // triangles at its points (NO_INDEX when it touches the boundary nowhere), its smallest
+  // angle in degrees and its patch.
+  geometry::Index boundary_triangle = geometry::NO_INDEX;
+  double triangle_min_angle = 0.0;
+  geometry::Index patch = geometry::NO_INDEX;
+  bool fixed = false;  // all four points are boundary points: no smoothing can move them
+};
+
+// The tets of `mesh` with radius ratio below `threshold`, worst first, at most `limit`;
+// `count` (when given) receives how many there are in all.
+std::vector<BadTet> bad_tets(const geometry::TetMesh& mesh, double threshold = 0.1, std::size_t limit = 10,
+                             std::size_t* count = nullptr);
+
 }  // namespace crackmesh::volume
