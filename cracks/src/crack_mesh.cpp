@@ -42,6 +42,68 @@ std::vector<Point2> sample_ellipse(double a, double c, double spacing) {
   return out;
 }
 
+// Meshes the polygon `ring` (counterclockwise: the front) with the graded refinement, no
+// edge joining two front points other than the front's own: the front's edges stay as
+// sampled when the refinement can do without splitting them (no such chord is left), else
+// they are split like any constraint. `point_of(p, sample, on_front)` gives a vertex's 3D
+// point (sample: its index in `ring`, NO_INDEX for a refinement point). Returns the
+// triangles (patch 0) and the front, a closed loop.
+CrackSurface mesh_graded_loop(const std::vector<Point2>& ring, const std::function<double(const Point2&)>& size,
+                              const std::function<Vec3(const Point2&, geometry::Index, bool)>& point_of,
+                              const std::string& name) {
+  using geometry::Error;
+  using geometry::ErrorCode;
+  CDT cdt;
+  for (const bool keep_front : {true, false}) {
+    cdt.clear();
+    std::vector<CDT::Vertex_handle> handles;
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      handles.push_back(cdt.insert(ring[k]));
+      if (handles.back()->info().id != geometry::NO_INDEX)
+        throw Error(ErrorCode::MeshingFailed, "crack " + name + ": two points of its border coincide");
+      handles.back()->info().id = static_cast<geometry::Index>(k);
+      handles.back()->info().keep = keep_front;
+    }
+    for (std::size_t k = 0; k < handles.size(); ++k)
+      cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
+    const GradedCriteria::ChordFn any_chord = [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; };
+    const GradedCriteria criteria(cdt, size, any_chord);
+    if (!keep_front) {
+      CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, criteria);
+      mesher.refine_mesh();
+      break;
+    }
+    detail::refine_keeping(cdt, criteria, {});
+    if (!detail::leaves_chord(cdt, any_chord)) break;
+  }
+  CrackSurface out;
+  std::map<CDT::Vertex_handle, geometry::Index> id;
+  auto point_id = [&](CDT::Vertex_handle v) {
+    auto [it, fresh] = id.try_emplace(v, out.mesh.nb_points());
+    if (fresh) out.mesh.points.push_back(point_of(v->point(), v->info().id, cdt.are_there_incident_constraints(v)));
+    return it->second;
+  };
+  std::map<geometry::Index, geometry::Index> next;  // along the front, inside on the left
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    const geometry::Index v0 = point_id(f->vertex(0)), v1 = point_id(f->vertex(1)), v2 = point_id(f->vertex(2));
+    out.mesh.triangles.push_back({v0, v1, v2});
+    out.mesh.patch.push_back(0);
+    const geometry::Index ids[3] = {v0, v1, v2};
+    for (int i = 0; i < 3; ++i)
+      if (f->is_constrained(i)) next[ids[CDT::ccw(i)]] = ids[CDT::cw(i)];
+  }
+  geometry::Index start = next.begin()->first, v = start;
+  do {
+    out.front.points.push_back(v);
+    v = next.at(v);
+  } while (v != start && out.front.points.size() <= next.size());
+  if (out.front.points.size() != next.size())
+    throw Error(ErrorCode::MeshingFailed, "crack " + name + ": its front is not one loop");
+  out.front.closed = true;
+  return out;
+}
+
 // The border of a crack surface resampled at `spacing`: its corners (turning by more than
 // 30 degrees in the chart's plane) kept, the pieces between them split evenly by length
 // into edges no longer than `spacing`.
@@ -99,60 +161,14 @@ CrackSurface remesh_surface(const CrackSpec& spec, const detail::SurfaceChart& c
     const double inward = std::max(0.0, -chart.signed_distance(CGAL::to_double(p.x()), CGAL::to_double(p.y())));
     return std::min(far, hf + params.growth * inward);
   };
-  CDT cdt;
-  for (const bool keep_front : {true, false}) {
-    cdt.clear();
-    std::vector<CDT::Vertex_handle> handles;
-    for (std::size_t k = 0; k < ring.size(); ++k) {
-      handles.push_back(cdt.insert(Point2(chart.x(ring[k]), chart.y(ring[k]))));
-      if (handles.back()->info().id != geometry::NO_INDEX)
-        throw Error(ErrorCode::MeshingFailed, "crack " + spec.name + ": two points of its border coincide");
-      handles.back()->info().id = static_cast<geometry::Index>(k);
-      handles.back()->info().keep = keep_front;
-    }
-    for (std::size_t k = 0; k < handles.size(); ++k)
-      cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
-    const GradedCriteria::ChordFn any_chord = [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; };
-    const GradedCriteria criteria(cdt, size, any_chord);
-    if (!keep_front) {
-      CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, criteria);
-      mesher.refine_mesh();
-      break;
-    }
-    detail::refine_keeping(cdt, criteria, {});
-    if (!detail::leaves_chord(cdt, any_chord)) break;
-  }
-  CrackSurface out;
-  std::map<CDT::Vertex_handle, geometry::Index> id;
-  auto point_id = [&](CDT::Vertex_handle v) {
-    auto [it, fresh] = id.try_emplace(v, out.mesh.nb_points());
-    if (fresh) {
-      const geometry::Index sample = v->info().id;
-      out.mesh.points.push_back(sample != geometry::NO_INDEX
-                                    ? ring[sample]
-                                    : chart.at(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())));
-    }
-    return it->second;
-  };
-  std::map<geometry::Index, geometry::Index> next;  // along the front, inside on the left
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (!f->is_in_domain()) continue;
-    const geometry::Index v0 = point_id(f->vertex(0)), v1 = point_id(f->vertex(1)), v2 = point_id(f->vertex(2));
-    out.mesh.triangles.push_back({v0, v1, v2});
-    out.mesh.patch.push_back(0);
-    const geometry::Index ids[3] = {v0, v1, v2};
-    for (int i = 0; i < 3; ++i)
-      if (f->is_constrained(i)) next[ids[CDT::ccw(i)]] = ids[CDT::cw(i)];
-  }
-  geometry::Index start = next.begin()->first, v = start;
-  do {
-    out.front.points.push_back(v);
-    v = next.at(v);
-  } while (v != start && out.front.points.size() <= next.size());
-  if (out.front.points.size() != next.size())
-    throw Error(ErrorCode::MeshingFailed, "crack " + spec.name + ": its front is not one loop");
-  out.front.closed = true;
-  return out;
+  std::vector<Point2> plane;
+  for (const Vec3& p : ring) plane.emplace_back(chart.x(p), chart.y(p));
+  return mesh_graded_loop(
+      plane, size,
+      [&](const Point2& p, geometry::Index sample, bool) {
+        return sample != geometry::NO_INDEX ? ring[sample] : chart.at(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
+      },
+      spec.name);
 }
 
 }  // namespace
@@ -191,67 +207,20 @@ CrackSurface mesh_crack(const CrackSpec& spec, const CrackMeshParams& params) {
     return std::min(far, hf + params.growth * inward);
   };
   const std::vector<Point2> ring = sample_ellipse(a, c, hf);
-  // Every constrained point lies on the front: no chord may join two of them. The front's
-  // edges are kept as sampled (evenly, at front_size) when the refinement can do without
-  // splitting them, i.e. when no chord is left; else they are split like any constraint.
-  CDT cdt;
-  for (const bool keep_front : {true, false}) {
-    cdt.clear();
-    std::vector<CDT::Vertex_handle> handles;
-    for (const Point2& p : ring) {
-      handles.push_back(cdt.insert(p));
-      handles.back()->info().keep = keep_front;
-    }
-    for (std::size_t k = 0; k < handles.size(); ++k)
-      cdt.insert_constraint(handles[k], handles[(k + 1) % handles.size()]);
-    const GradedCriteria::ChordFn any_chord = [](CDT::Vertex_handle, CDT::Vertex_handle) { return true; };
-    const GradedCriteria criteria(cdt, size, any_chord);
-    if (!keep_front) {
-      CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, criteria);
-      mesher.refine_mesh();
-      break;
-    }
-    detail::refine_keeping(cdt, criteria, {});
-    if (!detail::leaves_chord(cdt, any_chord)) break;
-  }
-
-  CrackSurface out;
-  std::map<CDT::Vertex_handle, geometry::Index> id;
-  auto point_id = [&](CDT::Vertex_handle v) {
-    auto [it, fresh] = id.try_emplace(v, out.mesh.nb_points());
-    if (fresh) {
-      double x = CGAL::to_double(v->point().x()), y = CGAL::to_double(v->point().y());
-      if (cdt.are_there_incident_constraints(v)) {
-        // A front point that refinement put on a chord goes onto the ellipse (it moves by
-        // far less than the front size; the triangles around it keep their orientation).
-        const double t = std::atan2(y / a, x / c);
-        x = c * std::cos(t);
-        y = a * std::sin(t);
-      }
-      out.mesh.points.push_back(frame->to_3d(x, y));
-    }
-    return it->second;
-  };
-  std::map<geometry::Index, geometry::Index> next;  // along the front, inside on the left
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (!f->is_in_domain()) continue;
-    const geometry::Index v0 = point_id(f->vertex(0)), v1 = point_id(f->vertex(1)), v2 = point_id(f->vertex(2));
-    out.mesh.triangles.push_back({v0, v1, v2});
-    out.mesh.patch.push_back(0);
-    const geometry::Index ids[3] = {v0, v1, v2};
-    for (int i = 0; i < 3; ++i)
-      if (f->is_constrained(i)) next[ids[CDT::ccw(i)]] = ids[CDT::cw(i)];
-  }
-  // The front: the loop of constrained edges.
-  geometry::Index start = next.begin()->first, v = start;
-  do {
-    out.front.points.push_back(v);
-    v = next.at(v);
-  } while (v != start && out.front.points.size() <= next.size());
-  if (out.front.points.size() != next.size())
-    throw Error(ErrorCode::MeshingFailed, "crack " + spec.name + ": its front is not one loop");
-  out.front.closed = true;
-  return out;
+  return mesh_graded_loop(
+      ring, size,
+      [&](const Point2& p, geometry::Index, bool on_front) {
+        double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y());
+        if (on_front) {
+          // A front point that refinement put on a chord goes onto the ellipse (it moves by
+          // far less than the front size; the triangles around it keep their orientation).
+          const double t = std::atan2(y / a, x / c);
+          x = c * std::cos(t);
+          y = a * std::sin(t);
+        }
+        return frame->to_3d(x, y);
+      },
+      spec.name);
 }
 
 }  // namespace crackmesh::cracks
