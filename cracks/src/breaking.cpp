@@ -15,7 +15,6 @@
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
-#include "crackmesh/geometry/intersect.h"
 #include "crackmesh/surface/cad.h"
 #include "mesh_2d.h"
 #include "surface_chart.h"
@@ -843,19 +842,9 @@ BrokenCrack MouthCutter::cut(const CrackSpec& spec) {
     if (!inside_section(loops, o, o.x(middle(line)), o.y(middle(line)))) line = path(false);
     if (!inside_section(loops, o, o.x(middle(line)), o.y(middle(line))))
       throw Error(ErrorCode::InvalidArgument, name(spec) + ": neither way along its border runs through the body");
-    std::vector<double> along{0.0};
-    for (std::size_t k = 0; k + 1 < line.size(); ++k) along.push_back(along.back() + geometry::distance(line[k], line[k + 1]));
-    const int m = std::max(2, static_cast<int>(std::ceil(along.back() / hf)));
-    front.push_back(B.p);
-    std::size_t j = 0;
-    for (int k = 1; k < m; ++k) {
-      const double target = along.back() * k / m;
-      while (j + 2 < along.size() && along[j + 1] < target) ++j;
-      const double d = along[j + 1] - along[j];
-      const double fr = d > 0 ? (target - along[j]) / d : 0.0;
-      front.push_back(line[j] + fr * (line[j + 1] - line[j]));
-    }
-    front.push_back(A.p);
+    double length = 0.0;
+    for (std::size_t k = 0; k + 1 < line.size(); ++k) length += geometry::distance(line[k], line[k + 1]);
+    front = split_evenly(line, std::max(2, static_cast<int>(std::ceil(length / hf))));
   } else {
     const Vec3 mid = 0.5 * (A.p + B.p);
     if (!inside_section(loops, o, o.x(mid), o.y(mid)))
@@ -1216,41 +1205,6 @@ double BrokenCrack::height(const Vec3& p) const {
 bool is_surface_breaking(const CrackShape& shape) {
   return std::holds_alternative<SemiEllipticalCrack>(shape) || std::holds_alternative<QuarterEllipticalCrack>(shape) ||
          std::holds_alternative<ThroughCrack>(shape);
-}
-
-namespace {
-bool boxes_meet(const geometry::Box3& a, const geometry::Box3& b) {
-  return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y && a.min.z <= b.max.z &&
-         b.min.z <= a.max.z;
-}
-}  // namespace
-
-bool breaks_surface(const SurfaceMesh& body, const CrackSpec& spec) {
-  const auto* file = std::get_if<SurfaceCrack>(&spec.shape);
-  if (!file) return is_surface_breaking(spec.shape);
-  const CrackSurface crack = read_crack_surface(spec.name, file->file);
-  const std::vector<Vec3>& cp = crack.mesh.points;
-  geometry::Box3 crack_box;
-  for (const Vec3& p : cp) crack_box.extend(p);
-  std::vector<Index> near;
-  for (Index t = 0; t < body.nb_triangles(); ++t) {
-    geometry::Box3 b;
-    for (Index v : body.triangles[t]) b.extend(body.points[v]);
-    if (boxes_meet(b, crack_box)) near.push_back(t);
-  }
-  for (const Triangle& ct : crack.mesh.triangles) {
-    geometry::Box3 cb;
-    for (Index v : ct) cb.extend(cp[v]);
-    for (Index t : near) {
-      const Triangle& bt = body.triangles[t];
-      geometry::Box3 b;
-      for (Index v : bt) b.extend(body.points[v]);
-      if (boxes_meet(b, cb) && geometry::triangle_triangle_intersect(cp[ct[0]], cp[ct[1]], cp[ct[2]], body.points[bt[0]],
-                                                                  body.points[bt[1]], body.points[bt[2]]))
-        return true;
-    }
-  }
-  return false;
 }
 
 std::vector<BrokenCrack> cut_mouths(SurfaceMesh& body, const std::vector<CrackSpec>& specs,

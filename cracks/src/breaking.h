@@ -13,11 +13,8 @@ namespace crackmesh::cracks::detail {
 class SurfaceChart;
 
 // True for the planar shapes that always break the surface (semi- and quarter-elliptical,
-// through).
+// through). cut_mouths also takes a crack surface from a file that meets the body's surface.
 bool is_surface_breaking(const CrackShape& shape);
-// True for the cracks cut_mouths handles in `body`: the shapes above, and a crack surface
-// from a file that meets the body's surface (it is read to see).
-bool breaks_surface(const geometry::SurfaceMesh& body, const CrackSpec& spec);
 
 // A surface-breaking crack after its mouth is cut: its surface (normal = the crack
 // normal), which of its points are body points (the mouth and the two ends of the front),

@@ -129,19 +129,12 @@ std::vector<Vec3> sample_border(const detail::SurfaceChart& chart, double spacin
       piece.push_back(b[k]);
       if (k == end) break;
     }
-    std::vector<double> along{0.0};
-    for (std::size_t k = 0; k + 1 < piece.size(); ++k)
-      along.push_back(along.back() + geometry::distance(piece[k], piece[k + 1]));
-    // No edge longer than the spacing (but for rounding).
-    const int m = std::max(smooth ? 8 : 1, static_cast<int>(std::ceil(along.back() / spacing * (1.0 - 1e-9))));
-    out.push_back(piece.front());
-    std::size_t j = 0;
-    for (int k = 1; k < m; ++k) {
-      const double target = along.back() * k / m;
-      while (j + 2 < along.size() && along[j + 1] < target) ++j;
-      const double d = along[j + 1] - along[j];
-      out.push_back(piece[j] + (d > 0 ? (target - along[j]) / d : 0.0) * (piece[j + 1] - piece[j]));
-    }
+    double length = 0.0;
+    for (std::size_t k = 0; k + 1 < piece.size(); ++k) length += geometry::distance(piece[k], piece[k + 1]);
+    // No edge longer than the spacing (but for rounding); the piece's end starts the next.
+    const int m = std::max(smooth ? 8 : 1, static_cast<int>(std::ceil(length / spacing * (1.0 - 1e-9))));
+    const std::vector<Vec3> split = detail::split_evenly(piece, m);
+    out.insert(out.end(), split.begin(), split.end() - 1);
   }
   return out;
 }

@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "breaking.h"
+#include "surface_crack.h"
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/intersect.h"
 
@@ -37,6 +40,42 @@ Box3 grown(Box3 b, double d) {
   return b;
 }
 
+// The body triangles whose boxes meet `box`.
+std::vector<Index> near_triangles(const geometry::SurfaceMesh& body, const Box3& box) {
+  std::vector<Index> near;
+  for (Index t = 0; t < body.nb_triangles(); ++t)
+    if (overlap(box_of(body.points, body.triangles[t]), box)) near.push_back(t);
+  return near;
+}
+
+// The first body triangle of `near` that a triangle of `surface` meets, or NO_INDEX.
+Index first_met(const geometry::SurfaceMesh& body, const std::vector<Index>& near,
+                const geometry::SurfaceMesh& surface) {
+  const auto& cp = surface.points;
+  for (const Triangle& ct : surface.triangles) {
+    const Box3 cb = box_of(cp, ct);
+    for (Index t : near) {
+      const Triangle& bt = body.triangles[t];
+      if (overlap(cb, box_of(body.points, bt)) &&
+          geometry::triangle_triangle_intersect(cp[ct[0]], cp[ct[1]], cp[ct[2]], body.points[bt[0]],
+                                                body.points[bt[1]], body.points[bt[2]]))
+        return t;
+    }
+  }
+  return NO_INDEX;
+}
+
+// Whether cut_mouths takes the crack: a surface-breaking shape, or a crack surface from a
+// file that meets the body's surface (read to see).
+bool breaks_surface(const geometry::SurfaceMesh& body, const CrackSpec& spec) {
+  const auto* file = std::get_if<SurfaceCrack>(&spec.shape);
+  if (!file) return detail::is_surface_breaking(spec.shape);
+  const CrackSurface crack = read_crack_surface(spec.name, file->file);
+  Box3 crack_box;
+  for (const Vec3& p : crack.mesh.points) crack_box.extend(p);
+  return first_met(body, near_triangles(body, crack_box), crack.mesh) != NO_INDEX;
+}
+
 // The winding number of the closed surface around p (about 1 inside, 0 outside).
 double winding_number(const geometry::SurfaceMesh& s, const Vec3& p) {
   double total = 0.0;
@@ -58,7 +97,7 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& input_body, const s
   std::vector<CrackSpec> breaking, specs;
   std::vector<char> breaks;
   for (const CrackSpec& spec : all_specs) {
-    breaks.push_back(detail::breaks_surface(input_body, spec));
+    breaks.push_back(breaks_surface(input_body, spec));
     (breaks.back() ? breaking : specs).push_back(spec);
   }
   geometry::SurfaceMesh body = input_body;
@@ -75,22 +114,12 @@ geometry::CrackedSurface insert(const geometry::SurfaceMesh& input_body, const s
     const double clearance = specs[k].front_size;
     Box3 crack_box;
     for (const Vec3& p : c.mesh.points) crack_box.extend(p);
-    std::vector<Index> near;  // body triangles near the crack
-    for (Index t = 0; t < body.nb_triangles(); ++t)
-      if (overlap(box_of(body.points, body.triangles[t]), grown(crack_box, clearance))) near.push_back(t);
-    for (const Triangle& ct : c.mesh.triangles) {
-      const Box3 cb = box_of(c.mesh.points, ct);
-      for (Index t : near) {
-        const Triangle& bt = body.triangles[t];
-        if (!overlap(cb, box_of(body.points, bt))) continue;
-        if (geometry::triangle_triangle_intersect(c.mesh.points[ct[0]], c.mesh.points[ct[1]], c.mesh.points[ct[2]],
-                                                  body.points[bt[0]], body.points[bt[1]], body.points[bt[2]]))
-          throw Error(ErrorCode::InvalidArgument,
-                      name + " meets the body's boundary (triangle " + std::to_string(t) +
-                          "): an embedded crack must lie inside the body; a crack that breaks the surface needs a "
-                          "surface-breaking type");
-      }
-    }
+    const std::vector<Index> near = near_triangles(body, grown(crack_box, clearance));  // body triangles near the crack
+    if (const Index t = first_met(body, near, c.mesh); t != NO_INDEX)
+      throw Error(ErrorCode::InvalidArgument,
+                  name + " meets the body's boundary (triangle " + std::to_string(t) +
+                      "): an embedded crack must lie inside the body; a crack that breaks the surface needs a "
+                      "surface-breaking type");
     if (winding_number(body, c.mesh.points[c.front.points.front()]) < 0.5)
       throw Error(ErrorCode::InvalidArgument, name + " lies outside the body");
     for (const Vec3& p : c.mesh.points)

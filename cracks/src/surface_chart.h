@@ -19,6 +19,22 @@
 
 namespace crackmesh::cracks::detail {
 
+// The polyline `line` split into m pieces of equal length: m + 1 points, its ends included.
+inline std::vector<Vec3> split_evenly(const std::vector<Vec3>& line, int m) {
+  std::vector<double> along{0.0};
+  for (std::size_t k = 0; k + 1 < line.size(); ++k) along.push_back(along.back() + geometry::distance(line[k], line[k + 1]));
+  std::vector<Vec3> out{line.front()};
+  std::size_t j = 0;
+  for (int k = 1; k < m; ++k) {
+    const double target = along.back() * k / m;
+    while (j + 2 < along.size() && along[j + 1] < target) ++j;
+    const double d = along[j + 1] - along[j];
+    out.push_back(line[j] + (d > 0 ? (target - along[j]) / d : 0.0) * (line[j + 1] - line[j]));
+  }
+  out.push_back(line.back());
+  return out;
+}
+
 class SurfaceChart {
  public:
   // Throws geometry::Error{InvalidArgument} starting with `who` when the surface folds
