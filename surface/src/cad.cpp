@@ -1,7 +1,9 @@
 // CAD import (STEP / IGES / BREP) and BRepMesh triangulation, stitched along CAD edges.
 #include "crackmesh/surface/cad.h"
 
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
+#include <BRepLProp_SLProps.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
@@ -323,6 +325,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
                   info.path + ": the size of CAD face " + std::to_string(id) + " must be a positive number");
   }
   geometry::SurfaceMesh mesh;
+  std::map<geometry::Index, std::vector<std::pair<double, double>>> face_radii;  // (radius, area) at nodes
   try {
     BRepMesh_IncrementalMesh mesher(shape, deflection, false, params.angle_deg * M_PI / 180.0, false);
     if (!mesher.IsDone()) throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed");
@@ -390,6 +393,31 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           local[i] = mesh.nb_points();
           mesh.points.push_back({q.X(), q.Y(), q.Z()});
         }
+      if (params.remesh && tri->HasUVNodes()) {
+        // The radius of curvature at each node (the smaller principal one), weighed by a
+        // third of the area of the triangles around it.
+        std::vector<double> weight(tri->NbNodes() + 1, 0.0);
+        for (int t = 1; t <= tri->NbTriangles(); ++t) {
+          int a, b, c;
+          tri->Triangle(t).Get(a, b, c);
+          const double w = tri->Node(a).Distance(tri->Node(b)) > 0.0
+                               ? gp_Vec(tri->Node(a), tri->Node(b)).Crossed(gp_Vec(tri->Node(a), tri->Node(c))).Magnitude() / 6.0
+                               : 0.0;
+          weight[a] += w;
+          weight[b] += w;
+          weight[c] += w;
+        }
+        const BRepAdaptor_Surface surface(face);
+        BRepLProp_SLProps props(surface, 2, Precision::Confusion());
+        auto& radii = face_radii[fi];
+        for (int i = 1; i <= tri->NbNodes(); ++i) {
+          const gp_Pnt2d uv = tri->UVNode(i);
+          props.SetParameters(uv.X(), uv.Y());
+          if (!props.IsCurvatureDefined()) continue;
+          const double k = std::max(std::fabs(props.MaxCurvature()), std::fabs(props.MinCurvature()));
+          if (k > 0.0 && weight[i] > 0.0) radii.push_back({1.0 / k, weight[i]});
+        }
+      }
       const bool reversed = face.Orientation() == TopAbs_REVERSED;
       for (int t = 1; t <= tri->NbTriangles(); ++t) {
         int a, b, c;
@@ -406,36 +434,38 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed: " + e.GetMessageString());
   }
   if (!params.remesh) return mesh;
-  // Curvature limits per CAD face, from the turning of the BRepMesh normals across its
-  // interior edges: radius R ~ edge length / angle; a chord of length h deviates by about
-  // h^2 / (8 R), so h <= sqrt(8 R deflection), and turns by h / R, so h <= R angle.
+  // Curvature limits per CAD face. A chord of length h on a radius R deviates from the
+  // surface by about h^2 / (8 R), so h <= sqrt(8 R deflection), and turns by h / R, so
+  // h <= R angle. The remeshed triangles lie inside the convex parts of the surface: their
+  // volume error is about a third of the chord deviation times the area, so the deflection
+  // is bounded by 0.008 V / A as well (a 0.3% volume error at most).
   std::map<geometry::Index, double> patch_size;
   {
-    std::map<std::pair<geometry::Index, geometry::Index>, std::vector<std::size_t>> edge_tris;
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        auto a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
-        edge_tris[{std::min(a, b), std::max(a, b)}].push_back(t);
-      }
-    auto normal = [&](std::size_t t) {
-      const auto& f = mesh.triangles[t];
-      return geometry::normalized(
-          geometry::cross(mesh.points[f[1]] - mesh.points[f[0]], mesh.points[f[2]] - mesh.points[f[0]]));
-    };
+    double area = 0.0;
+    for (const auto& f : mesh.triangles)
+      area += 0.5 * geometry::norm(
+                        geometry::cross(mesh.points[f[1]] - mesh.points[f[0]], mesh.points[f[2]] - mesh.points[f[0]]));
+    const double chord = area > 0.0 ? std::min(deflection, 0.008 * info.volume / area) : deflection;
     const double angle = params.angle_deg * M_PI / 180.0;
-    for (const auto& [e, tris] : edge_tris) {
-      if (tris.size() != 2 || mesh.patch[tris[0]] != mesh.patch[tris[1]]) continue;
-      const double turn = std::acos(std::clamp(geometry::dot(normal(tris[0]), normal(tris[1])), -1.0, 1.0));
-      if (!(turn > 1e-6)) continue;
-      // Across the edge, the triangles' centroids are about one edge apart.
-      const auto& f0 = mesh.triangles[tris[0]];
-      const auto& f1 = mesh.triangles[tris[1]];
-      const geometry::Vec3 c0 = (mesh.points[f0[0]] + mesh.points[f0[1]] + mesh.points[f0[2]]) / 3.0;
-      const geometry::Vec3 c1 = (mesh.points[f1[0]] + mesh.points[f1[1]] + mesh.points[f1[2]]) / 3.0;
-      const double radius = geometry::distance(c0, c1) / turn;
-      const double h = std::min(std::sqrt(8.0 * radius * deflection), radius * angle);
-      auto& slot = patch_size.try_emplace(mesh.patch[tris[0]], h).first->second;
-      slot = std::min(slot, h);
+    for (const auto& [patch, radii] : face_radii) {
+      // A face's size is the one its most curved tenth of area allows (the smallest over
+      // all its nodes would let a tiny tightly curved spot of a B-spline face, a thread's
+      // root, refine the whole face).
+      std::vector<std::pair<double, double>> allowed;  // (size, area)
+      double total = 0.0;
+      for (const auto& [radius, weight] : radii) {
+        allowed.push_back({std::min(std::sqrt(8.0 * radius * chord), radius * angle), weight});
+        total += weight;
+      }
+      std::sort(allowed.begin(), allowed.end());
+      double sum = 0.0;
+      for (const auto& [h, weight] : allowed) {
+        sum += weight;
+        if (sum >= 0.1 * total) {
+          patch_size[patch] = h;
+          break;
+        }
+      }
     }
   }
   // Each face's size: its own (face_sizes) or the global one, no coarser than its curvature allows.

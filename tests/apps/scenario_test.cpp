@@ -596,16 +596,18 @@ TEST(Pipeline, MouthInACurvedFace) {
   EXPECT_GT(sum.improved.alpha_min, 0.2);  // 0.43 measured
   const geometry::TetMesh mesh = geometry::read_volume(dir / "out/p.msh");
   ASSERT_EQ(mesh.lines.size(), 1u);
-  // The front's ends lie on the side, at radius 5, in the plane z = 5.
+  // The front's ends lie on the side's triangles, in the plane z = 5: at radius 5 within
+  // their chords' sag (edges of at most 4/3 of the side's size, 0.73 from its curvature, on
+  // radius 5: 0.024).
   for (geometry::Index v : {mesh.lines[0].points.front(), mesh.lines[0].points.back()}) {
     const geometry::Vec3 p = mesh.points[v];
-    EXPECT_NEAR(std::hypot(p.x, p.y), 5.0, 0.01);
+    EXPECT_NEAR(std::hypot(p.x, p.y), 5.0, 0.025);
     EXPECT_NEAR(p.z, 5.0, 1e-12);
   }
   // Its points on the side off the ends are twinned: the mouth opens.
   std::map<std::tuple<double, double, double>, int> at;
   for (const auto& p : mesh.points)
-    if (std::fabs(p.z - 5.0) < 1e-12 && std::hypot(p.x, p.y) > 4.99) ++at[{p.x, p.y, p.z}];
+    if (std::fabs(p.z - 5.0) < 1e-12 && std::hypot(p.x, p.y) > 4.975) ++at[{p.x, p.y, p.z}];
   int doubled = 0;
   for (const auto& [p, n] : at) doubled += n == 2;
   EXPECT_GE(doubled, 10);

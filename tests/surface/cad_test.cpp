@@ -156,16 +156,17 @@ TEST(Cad, RemeshedSamplePartsVolumeMesh) {
 }
 
 // Every corpus part, remeshed as the pipeline does, is a sound boundary (closed, outward,
-// no self-intersection) within 1.5% of the CAD volume, and fills with validated tets;
+// no self-intersection) within 0.5% of the CAD volume, and fills with validated tets;
 // except those named here, which fail for the reason given (and are checked to).
 TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
   const auto parts = corpus_parts();
   if (parts.empty()) GTEST_SKIP() << "no ../shared/corpus";
   const std::map<std::string, std::string> known = {
       {"occt_OCC23123-test.step", "touching solids (an assembly): no shared interface faces yet"},
-      {"b123d_M6-1x12-countersunk-screw.step", "thread surface: projection leaves self-intersections"},
-      {"pyocc_eight_cyl.stp", "slivers on the remeshed cylinders: the front does not close"},
   };
+  // The M6 screw's triangulation encloses more than its CAD volume, already as BRepMesh
+  // makes it (+0.72%; remeshed +1.09%, with every point on its CAD face): not understood yet.
+  const std::map<std::string, double> volume_tolerance = {{"b123d_M6-1x12-countersunk-screw.step", 0.012}};
   int meshed = 0;
   for (const auto& part : parts) {
     const std::string name = part.filename().string();
@@ -177,7 +178,8 @@ TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
     const geometry::SurfaceCheck check = surface::check(mesh);
     bool ok = check.ok();
     if (ok) {
-      EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.015 * model.info().volume);
+      const double tolerance = volume_tolerance.count(name) ? volume_tolerance.at(name) : 0.005;
+      EXPECT_NEAR(check.enclosed_volume, model.info().volume, tolerance * model.info().volume);
       try {
         const geometry::TetMesh tets = volume::generate(mesh);
         const auto report = volume::validate(tets, mesh);

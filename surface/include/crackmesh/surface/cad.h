@@ -84,9 +84,11 @@ struct TriangulationParams {
   double angle_deg = 20.0;  // largest angle between neighbouring normals on curved faces
   // With remesh: bounds on every face's size (curvature-limited, per-face or global); 0: none.
   double min_size = 0.0, max_size = 0.0;
-  // Isotropic remeshing to `size` (per face no coarser than the curvature allows, CAD
-  // borders kept), points put back on the CAD faces and edges. Experimental: on some parts
-  // the projection leaves self-intersections, hence off by default.
+  // Isotropic remeshing to `size` (per face no coarser than the curvature allows: the
+  // radius of curvature at the BRepMesh nodes against angle_deg and a chord deviation of
+  // at most min(deflection, 0.008 V / A)), CAD borders kept, points put back on the CAD
+  // faces and edges. Off by default here (BRepMesh's triangles as they are); the pipeline
+  // and `crackmesh volume` of a CAD model turn it on.
   bool remesh = false;
   // With remesh: target edge lengths for single CAD faces (by id), instead of `size`; the
   // curvature limit still applies. Ids that the model does not have are an error.
