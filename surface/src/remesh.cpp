@@ -1,24 +1,16 @@
-// Isotropic remeshing of a patch-tagged triangulation with CGAL, one patch at a time in a
-// mesh of its own. The edges between two patches are split first, to the finer of their
-// two sizes, and never change after; each patch is then remeshed inside that border.
-// (No OpenCASCADE here: its Handle macro and CGAL's do not mix.)
-//
-// Why a mesh per patch: CGAL's tangential relaxation computes the normal of every vertex
-// of the mesh it is given, at a cost that grows with the cube of the vertex's valence. In
-// one mesh of all patches, each patch's relaxation steps would pay again for every other
-// patch, and for the fans that a split border leaves in the long BRepMesh facets of a
-// patch not yet remeshed (hundreds of triangles around one point on a long cylinder).
+// Isotropic remeshing of a patch-tagged triangulation with CGAL: edges between two
+// patches stay on their polylines (constrained), points where three or more patches meet
+// never move. (No OpenCASCADE here: its Handle macro and CGAL's do not mix.)
 #include "remesh.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
-#include <cmath>
+#include <cstdint>
 #include <map>
+#include <set>
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
@@ -26,20 +18,15 @@
 namespace crackmesh::surface {
 namespace {
 
-using geometry::Index;
-using geometry::NO_INDEX;
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
+using geometry::Index;
+using geometry::NO_INDEX;
 
 std::uint64_t edge_key(Index a, Index b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-}
-
-[[noreturn]] void not_manifold(std::size_t t) {
-  throw geometry::Error(geometry::ErrorCode::MeshingFailed,
-                        "the triangulation to remesh is not manifold at triangle " + std::to_string(t));
 }
 
 // Flips away triangles of no area (three points on a line: BRepMesh leaves some at the
@@ -99,136 +86,70 @@ void flip_flat_triangles(geometry::SurfaceMesh& mesh) {
 }  // namespace
 
 geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double target,
-                                     const std::map<Index, double>& patch_size) {
+                                     const std::map<geometry::Index, double>& patch_size) {
   geometry::SurfaceMesh in = input;
   flip_flat_triangles(in);
-  auto size_of = [&](Index p) {
-    const auto it = patch_size.find(p);
-    return it != patch_size.end() ? it->second : target;
-  };
-  // The triangles on each edge, and each directed edge at most once (manifold, oriented).
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> edge_tris;
-  {
-    std::unordered_map<std::uint64_t, std::size_t> directed;
-    for (std::size_t t = 0; t < in.triangles.size(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        const Index a = in.triangles[t][k], b = in.triangles[t][(k + 1) % 3];
-        if (!directed.emplace((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b), t).second)
-          not_manifold(t);
-        auto& list = edge_tris[edge_key(a, b)];
-        list.push_back(t);
-        if (list.size() > 2) not_manifold(t);
-      }
+  Mesh mesh;
+  std::vector<Mesh::Vertex_index> vertex(in.points.size());
+  for (std::size_t v = 0; v < in.points.size(); ++v)
+    vertex[v] = mesh.add_vertex(Kernel::Point_3(in.points[v].x, in.points[v].y, in.points[v].z));
+  auto patch = mesh.add_property_map<Mesh::Face_index, int>("f:patch", 0).first;
+  for (std::size_t t = 0; t < in.triangles.size(); ++t) {
+    const auto& f = in.triangles[t];
+    const Mesh::Face_index fi = mesh.add_face(vertex[f[0]], vertex[f[1]], vertex[f[2]]);
+    if (fi == Mesh::null_face())
+      throw geometry::Error(geometry::ErrorCode::MeshingFailed,
+                            "the triangulation to remesh is not manifold at triangle " + std::to_string(t));
+    patch[fi] = in.patch[t];
   }
-  // The border between patches, split evenly to the finer size of the patches on each
-  // edge. The points made are the output's, after the input's.
+  // Constraints: edges between two CAD faces; fixed: points on three or more faces.
+  auto constrained = mesh.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
+  auto fixed = mesh.add_property_map<Mesh::Vertex_index, bool>("v:fixed", false).first;
+  for (Mesh::Edge_index e : mesh.edges()) {
+    const auto h = mesh.halfedge(e);
+    constrained[e] = patch[mesh.face(h)] != patch[mesh.face(mesh.opposite(h))];
+  }
+  for (Mesh::Vertex_index v : mesh.vertices()) {
+    std::set<int> around;
+    for (Mesh::Face_index f : mesh.faces_around_target(mesh.halfedge(v))) around.insert(patch[f]);
+    fixed[v] = around.size() >= 3;
+  }
+  // Remesh patch by patch, each to its own size (CGAL 5.5's target is uniform).
+  std::map<int, std::vector<Mesh::Face_index>> by_patch;
+  for (Mesh::Face_index f : mesh.faces()) by_patch[patch[f]].push_back(f);
+  for (auto& [p, list] : by_patch) {
+    const auto it = patch_size.find(p);
+    const double h = it != patch_size.end() ? it->second : target;
+    // Faces made while remeshing other patches carry their patch in `patch`; gather again.
+    std::vector<Mesh::Face_index> current;
+    for (Mesh::Face_index f : mesh.faces())
+      if (!mesh.is_removed(f) && patch[f] == p) current.push_back(f);
+    PMP::isotropic_remeshing(current, h, mesh,
+                             CGAL::parameters::number_of_iterations(5)
+                                 .edge_is_constrained_map(constrained)
+                                 .vertex_is_constrained_map(fixed)
+                                 .face_patch_map(patch)
+                                 .protect_constraints(false)
+                                 .collapse_constraints(false)
+                                 .number_of_relaxation_steps(2));
+  }
+  mesh.collect_garbage();
+
   geometry::SurfaceMesh out;
   out.patch_names = in.patch_names;
-  out.points = in.points;
-  std::unordered_map<std::uint64_t, std::vector<Index>> border;  // from the smaller id to the larger, ends excluded
-  for (std::size_t t = 0; t < in.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      Index a = in.triangles[t][k], b = in.triangles[t][(k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      const auto& tris = edge_tris.at(edge_key(a, b));
-      if (tris.size() == 2 && in.patch[tris[0]] == in.patch[tris[1]]) continue;
-      if (tris[0] != t) continue;  // once per edge
-      double h = size_of(in.patch[tris[0]]);
-      if (tris.size() == 2) h = std::min(h, size_of(in.patch[tris[1]]));
-      const geometry::Vec3 pa = in.points[a], pb = in.points[b];
-      const long pieces = std::max(1L, std::lround(geometry::distance(pa, pb) / h));
-      auto& ids = border[edge_key(a, b)];
-      for (long i = 1; i < pieces; ++i) {
-        const double s = static_cast<double>(i) / static_cast<double>(pieces);
-        ids.push_back(out.nb_points());
-        out.points.push_back(pa + s * (pb - pa));
-      }
-    }
-
-  std::map<Index, std::vector<std::size_t>> by_patch;
-  for (std::size_t t = 0; t < in.triangles.size(); ++t) by_patch[in.patch[t]].push_back(t);
-  for (const auto& [p, tris] : by_patch) {
-    Mesh input;
-    auto global = input.add_property_map<Mesh::Vertex_index, Index>("v:global", NO_INDEX).first;
-    std::unordered_map<Index, Mesh::Vertex_index> local;
-    auto vertex = [&](Index g) {
-      const auto [it, made] = local.try_emplace(g);
-      if (made) {
-        const geometry::Vec3& q = out.points[g];
-        it->second = input.add_vertex(Kernel::Point_3(q.x, q.y, q.z));
-        global[it->second] = g;
-      }
-      return it->second;
-    };
-    std::vector<Mesh::Vertex_index> polygon;
-    for (std::size_t t : tris) {
-      polygon.clear();
-      for (int k = 0; k < 3; ++k) {
-        const Index a = in.triangles[t][k], b = in.triangles[t][(k + 1) % 3];
-        polygon.push_back(vertex(a));
-        const auto it = border.find(edge_key(a, b));
-        if (it == border.end()) continue;
-        if (a < b)
-          for (Index g : it->second) polygon.push_back(vertex(g));
-        else
-          for (auto r = it->second.rbegin(); r != it->second.rend(); ++r) polygon.push_back(vertex(*r));
-      }
-      if (input.add_face(polygon) == Mesh::null_face()) not_manifold(t);
-    }
-    if (!PMP::triangulate_faces(input))
-      throw geometry::Error(geometry::ErrorCode::MeshingFailed,
-                            "could not triangulate the split border of patch " + std::to_string(p));
-    // The patch's border (the mesh's) neither moves nor changes. Tangential relaxation
-    // can fold a patch around a pole of its surface (a fan of many BRepMesh triangles):
-    // a patch that crosses itself is remeshed again with fewer relaxation steps.
-    Mesh mesh;
-    for (int relaxation = 2; relaxation >= 0; --relaxation) {
-      mesh = input;
-      auto constrained = mesh.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
-      auto fixed = mesh.add_property_map<Mesh::Vertex_index, bool>("v:fixed", false).first;
-      for (Mesh::Edge_index e : mesh.edges())
-        if (mesh.is_border(e)) {
-          constrained[e] = true;
-          fixed[mesh.vertex(e, 0)] = fixed[mesh.vertex(e, 1)] = true;
-        }
-      PMP::isotropic_remeshing(mesh.faces(), size_of(p), mesh,
-                               CGAL::parameters::number_of_iterations(5)
-                                   .edge_is_constrained_map(constrained)
-                                   .vertex_is_constrained_map(fixed)
-                                   .protect_constraints(true)
-                                   .number_of_relaxation_steps(relaxation));
-      if (relaxation == 0 || !PMP::does_self_intersect(mesh)) break;
-    }
-    // The border points keep their ids; the others may have moved (or reuse the slot of
-    // a point removed) and are new points.
-    global = mesh.property_map<Mesh::Vertex_index, Index>("v:global").first;
-    for (Mesh::Vertex_index v : mesh.vertices())
-      if (!mesh.is_border(v)) {
-        const Kernel::Point_3& q = mesh.point(v);
-        global[v] = out.nb_points();
-        out.points.push_back({q.x(), q.y(), q.z()});
-      }
-    for (Mesh::Face_index f : mesh.faces()) {
-      geometry::Triangle t;
-      int k = 0;
-      for (Mesh::Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f))) t[k++] = global[v];
-      out.triangles.push_back(t);
-      out.patch.push_back(p);
-    }
+  std::map<Mesh::Vertex_index, geometry::Index> id;
+  for (Mesh::Vertex_index v : mesh.vertices()) {
+    const Kernel::Point_3& p = mesh.point(v);
+    id[v] = out.nb_points();
+    out.points.push_back({p.x(), p.y(), p.z()});
   }
-  // Drop the input points that remeshing removed, keeping the order of the others.
-  std::vector<Index> renumber(out.points.size(), NO_INDEX);
-  for (const auto& t : out.triangles)
-    for (Index v : t) renumber[v] = 0;
-  Index next = 0;
-  for (std::size_t v = 0; v < renumber.size(); ++v)
-    if (renumber[v] != NO_INDEX) {
-      out.points[next] = out.points[v];
-      renumber[v] = next++;
-    }
-  out.points.resize(next);
-  for (auto& t : out.triangles)
-    for (Index& v : t) v = renumber[v];
+  for (Mesh::Face_index f : mesh.faces()) {
+    geometry::Triangle t;
+    int k = 0;
+    for (Mesh::Vertex_index v : mesh.vertices_around_face(mesh.halfedge(f))) t[k++] = id[v];
+    out.triangles.push_back(t);
+    out.patch.push_back(patch[f]);
+  }
   return out;
 }
 
