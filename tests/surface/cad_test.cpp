@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <set>
 #include <tuple>
 
@@ -230,6 +231,33 @@ TEST(Cad, RemeshedSamplePartsHaveGoodAngles) {
   const auto below = std::count_if(bracket.begin(), bracket.end(), [](double a) { return a < 20.0; });
   EXPECT_LT(below, static_cast<long>(bracket.size() / 400)) << below << " of " << bracket.size();
   EXPECT_LE(std::count_if(bracket.begin(), bracket.end(), [](double a) { return a < 10.0; }), 4);
+}
+
+// Same model, same options, same triangulation, bit for bit (CGAL's remeshing of a mesh
+// with a border was not: its result followed the addresses of the memory it was given).
+TEST(Cad, RemeshingIsDeterministic) {
+  std::vector<fs::path> models = {fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts/bracket.step"};
+  const fs::path bolt = fs::path(CRACKMESH_SHARED_DIR) / "corpus/occt_xr1-tc-blt.stp";
+  if (fs::exists(bolt)) models.push_back(bolt);
+  surface::TriangulationParams params;
+  params.remesh = true;
+  for (const auto& path : models) {
+    SCOPED_TRACE(path.filename().string());
+    const surface::CadModel model = surface::import_cad(path);
+    const geometry::SurfaceMesh a = surface::triangulate(model, params);
+    std::vector<std::unique_ptr<char[]>> noise;  // other addresses for the second run
+    for (int i = 1; i < 64; ++i) noise.push_back(std::make_unique<char[]>(977 * i));
+    const geometry::SurfaceMesh b = surface::triangulate(model, params);
+    ASSERT_EQ(a.points.size(), b.points.size());
+    ASSERT_EQ(a.triangles.size(), b.triangles.size());
+    for (std::size_t v = 0; v < a.points.size(); ++v) {
+      ASSERT_EQ(a.points[v].x, b.points[v].x) << v;
+      ASSERT_EQ(a.points[v].y, b.points[v].y) << v;
+      ASSERT_EQ(a.points[v].z, b.points[v].z) << v;
+    }
+    EXPECT_EQ(a.triangles, b.triangles);
+    EXPECT_EQ(a.patch, b.patch);
+  }
 }
 
 TEST(Cad, PrimitivesAreBuiltWithNamedFaces) {
