@@ -80,9 +80,12 @@ std::string lower_extension(const std::filesystem::path& p) {
   return e;
 }
 
+// The volume by adaptive integration to a relative error of 1e-9: the fixed-order rule
+// is off by 1.3% on the B-spline thread of a corpus screw (its triangulations converge to
+// 336.7, the fixed rule says 332.3).
 double solid_volume(const TopoDS_Shape& s) {
   GProp_GProps props;
-  BRepGProp::VolumeProperties(s, props);
+  BRepGProp::VolumeProperties(s, props, 1e-9);
   return props.Mass();
 }
 
@@ -480,6 +483,11 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   }
   geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
   FaceProjector projector(shape);
+  // Onto the CAD geometry before the cleanup as well as after: a border point can move by
+  // the sag of BRepMesh's chords of its CAD edge (0.08 on the rim of a screw's head), more
+  // than the small triangles beside a finely meshed neighbour face can take unfolded; the
+  // cleanup then sees, and mends, what the projection did to their angles.
+  project_onto_cad(model, projector, remeshed);
   // Points the cleanup makes or moves inside a face go onto the face at once, so that its
   // angle decisions see the surface (midpoints of chords across a small cylinder lie far
   // inside it).

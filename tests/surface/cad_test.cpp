@@ -164,7 +164,6 @@ TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
   if (parts.empty()) GTEST_SKIP() << "no ../shared/corpus";
   const std::map<std::string, std::string> known = {
       {"occt_OCC23123-test.step", "touching solids (an assembly): no shared interface faces yet"},
-      {"b123d_M6-1x12-countersunk-screw.step", "3 pairs of folded triangles at the rim of the head's cone"},
   };
   int meshed = 0;
   for (const auto& part : parts) {
