@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
+#include <queue>
+#include <tuple>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -83,12 +86,82 @@ void flip_flat_triangles(geometry::SurfaceMesh& mesh) {
   }
 }
 
+// Splits every edge longer than `factor` times the size of its patches (the finer of two)
+// at its midpoint, longest first, in both triangles on it. BRepMesh covers a cylinder with
+// strips as long as the cylinder; CGAL's remeshing splits their long edges into fans of
+// hundreds of triangles around the strips' ends, whose normals its tangential relaxation
+// computes again for every patch, at a cost growing with the cube of their valence. Split
+// longest first, each edge is the longest of both its triangles: no fans.
+void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(Index)>& size_of, double factor) {
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> edge_tris;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) edge_tris[edge_key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])].push_back(t);
+  auto limit = [&](const std::vector<std::size_t>& tris) {
+    double h = HUGE_VAL;
+    for (std::size_t t : tris) h = std::min(h, size_of(mesh.patch[t]));
+    return factor * h;
+  };
+  using Entry = std::tuple<double, Index, Index>;  // length, ends (the smaller first)
+  std::priority_queue<Entry> heap;
+  auto consider = [&](Index a, Index b) {
+    if (a > b) std::swap(a, b);
+    const auto it = edge_tris.find(edge_key(a, b));
+    if (it == edge_tris.end()) return;
+    const double l = geometry::distance(mesh.points[a], mesh.points[b]);
+    if (l > limit(it->second)) heap.push({l, a, b});
+  };
+  // (The heap's order is total, so that the map's order does not matter.)
+  for (const auto& [key, tris] : edge_tris) consider(static_cast<Index>(key >> 32), static_cast<Index>(key & 0xffffffffu));
+  while (!heap.empty()) {
+    const auto [l, a, b] = heap.top();
+    heap.pop();
+    const auto it = edge_tris.find(edge_key(a, b));
+    if (it == edge_tris.end() || it->second.empty()) continue;
+    const std::vector<std::size_t> tris = it->second;
+    edge_tris.erase(it);
+    const Index m = mesh.nb_points();
+    mesh.points.push_back(0.5 * (mesh.points[a] + mesh.points[b]));
+    for (std::size_t t : tris) {
+      const geometry::Triangle f = mesh.triangles[t];
+      int k = 0;
+      while (!((f[k] == a && f[(k + 1) % 3] == b) || (f[k] == b && f[(k + 1) % 3] == a))) ++k;
+      const Index x = f[k], y = f[(k + 1) % 3], z = f[(k + 2) % 3];
+      // (x, y, z) becomes (x, m, z) here and (m, y, z) at the end.
+      const std::size_t u = mesh.triangles.size();
+      mesh.triangles[t] = {x, m, z};
+      mesh.triangles.push_back({m, y, z});
+      mesh.patch.push_back(mesh.patch[t]);
+      auto& yz = edge_tris[edge_key(y, z)];
+      std::replace(yz.begin(), yz.end(), t, u);
+      edge_tris[edge_key(x, m)].push_back(t);
+      edge_tris[edge_key(m, y)].push_back(u);
+      edge_tris[edge_key(m, z)].push_back(t);
+      edge_tris[edge_key(m, z)].push_back(u);
+    }
+    for (std::size_t t : tris) {
+      const geometry::Triangle& f = mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) consider(f[k], f[(k + 1) % 3]);
+    }
+    for (std::size_t u = mesh.triangles.size() - tris.size(); u < mesh.triangles.size(); ++u) {
+      const geometry::Triangle& f = mesh.triangles[u];
+      for (int k = 0; k < 3; ++k) consider(f[k], f[(k + 1) % 3]);
+    }
+  }
+}
+
 }  // namespace
 
 geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double target,
                                      const std::map<geometry::Index, double>& patch_size) {
   geometry::SurfaceMesh in = input;
   flip_flat_triangles(in);
+  bisect_long_edges(
+      in,
+      [&](Index p) {
+        const auto it = patch_size.find(p);
+        return it != patch_size.end() ? it->second : target;
+      },
+      4.0);
   Mesh mesh;
   std::vector<Mesh::Vertex_index> vertex(in.points.size());
   for (std::size_t v = 0; v < in.points.size(); ++v)
