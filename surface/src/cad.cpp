@@ -318,7 +318,15 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   double size = params.size > 0 ? params.size : info.box.diagonal() / 25.0;
   if (params.max_size > 0) size = std::min(size, params.max_size);
   if (params.min_size > 0) size = std::max(size, params.min_size);
-  const double deflection = params.deflection > 0 ? params.deflection : size / 10.0;
+  // The default chord deviation: a tenth of the size, and no more than 0.008 V / A, for
+  // which the triangles' volume is within about 0.3% of the model's (their volume error is
+  // about a third of the deviation times the area).
+  double deflection = params.deflection > 0 ? params.deflection : size / 10.0;
+  if (params.deflection <= 0) {
+    GProp_GProps props;
+    BRepGProp::SurfaceProperties(shape, props);
+    if (props.Mass() > 0.0) deflection = std::min(deflection, 0.008 * info.volume / props.Mass());
+  }
   for (const auto& [id, h] : params.face_sizes) {
     if (id < 1 || id > info.faces)
       throw Error(ErrorCode::InvalidArgument, info.path + ": face_sizes names CAD face " + std::to_string(id) +
@@ -439,9 +447,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   if (!params.remesh) return mesh;
   // Curvature limits per CAD face. A chord of length h on a radius R deviates from the
   // surface by about h^2 / (8 R), so h <= sqrt(8 R deflection), and turns by h / R, so
-  // h <= R angle. The remeshed triangles lie inside the convex parts of the surface: their
-  // volume error is about a third of the chord deviation times the area, so the deflection
-  // is bounded by 0.008 V / A as well (a 0.3% volume error at most).
+  // h <= R angle. (A deflection the caller gives is bounded by 0.008 V / A here too.)
   std::map<geometry::Index, double> patch_size;
   {
     double area = 0.0;
