@@ -318,11 +318,14 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   double size = params.size > 0 ? params.size : info.box.diagonal() / 25.0;
   if (params.max_size > 0) size = std::min(size, params.max_size);
   if (params.min_size > 0) size = std::max(size, params.min_size);
-  // The default chord deviation: a tenth of the size, and no more than 0.008 V / A, for
-  // which the triangles' volume is within about 0.3% of the model's (their volume error is
-  // about a third of the deviation times the area).
+  // The default chord deviation: a tenth of the size, and for BRepMesh's triangles as they
+  // are no more than 0.008 V / A, for which their volume is within about 0.3% of the
+  // model's (the error is about a third of the deviation times the area). Remeshing sizes
+  // its faces by that bound itself; it starts from the coarser BRepMesh (given the finer,
+  // it left thinner triangles where the demo bracket's fillet meets its sides tangentially:
+  // 20 tets below alpha 0.1 after improvement instead of 4).
   double deflection = params.deflection > 0 ? params.deflection : size / 10.0;
-  if (params.deflection <= 0) {
+  if (params.deflection <= 0 && !params.remesh) {
     GProp_GProps props;
     BRepGProp::SurfaceProperties(shape, props);
     if (props.Mass() > 0.0) deflection = std::min(deflection, 0.008 * info.volume / props.Mass());
@@ -447,7 +450,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   if (!params.remesh) return mesh;
   // Curvature limits per CAD face. A chord of length h on a radius R deviates from the
   // surface by about h^2 / (8 R), so h <= sqrt(8 R deflection), and turns by h / R, so
-  // h <= R angle. (A deflection the caller gives is bounded by 0.008 V / A here too.)
+  // h <= R angle; the deflection is bounded by 0.008 V / A here (0.3% of the volume).
   std::map<geometry::Index, double> patch_size;
   {
     double area = 0.0;

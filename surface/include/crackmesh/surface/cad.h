@@ -80,7 +80,7 @@ CadModel make_primitive(const Primitive& primitive);
 
 struct TriangulationParams {
   double size = 0.0;        // target edge length (model units); 0: bounding-box diagonal / 25
-  double deflection = 0.0;  // largest chord deviation (model units); 0: size / 10, at most 0.008 V / A
+  double deflection = 0.0;  // largest chord deviation (model units); 0: size / 10 (without remesh, at most 0.008 V / A)
   double angle_deg = 20.0;  // largest angle between neighbouring normals on curved faces
   // With remesh: bounds on every face's size (curvature-limited, per-face or global); 0: none.
   double min_size = 0.0, max_size = 0.0;
