@@ -3,9 +3,9 @@
 
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
-#include <BRepLProp_SLProps.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepGProp.hxx>
+#include <BRepLProp_SLProps.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
@@ -414,9 +414,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         for (int t = 1; t <= tri->NbTriangles(); ++t) {
           int a, b, c;
           tri->Triangle(t).Get(a, b, c);
-          const double w = tri->Node(a).Distance(tri->Node(b)) > 0.0
-                               ? gp_Vec(tri->Node(a), tri->Node(b)).Crossed(gp_Vec(tri->Node(a), tri->Node(c))).Magnitude() / 6.0
-                               : 0.0;
+          const double w = gp_Vec(tri->Node(a), tri->Node(b)).Crossed(gp_Vec(tri->Node(a), tri->Node(c))).Magnitude() / 6.0;
           weight[a] += w;
           weight[b] += w;
           weight[c] += w;

@@ -10,10 +10,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
-#include <queue>
-#include <tuple>
 #include <map>
+#include <queue>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
@@ -33,11 +33,11 @@ std::uint64_t edge_key(Index a, Index b) {
 }
 
 // Flips away triangles of no area (three points on a line: BRepMesh leaves some at the
-// poles of spheres): each is flipped across its longest edge with the triangle on the
-// other side, which splits that triangle at the flat one's middle point. When the two lie
-// in different patches, that point joins their border and both new triangles take the
-// other triangle's patch. A split border would make the flat ones polygons with all their
-// points on one line, which no triangulation fills.
+// poles of spheres), which have no normal for CGAL's flips and relaxation to read and
+// which bisection would only split into more: each is flipped across its longest edge with
+// the triangle on the other side, which splits that triangle at the flat one's middle
+// point. When the two lie in different patches, that point joins their border and both
+// new triangles take the other triangle's patch.
 void flip_flat_triangles(geometry::SurfaceMesh& mesh) {
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> edge_tris;
   auto link = [&](std::size_t t, bool add) {
