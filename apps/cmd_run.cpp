@@ -65,19 +65,7 @@ void add_run(CLI::App& app, Command& run) {
                     static_cast<long long>(summary.points), static_cast<long long>(summary.regions), total);
         print_quality_row("generated", summary.generated);
         if (summary.improve) print_quality_row("improved", summary.improved);
-        if (summary.limited_tets > 0) {
-          std::printf("  %lld tets below alpha 0.1 remain; the worst, with the boundary triangle that limits each:\n",
-                      static_cast<long long>(summary.limited_tets));
-          for (const LimitedTet& t : summary.worst_tets) {
-            std::printf("    alpha %.4f at (%g, %g, %g)", t.alpha, t.centre.x, t.centre.y, t.centre.z);
-            if (t.boundary_triangle < 0)
-              std::printf(": away from the boundary\n");
-            else
-              std::printf(": boundary triangle %lld (%s, smallest angle %.1f deg)%s\n",
-                          static_cast<long long>(t.boundary_triangle), t.patch.c_str(), t.triangle_min_angle,
-                          t.fixed ? ", all four points on the boundary" : "");
-          }
-        }
+        print_limited_tets(summary.limited_tets, summary.worst_tets);
         for (const std::string& o : summary.outputs) std::printf("  wrote %s\n", o.c_str());
         if (summary.report) std::printf("  report %s\n", summary.report->c_str());
         if (!opt->json.empty()) std::printf("  summary %s\n", opt->json.c_str());

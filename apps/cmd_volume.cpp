@@ -44,22 +44,24 @@ void print_improve_stats(const char* prefix, const volume::ImproveStats& s) {
       static_cast<long long>(s.front_refills), static_cast<long long>(s.front_refill_attempts));
 }
 
-void print_bad_tets(const geometry::TetMesh& mesh) {
-  std::size_t count = 0;
-  const std::vector<volume::BadTet> bad = volume::bad_tets(mesh, 0.1, 5, &count);
+void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst) {
   if (count == 0) return;
-  std::printf("  %zu tets below alpha 0.1 remain; the worst, with the boundary triangle that limits each:\n", count);
-  for (const volume::BadTet& b : bad) {
-    std::printf("    alpha %.4f at (%g, %g, %g)", b.alpha, b.centre.x, b.centre.y, b.centre.z);
-    if (b.boundary_triangle == geometry::NO_INDEX) {
+  std::printf("  %lld tets below alpha 0.1 remain; the worst, with the boundary triangle that limits each:\n",
+              static_cast<long long>(count));
+  for (const LimitedTet& t : worst) {
+    std::printf("    alpha %.4f at (%g, %g, %g)", t.alpha, t.centre.x, t.centre.y, t.centre.z);
+    if (t.boundary_triangle < 0)
       std::printf(": away from the boundary\n");
-      continue;
-    }
-    std::printf(": boundary triangle %lld (%s, smallest angle %.1f deg)%s\n",
-                static_cast<long long>(b.boundary_triangle),
-                geometry::patch_name(mesh.patch_names, b.patch, "patch").c_str(), b.triangle_min_angle,
-                b.fixed ? ", all four points on the boundary" : "");
+    else
+      std::printf(": boundary triangle %lld (%s, smallest angle %.1f deg)%s\n", static_cast<long long>(t.boundary_triangle),
+                  t.patch.c_str(), t.triangle_min_angle, t.fixed ? ", all four points on the boundary" : "");
   }
+}
+
+void print_bad_tets(const geometry::TetMesh& mesh) {
+  std::int64_t count = 0;
+  const std::vector<LimitedTet> worst = limited_tets(mesh, &count);
+  print_limited_tets(count, worst);
 }
 
 void add_volume(CLI::App& app, Command& run) {

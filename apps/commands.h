@@ -7,6 +7,7 @@
 
 #include "crackmesh/geometry/quality.h"
 #include "crackmesh/volume/improve.h"
+#include "pipeline.h"
 
 namespace crackmesh::app {
 
@@ -16,7 +17,9 @@ using Command = std::function<int()>;  // returns the exit code
 void print_quality_row(const char* label, const geometry::QualityStats& q);
 void print_histograms(const geometry::QualityStats& before, const geometry::QualityStats& after);
 void print_improve_stats(const char* prefix, const volume::ImproveStats& s);
-// The tets left below alpha 0.1, the worst with the boundary triangle that limits each.
+// The tets left below alpha 0.1, the worst with the boundary triangle that limits each
+// (nothing when there are none).
+void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst);
 void print_bad_tets(const geometry::TetMesh& mesh);
 
 void add_quality(CLI::App& app, Command& run);

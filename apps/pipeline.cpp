@@ -323,14 +323,7 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     if (has_cracks) ip.point_side = cracked.point_side;
     volume::improve(mesh, ip, &is);
     sum.improved = geometry::quality_stats(mesh);
-    std::size_t count = 0;
-    for (const volume::BadTet& b : volume::bad_tets(mesh, 0.1, 5, &count))
-      sum.worst_tets.push_back({b.alpha, b.centre, b.boundary_triangle == geometry::NO_INDEX ? -1 : b.boundary_triangle,
-                                b.boundary_triangle == geometry::NO_INDEX
-                                    ? std::string()
-                                    : geometry::patch_name(mesh.patch_names, b.patch, "patch"),
-                                b.triangle_min_angle, b.fixed});
-    sum.limited_tets = static_cast<std::int64_t>(count);
+    sum.worst_tets = limited_tets(mesh, &sum.limited_tets);
     return fmt("alpha min %.3f -> %.3f, mean %.3f -> %.3f, below 0.1: %lld -> %lld", sum.generated.alpha_min,
                sum.improved.alpha_min, sum.generated.alpha_mean, sum.improved.alpha_mean,
                static_cast<long long>(sum.generated.alpha_below_01),
@@ -413,6 +406,18 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     if (cad) result->face_names = cad->info().face_names;
   }
   return sum;
+}
+
+std::vector<LimitedTet> limited_tets(const geometry::TetMesh& mesh, std::int64_t* count) {
+  std::size_t n = 0;
+  std::vector<LimitedTet> out;
+  for (const volume::BadTet& b : volume::bad_tets(mesh, 0.1, 5, &n))
+    out.push_back({b.alpha, b.centre, b.boundary_triangle == geometry::NO_INDEX ? -1 : b.boundary_triangle,
+                   b.boundary_triangle == geometry::NO_INDEX ? std::string()
+                                                             : geometry::patch_name(mesh.patch_names, b.patch, "patch"),
+                   b.triangle_min_angle, b.fixed});
+  *count = static_cast<std::int64_t>(n);
+  return out;
 }
 
 std::string summary_json(const RunSummary& s) {

@@ -55,6 +55,10 @@ struct LimitedTet {
   bool fixed = false;               // all four points on the boundary
 };
 
+// The tets of `mesh` below alpha 0.1, the worst five with their limiting boundary
+// triangles; `count` receives how many there are in all.
+std::vector<LimitedTet> limited_tets(const geometry::TetMesh& mesh, std::int64_t* count);
+
 struct RunSummary {
   std::string scenario;
   std::string model;  // the file, or "box primitive", ...

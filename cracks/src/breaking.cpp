@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/quality.h"
 #include "crackmesh/surface/cad.h"
 #include "mesh_2d.h"
 #include "surface_chart.h"
@@ -294,15 +295,6 @@ void split_edge(SurfaceMesh& body, Index a, Index b, const std::vector<Index>& m
   }
 }
 
-double min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
-  auto at = [](const Vec3& p, const Vec3& q, const Vec3& r) {
-    const Vec3 u = q - p, v = r - p;
-    const double d = geometry::norm(u) * geometry::norm(v);
-    return d > 0 ? std::acos(std::clamp(dot(u, v) / d, -1.0, 1.0)) : 0.0;
-  };
-  return std::min({at(a, b, c), at(b, c, a), at(c, a, b)});
-}
-
 constexpr double FLAT_COS = 0.985;  // two triangles of one face count as flat together within ~10 degrees
 
 // Flips edges between flat neighbouring triangles of one face near `points` while that raises
@@ -335,8 +327,8 @@ void flip_around(SurfaceMesh& body, const std::set<Index>& points, const std::se
         if (dot(n1, n2) < FLAT_COS) continue;  // not flat together
         const Vec3 m1 = cross(P[a] - P[c], P[d] - P[c]), m2 = cross(P[b] - P[d], P[c] - P[d]);
         if (!(dot(m1, n1) > 0 && dot(m2, n1) > 0)) continue;  // not convex
-        const double before = std::min(min_angle(P[a], P[b], P[c]), min_angle(P[b], P[a], P[d]));
-        const double after = std::min(min_angle(P[c], P[a], P[d]), min_angle(P[d], P[b], P[c]));
+        const double before = std::min(geometry::triangle_min_angle(P[a], P[b], P[c]), geometry::triangle_min_angle(P[b], P[a], P[d]));
+        const double after = std::min(geometry::triangle_min_angle(P[c], P[a], P[d]), geometry::triangle_min_angle(P[d], P[b], P[c]));
         if (!(after > before + 1e-9)) continue;
         body.triangles[t] = {c, a, d};
         body.triangles[u] = {d, b, c};

@@ -50,6 +50,15 @@ double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
   return dot(b - a, cross(c - a, d - a)) / 6.0;
 }
 
+double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  auto at = [](const Vec3& p, const Vec3& q, const Vec3& r) {
+    const Vec3 u = q - p, v = r - p;
+    const double d = norm(u) * norm(v);
+    return d > 0 ? std::acos(std::clamp(dot(u, v) / d, -1.0, 1.0)) : 0.0;
+  };
+  return std::min({at(a, b, c), at(b, c, a), at(c, a, b)});
+}
+
 double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return alpha_of(frame(a, b, c, d), b, c, d);
 }

@@ -24,13 +24,9 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
+using geometry::edge_key;
 using geometry::Index;
 using geometry::NO_INDEX;
-
-std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-}
 
 // Flips away triangles of no area (three points on a line: BRepMesh leaves some at the
 // poles of spheres), which have no normal for CGAL's flips and relaxation to read and

@@ -1,8 +1,8 @@
 // The tets left below a quality threshold, and the boundary triangles that hold them there
 // (see improve.h).
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <map>
 
 #include "crackmesh/geometry/quality.h"
@@ -13,16 +13,6 @@ namespace {
 
 using geometry::Index;
 using geometry::NO_INDEX;
-using geometry::Vec3;
-
-double min_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
-  auto angle = [](const Vec3& p, const Vec3& q, const Vec3& r) {
-    const Vec3 u = q - p, v = r - p;
-    const double d = geometry::norm(u) * geometry::norm(v);
-    return d > 0 ? std::acos(std::clamp(geometry::dot(u, v) / d, -1.0, 1.0)) * 180.0 / M_PI : 0.0;
-  };
-  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
-}
 
 std::array<Index, 3> face_key(Index a, Index b, Index c) {
   std::array<Index, 3> v = {a, b, c};
@@ -63,7 +53,7 @@ std::vector<BadTet> bad_tets(const geometry::TetMesh& mesh, double threshold, st
     bt.fixed = on_boundary[k[0]] && on_boundary[k[1]] && on_boundary[k[2]] && on_boundary[k[3]];
     auto consider = [&](Index b) {
       const auto& f = mesh.boundary[b];
-      const double angle = min_angle_deg(P[f[0]], P[f[1]], P[f[2]]);
+      const double angle = geometry::triangle_min_angle(P[f[0]], P[f[1]], P[f[2]]) * 180.0 / M_PI;
       if (bt.boundary_triangle == NO_INDEX || angle < bt.triangle_min_angle) {
         bt.boundary_triangle = b;
         bt.triangle_min_angle = angle;

@@ -32,6 +32,9 @@ struct TetQuality {
 
 TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
+// The smallest angle of triangle (a, b, c), in radians (0 at a corner with a zero-length edge).
+double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c);
+
 // Radius ratio and gamma alone (cheaper, for the mesher's inner loops).
 double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 double gamma_measure(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
