@@ -266,8 +266,8 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   if (has_cracks_ && on_crack(p))
     for (int i = 0; i < 3; ++i)
       if (on_crack(fresh[i][0]) && on_crack(fresh[i][1]) && on_crack(fresh[i][2])) must_close |= 1 << i;
-  for (const NearFace& f : near_faces_) {
-    if (f.id == base || !f.box.overlaps(fbox)) continue;
+  // Whether front face f leaves the tet valid (updating must_close).
+  auto clears = [&](const NearFace& f) {
     // Only a face through p can be one the tet closes (all three new faces hold p).
     int closing = -1;
     if (f.v[0] == p || f.v[1] == p || f.v[2] == p) {
@@ -279,7 +279,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       // A face the tet would close: the tet must lie on its open side.
       if (geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[opposite[closing]]) <= 0) return false;
       must_close &= ~(1 << closing);
-      continue;
+      return true;
     }
     // Quick accept: a plane of the tet with every vertex of f that is not a tet vertex
     // strictly outside, and no vertex of f at the tet vertex opposite the plane; then f
@@ -302,12 +302,12 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
         }
       }
     }
-    if (separated) continue;
+    if (separated) return true;
     if (!has_cracks_) {
       const Triangle other{f.v[0], f.v[1], f.v[2]};
       for (const Triangle& t : fresh)
         if (geometry::triangles_cross(P, t, other)) return false;
-      continue;
+      return true;
     }
     // With cracks, by canonical ids: a face at the same place as a crack face of the other
     // side (the same canonical triple) only touches it.
@@ -321,7 +321,37 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       if (sorted(ct) == sorted(other)) continue;
       if (geometry::triangles_cross(P, ct, other)) return false;
     }
+    return true;
+  };
+  // The faces that share a point with the tet first: they are the ones that most often
+  // cross it (the base face's neighbours across its edges above all), and one crossing
+  // face decides. The order changes nothing but the time.
+  std::int32_t deferred[128];
+  std::size_t nb_deferred = 0;
+  bool overflow = false;
+  for (std::size_t k = 0; k < near_faces_.size(); ++k) {
+    const NearFace& f = near_faces_[k];
+    if (f.id == base || !f.box.overlaps(fbox)) continue;
+    const bool touches = f.v[0] == a || f.v[0] == b || f.v[0] == c || f.v[0] == p || f.v[1] == a || f.v[1] == b ||
+                         f.v[1] == c || f.v[1] == p || f.v[2] == a || f.v[2] == b || f.v[2] == c || f.v[2] == p;
+    if (touches) {
+      if (!clears(f)) return false;
+    } else if (nb_deferred < std::size(deferred)) {
+      deferred[nb_deferred++] = static_cast<std::int32_t>(k);
+    } else {
+      overflow = true;
+    }
   }
+  for (std::size_t k = 0; k < nb_deferred; ++k)
+    if (!clears(near_faces_[deferred[k]])) return false;
+  if (overflow)  // more than the list holds: the rest in a second pass
+    for (std::size_t k = 0; k < near_faces_.size(); ++k) {
+      const NearFace& f = near_faces_[k];
+      if (f.id == base || !f.box.overlaps(fbox)) continue;
+      const bool touches = f.v[0] == a || f.v[0] == b || f.v[0] == c || f.v[0] == p || f.v[1] == a || f.v[1] == b ||
+                           f.v[1] == c || f.v[1] == p || f.v[2] == a || f.v[2] == b || f.v[2] == c || f.v[2] == p;
+      if (!touches && !clears(f)) return false;
+    }
   if (must_close != 0) return false;
   for (const Index q : near_points_) {
     if (q == a || q == b || q == c || q == p) continue;
