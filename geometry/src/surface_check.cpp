@@ -94,6 +94,14 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
   edges.reserve(mesh.triangles.size() * 2);
   std::unordered_map<std::uint64_t, Index> seen;  // hash of the sorted triple -> first triangle
   seen.reserve(mesh.triangles.size());
+  std::vector<char> paired(mesh.triangles.size(), 0);  // a first triangle that met its reverse
+  auto odd_winding = [](Triangle f) {  // whether f is an odd permutation of its sorted ids
+    bool odd = false;
+    if (f[0] > f[1]) std::swap(f[0], f[1]), odd = !odd;
+    if (f[1] > f[2]) std::swap(f[1], f[2]), odd = !odd;
+    if (f[0] > f[1]) odd = !odd;
+    return odd;
+  };
   bool indices_ok = true;
   for (Index t = 0; t < mesh.nb_triangles(); ++t) {
     const Triangle& f = mesh.triangles[t];
@@ -116,8 +124,12 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
       Triangle o = mesh.triangles[it->second];
       std::sort(o.begin(), o.end());
       if (o == s) {
-        add({SurfaceDefectKind::DuplicateTriangle, t, it->second});
-        continue;
+        if (paired[it->second] || odd_winding(f) == odd_winding(mesh.triangles[it->second])) {
+          add({SurfaceDefectKind::DuplicateTriangle, t, it->second});
+          continue;
+        }
+        paired[it->second] = 1;  // an interface between two solids: the triangle and its reverse
+        ++out.interface_pairs;
       }
     }
     for (int k = 0; k < 3; ++k) {
@@ -134,7 +146,7 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
   // Report edge defects in the order of their first triangle (deterministic).
   std::vector<std::pair<std::uint64_t, EdgeUse>> bad;
   for (const auto& [key, e] : edges)
-    if (e.forward + e.backward != 2 || e.forward != 1) bad.push_back({key, e});
+    if (e.forward != e.backward) bad.push_back({key, e});
   std::sort(bad.begin(), bad.end(), [](const auto& x, const auto& y) {
     return x.second.first_triangle != y.second.first_triangle ? x.second.first_triangle < y.second.first_triangle
                                                               : x.first < y.first;

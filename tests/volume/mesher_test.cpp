@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/quality.h"
+#include "crackmesh/geometry/surface_check.h"
 #include <filesystem>
 #include <unistd.h>
 #include "crackmesh/volume/size_field.h"
@@ -83,6 +86,96 @@ TEST_P(MeshEveryInput, MeshesAndValidates) {
 
 INSTANTIATE_TEST_SUITE_P(Inputs, MeshEveryInput, ::testing::ValuesIn(CASES),
                          [](const auto& info) { return std::string(info.param.name); });
+
+namespace {
+// Two unit boxes of an assembly: B is A moved by `shift`, and the points they have in
+// common are shared. With a face in contact (shift along one axis), B's face there is A's,
+// reversed: the interface comes twice, once in each solid's shell.
+SurfaceMesh touching_boxes(const geometry::Vec3& shift) {
+  SurfaceMesh a = samples::box_surface({1, 1, 1}, 4, 4, 4);
+  const SurfaceMesh b = samples::box_surface({1, 1, 1}, 4, 4, 4);
+  std::map<std::array<double, 3>, geometry::Index> at;
+  for (geometry::Index v = 0; v < a.nb_points(); ++v) at[{a.points[v].x, a.points[v].y, a.points[v].z}] = v;
+  std::vector<geometry::Index> id(b.nb_points());
+  for (geometry::Index v = 0; v < b.nb_points(); ++v) {
+    const geometry::Vec3 p = b.points[v] + shift;
+    const auto it = at.find({p.x, p.y, p.z});
+    if (it != at.end()) {
+      id[v] = it->second;
+    } else {
+      id[v] = a.nb_points();
+      a.points.push_back(p);
+    }
+  }
+  const bool face_contact = (shift.x != 0) + (shift.y != 0) + (shift.z != 0) == 1;
+  const int contact_patch = shift.x > 0 ? 0 : (shift.y > 0 ? 2 : 4);  // B's face on A's
+  const std::size_t na = a.triangles.size();
+  for (std::size_t t = 0; t < b.triangles.size(); ++t) {
+    if (face_contact && b.patch[t] == contact_patch) continue;
+    a.triangles.push_back({id[b.triangles[t][0]], id[b.triangles[t][1]], id[b.triangles[t][2]]});
+    a.patch.push_back(b.patch[t] + 6);
+  }
+  if (face_contact)
+    for (std::size_t t = 0; t < na; ++t)
+      if (a.patch[t] == contact_patch + 1) {
+        a.triangles.push_back({a.triangles[t][0], a.triangles[t][2], a.triangles[t][1]});
+        a.patch.push_back(contact_patch + 6);
+      }
+  return a;
+}
+
+// The volume of each region's tets.
+std::vector<double> region_volumes(const geometry::TetMesh& m) {
+  std::vector<double> v(*std::max_element(m.region.begin(), m.region.end()) + 1, 0.0);
+  for (geometry::Index t = 0; t < m.nb_tets(); ++t) {
+    const auto& k = m.tets[t];
+    v[m.region[t]] += geometry::signed_volume(m.points[k[0]], m.points[k[1]], m.points[k[2]], m.points[k[3]]);
+  }
+  return v;
+}
+}  // namespace
+
+TEST(Mesher, AssemblyWithAnInterfaceMeshesBothSolids) {
+  const SurfaceMesh s = touching_boxes({1, 0, 0});
+  const geometry::SurfaceCheck c = geometry::check_closed_surface(s);
+  ASSERT_TRUE(c.ok()) << c.describe();
+  EXPECT_EQ(c.interface_pairs, 32);  // the 4 x 4 squares of the shared face, two triangles each
+  EXPECT_NEAR(c.enclosed_volume, 2.0, 1e-12);
+  ASSERT_EQ(volume::check_boundary(s), "");
+  const geometry::TetMesh mesh = volume::generate(s);
+  const volume::ValidationReport r = volume::validate(mesh, s);
+  EXPECT_TRUE(r.ok()) << r.describe();
+  // One region per solid, each of volume 1, on its own side of the interface.
+  const std::vector<double> v = region_volumes(mesh);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_NEAR(v[0], 1.0, 1e-12);
+  EXPECT_NEAR(v[1], 1.0, 1e-12);
+  for (geometry::Index t = 0; t < mesh.nb_tets(); ++t) {
+    double x = 0;
+    for (auto q : mesh.tets[t]) x += mesh.points[q].x / 4;
+    EXPECT_EQ(mesh.region[t], x < 1.0 ? mesh.region[0] : 1 - mesh.region[0]);
+  }
+  // Both sides of the interface use its points: the solids are joined, node for node.
+  std::vector<char> in_region[2] = {std::vector<char>(mesh.nb_points(), 0), std::vector<char>(mesh.nb_points(), 0)};
+  for (geometry::Index t = 0; t < mesh.nb_tets(); ++t)
+    for (auto q : mesh.tets[t]) in_region[mesh.region[t]][q] = 1;
+  int shared = 0;
+  for (geometry::Index q = 0; q < mesh.nb_points(); ++q) shared += in_region[0][q] && in_region[1][q];
+  EXPECT_EQ(shared, 25);  // the 5 x 5 grid points of the shared face
+}
+
+TEST(Mesher, AssemblyTouchingAlongAnEdgeMeshesBothSolids) {
+  const SurfaceMesh s = touching_boxes({1, 1, 0});
+  const geometry::SurfaceCheck c = geometry::check_closed_surface(s);
+  ASSERT_TRUE(c.ok()) << c.describe();
+  EXPECT_EQ(c.interface_pairs, 0);
+  const geometry::TetMesh mesh = volume::generate(s);
+  EXPECT_TRUE(volume::validate(mesh, s).ok()) << volume::validate(mesh, s).describe();
+  const std::vector<double> v = region_volumes(mesh);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_NEAR(v[0] + v[1], 2.0, 1e-12);
+  EXPECT_NEAR(v[0], 1.0, 1e-12);
+}
 
 TEST(Mesher, SameInputSameMeshBitForBit) {
   const SurfaceMesh s = cube_void();

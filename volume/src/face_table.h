@@ -1,4 +1,4 @@
-// Private: the hash of the live front faces, sorted id triple -> face record.
+// Private: the hash of the live front faces, oriented id triple -> face record.
 //
 // Open addressing with linear probing and backward-shift deletion (no tombstones), 16
 // bytes a slot, grown at half load: a lookup touches one or two cache lines, which the
@@ -12,16 +12,20 @@
 
 namespace crackmesh::volume::detail {
 
+// A face by its ids sorted, and its winding: c is complemented (~c < 0) when (a, b, c) was
+// an odd permutation of the sorted order. A face and its reverse have different keys:
+// at an interface between two solids both are on the front at once, one for each side.
 struct FaceKey {
-  geometry::Index a, b, c;  // sorted
+  geometry::Index a, b, c;
   bool operator==(const FaceKey&) const = default;
 };
 
 inline FaceKey key_of(geometry::Index a, geometry::Index b, geometry::Index c) {
-  if (a > b) std::swap(a, b);
-  if (b > c) std::swap(b, c);
-  if (a > b) std::swap(a, b);
-  return {a, b, c};
+  bool odd = false;
+  if (a > b) std::swap(a, b), odd = !odd;
+  if (b > c) std::swap(b, c), odd = !odd;
+  if (a > b) std::swap(a, b), odd = !odd;
+  return {a, b, odd ? ~c : c};
 }
 
 class FaceTable {

@@ -154,7 +154,8 @@ Index FrontMesher::add_point(const Vec3& p) {
   return v;
 }
 
-// The tet (a, b, c, p) on base face (a, b, c): face 3 is the base, faces 0..2 are new.
+// The tet (a, b, c, p) on base face (a, b, c): face 3 is the base, faces 0..2 are new; a
+// new face closes the front face wound the other way (facing the tet), if there is one.
 Index FrontMesher::make_tet(Index base, Index p) {
   const FrontFace bf = faces_[base];
   const Index t = static_cast<Index>(tets_.size());
@@ -171,7 +172,7 @@ Index FrontMesher::make_tet(Index base, Index p) {
   for (int i = 0; i < 3; ++i) {
     const auto& lf = geometry::TET_FACES[i];
     const Index a = tet[lf[0]], b = tet[lf[1]], c = tet[lf[2]];
-    const Index existing = find_face(a, b, c);
+    const Index existing = find_face(a, c, b);
     if (existing != NO_INDEX) {
       link(i, faces_[existing].behind_tet, faces_[existing].behind_local);
       remove_face(existing);
@@ -247,7 +248,8 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   ++stats_.candidate_tests;
   const Triangle fresh[3] = {{b, c, p}, {a, p, c}, {a, b, p}};  // faces 0..2, opposite a, b, c
   const Index opposite[3] = {a, b, c};
-  const FaceKey fresh_key[3] = {key_of(b, c, p), key_of(a, p, c), key_of(a, b, p)};
+  // The front faces the new faces would close: the same points, wound the other way.
+  const FaceKey closed_key[3] = {key_of(b, p, c), key_of(a, c, p), key_of(a, p, b)};
   Aabb box = Aabb::of(P[a]);
   box.extend(P[b]);
   box.extend(P[c]);
@@ -273,7 +275,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     if (f.v[0] == p || f.v[1] == p || f.v[2] == p) {
       const FaceKey k = key_of(f.v[0], f.v[1], f.v[2]);
       for (int i = 0; i < 3; ++i)
-        if (k == fresh_key[i]) closing = i;
+        if (k == closed_key[i]) closing = i;
     }
     if (closing >= 0) {
       // A face the tet would close: the tet must lie on its open side.

@@ -45,17 +45,17 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
     tree.query(box_of(tri), [&](std::int32_t u) {
       if (static_cast<std::size_t>(u) <= t) return true;
       geometry::Triangle a = tri, b = boundary.triangles[u];
-      if (!canon.empty()) {
-        // Coincident crack faces of the two sides (one canonical triple) only touch.
+      if (!canon.empty())
         for (int k = 0; k < 3; ++k) {
           a[k] = canon[a[k]];
           b[k] = canon[b[k]];
         }
-        geometry::Triangle sa = a, sb = b;
-        std::sort(sa.begin(), sa.end());
-        std::sort(sb.begin(), sb.end());
-        if (sa == sb) return true;
-      }
+      // The two sides of an interface between solids (one triple), and coincident crack
+      // faces of the two sides (one canonical triple), only touch.
+      geometry::Triangle sa = a, sb = b;
+      std::sort(sa.begin(), sa.end());
+      std::sort(sb.begin(), sb.end());
+      if (sa == sb) return true;
       if (geometry::triangles_cross(P, a, b)) {
         out << (found ? "\n" : "") << "self-intersection: triangle " << t << " crosses triangle " << u;
         ++found;

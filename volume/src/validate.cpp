@@ -122,28 +122,40 @@ ValidationReport validate(const geometry::TetMesh& mesh, const geometry::Surface
     return std::pair{lo, hi};
   };
 
-  // Boundary triangles: each must be a face used once, outward with the same winding.
+  // Boundary triangles: each must be a face of one tet, on its inner side (the tet winds it
+  // the same way), and of no other tet, except at an interface between two solids, where
+  // the triangle and its reverse are both input and each bounds a tet of its own solid.
   std::vector<FaceKey> inputs;
   inputs.reserve(boundary.triangles.size());
-  for (Index b = 0; b < boundary.nb_triangles(); ++b) {
-    const Triangle& f = boundary.triangles[b];
+  for (const Triangle& f : boundary.triangles) {
     bool even;
-    const FaceKey key = key_of(f[0], f[1], f[2], even);
-    inputs.push_back(key);
-    const auto [lo, hi] = group_of(key);
-    const auto uses = hi - lo;
-    const bool match = uses == 1 && ((lo->tag & 1) == 1) == even;
-    if (!match) {
-      ++r.missing_boundary;
-      problem("boundary triangle " + std::to_string(b) + " " + tri_text(key) +
-              (uses == 0 ? " is not a face of any tet"
-                         : (uses > 1 ? " is shared by tets on both sides" : " is bounded by a tet on its outer side")));
-    }
+    inputs.push_back(key_of(f[0], f[1], f[2], even));
   }
   auto key_less = [](const FaceKey& x, const FaceKey& y) {
     return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.c < y.c);
   };
   std::sort(inputs.begin(), inputs.end(), key_less);
+  for (Index b = 0; b < boundary.nb_triangles(); ++b) {
+    const Triangle& f = boundary.triangles[b];
+    bool even;
+    const FaceKey key = key_of(f[0], f[1], f[2], even);
+    const auto [lo, hi] = group_of(key);
+    const auto uses = hi - lo;
+    const auto [in_lo, in_hi] = std::equal_range(inputs.begin(), inputs.end(), key, key_less);
+    const auto expected = in_hi - in_lo;  // 2 at an interface
+    int inner = 0;
+    for (auto it = lo; it != hi; ++it) inner += ((it->tag & 1) == 1) == even;
+    const bool match = uses == expected && inner == 1;
+    if (!match) {
+      ++r.missing_boundary;
+      problem("boundary triangle " + std::to_string(b) + " " + tri_text(key) +
+              (uses == 0          ? " is not a face of any tet"
+               : uses > expected ? " is shared by tets on both sides"
+               : uses < expected ? " is an interface between solids with a tet on one side only"
+               : inner == 0      ? " is bounded by a tet on its outer side"
+                                 : " is bounded by tets on its inner side only"));
+    }
+  }
   // Interior faces pair up; faces used once must be input triangles.
   for (std::size_t i = 0; i < recs.size();) {
     std::size_t j = i;
