@@ -10,6 +10,11 @@
 //   hub.step      a hub portion: a half hub (radius 25, bore 10, 30 long) with a keyway
 //                 (6 wide, 3 deep) in the bore and a half flange (radius 45, 8 thick) with two
 //                 8 mm holes
+//   joint.step    an assembly of four solids in contact, not fused: a plate 60 x 40 x 6, on
+//                 it a block 20 x 20 x 15 and a pin (radius 5, 15 high), and a second block
+//                 10 x 10 x 10 on the plate that touches the first along a vertical edge
+// With --bad OUTDIR it writes instead overlapping_boxes.step (two boxes sharing a volume),
+// an input that must be refused.
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
@@ -19,6 +24,8 @@
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
+#include <BRep_Builder.hxx>
+#include <TopoDS_Compound.hxx>
 #include <GeomAbs_CurveType.hxx>
 #include <Interface_Static.hxx>
 #include <STEPControl_Writer.hxx>
@@ -124,6 +131,25 @@ TopoDS_Shape hub() {
   return BRepAlgoAPI_Cut(body, BRepPrimAPI_MakeBox(gp_Pnt(-100, -100, -10), 200, 100, 60).Shape()).Shape();
 }
 
+TopoDS_Shape compound_of(const std::vector<TopoDS_Shape>& solids) {
+  TopoDS_Compound c;
+  BRep_Builder b;
+  b.MakeCompound(c);
+  for (const TopoDS_Shape& s : solids) b.Add(c, s);
+  return c;
+}
+
+TopoDS_Shape joint() {
+  return compound_of({BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), 60, 40, 6).Shape(),
+                      BRepPrimAPI_MakeBox(gp_Pnt(10, 10, 6), 20, 20, 15).Shape(), cylinder(45, 20, 6, 5, 15),
+                      BRepPrimAPI_MakeBox(gp_Pnt(30, 30, 6), 10, 10, 10).Shape()});
+}
+
+TopoDS_Shape overlapping_boxes() {
+  return compound_of(
+      {BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), 10, 10, 10).Shape(), BRepPrimAPI_MakeBox(gp_Pnt(5, 5, 5), 10, 10, 10).Shape()});
+}
+
 bool write(const TopoDS_Shape& shape, const std::filesystem::path& path) {
   STEPControl_Writer writer;
   Interface_Static::SetCVal("write.step.unit", "MM");
@@ -134,15 +160,24 @@ bool write(const TopoDS_Shape& shape, const std::filesystem::path& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << "usage: make_cad_samples OUTDIR\n";
+  const bool bad = argc == 3 && std::string(argv[1]) == "--bad";
+  if (argc != 2 && !bad) {
+    std::cerr << "usage: make_cad_samples [--bad] OUTDIR\n";
     return 2;
   }
-  const std::filesystem::path dir = argv[1];
+  const std::filesystem::path dir = argv[argc - 1];
   std::filesystem::create_directories(dir);
   try {
+    if (bad) {
+      if (!write(overlapping_boxes(), dir / "overlapping_boxes.step")) {
+        std::cerr << "make_cad_samples: writing STEP failed\n";
+        return 1;
+      }
+      std::cout << "wrote overlapping_boxes.step in " << dir.string() << '\n';
+      return 0;
+    }
     if (!write(bracket(), dir / "bracket.step") || !write(housing(), dir / "housing.step") ||
-        !write(gear(), dir / "gear.step") || !write(hub(), dir / "hub.step")) {
+        !write(gear(), dir / "gear.step") || !write(hub(), dir / "hub.step") || !write(joint(), dir / "joint.step")) {
       std::cerr << "make_cad_samples: writing STEP failed\n";
       return 1;
     }
@@ -150,6 +185,6 @@ int main(int argc, char** argv) {
     std::cerr << "make_cad_samples: OpenCASCADE failed: " << e.GetMessageString() << '\n';
     return 1;
   }
-  std::cout << "wrote bracket.step, housing.step, gear.step and hub.step in " << dir.string() << '\n';
+  std::cout << "wrote bracket.step, housing.step, gear.step, hub.step and joint.step in " << dir.string() << '\n';
   return 0;
 }

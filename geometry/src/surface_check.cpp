@@ -146,7 +146,10 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
   // Report edge defects in the order of their first triangle (deterministic).
   std::vector<std::pair<std::uint64_t, EdgeUse>> bad;
   for (const auto& [key, e] : edges)
-    if (e.forward != e.backward) bad.push_back({key, e});
+    if (e.forward != e.backward)
+      bad.push_back({key, e});
+    else if (e.forward > 1)
+      ++out.shared_edges;
   std::sort(bad.begin(), bad.end(), [](const auto& x, const auto& y) {
     return x.second.first_triangle != y.second.first_triangle ? x.second.first_triangle < y.second.first_triangle
                                                               : x.first < y.first;

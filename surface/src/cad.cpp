@@ -1,6 +1,7 @@
 // CAD import (STEP / IGES / BREP) and BRepMesh triangulation, stitched along CAD edges.
 #include "crackmesh/surface/cad.h"
 
+#include <BOPAlgo_Builder.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
@@ -44,6 +45,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <vector>
 
 #include "cad_impl.h"
 #include "cleanup.h"
@@ -89,6 +91,49 @@ double solid_volume(const TopoDS_Shape& s) {
   return props.Mass();
 }
 
+// An assembly's solids in contact must share the faces (and edges) where they touch, so
+// that both are triangulated alike and the volume mesh joins them node for node: the
+// general fuse splits the faces in contact and makes their common parts one face of both
+// solids. It runs only when some solids' boxes meet. Solids that overlap (a common volume,
+// not just a contact) are refused: the fuse would cut them into pieces.
+std::vector<TopoDS_Shape> join_touching_solids(const TopTools_IndexedMapOfShape& solids,
+                                               const std::vector<double>& volumes, const std::string& path) {
+  std::vector<TopoDS_Shape> out;
+  for (int i = 1; i <= solids.Extent(); ++i) out.push_back(solids(i));
+  if (solids.Extent() < 2) return out;
+  std::vector<Bnd_Box> boxes(solids.Extent());
+  for (int i = 1; i <= solids.Extent(); ++i) BRepBndLib::Add(solids(i), boxes[i - 1]);
+  bool contact = false;
+  for (std::size_t i = 0; i < boxes.size() && !contact; ++i)
+    for (std::size_t j = i + 1; j < boxes.size() && !contact; ++j) contact = !boxes[i].IsOut(boxes[j]);
+  if (!contact) return out;
+  BOPAlgo_Builder fuse;
+  for (const TopoDS_Shape& s : out) fuse.AddArgument(s);
+  fuse.SetRunParallel(false);
+  fuse.Perform();
+  if (fuse.HasErrors())
+    throw Error(ErrorCode::MeshingFailed, path + ": the solids in contact could not be joined (general fuse failed)");
+  std::vector<std::vector<TopoDS_Shape>> pieces(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (const TopoDS_Shape& s : fuse.Modified(out[i]))
+      if (s.ShapeType() == TopAbs_SOLID) pieces[i].push_back(s);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (pieces[i].size() == 1 && std::fabs(solid_volume(pieces[i][0]) - volumes[i]) <= 1e-6 * volumes[i]) continue;
+    if (pieces[i].empty()) continue;  // not touched by the fuse
+    // Cut into pieces: name a solid that has one of them too (their common part).
+    std::string other = "another solid";
+    for (std::size_t j = 0; j < out.size(); ++j)
+      for (const TopoDS_Shape& a : pieces[i])
+        for (const TopoDS_Shape& b : pieces[j])
+          if (j != i && a.IsSame(b) && other == "another solid") other = "solid " + std::to_string(j + 1);
+    throw Error(ErrorCode::FileFormat, path + ": solid " + std::to_string(i + 1) + " overlaps " + other +
+                                           " (they share volume, not only faces): an assembly's solids may only touch");
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (pieces[i].size() == 1) out[i] = pieces[i][0];
+  return out;
+}
+
 }  // namespace
 
 void adopt_shape(CadModel& model, TopoDS_Shape shape) {
@@ -115,16 +160,19 @@ void adopt_shape(CadModel& model, TopoDS_Shape shape) {
       throw Error(ErrorCode::FileFormat, p + ": the file holds no solid, and its " + std::to_string(faces.Extent()) +
                                              " faces do not close into one");
   }
-  TopoDS_Compound compound;
-  BRep_Builder builder;
-  builder.MakeCompound(compound);
+  std::vector<double> volumes;
   for (int i = 1; i <= solids.Extent(); ++i) {
     const double v = solid_volume(solids(i));
     if (!(std::fabs(v) > 0.0))
       throw Error(ErrorCode::FileFormat, p + ": solid " + std::to_string(i) + " has zero volume");
-    builder.Add(compound, solids(i));
+    volumes.push_back(std::fabs(v));
     info.volume += std::fabs(v);
   }
+  const std::vector<TopoDS_Shape> joined = join_touching_solids(solids, volumes, p);
+  TopoDS_Compound compound;
+  BRep_Builder builder;
+  builder.MakeCompound(compound);
+  for (const TopoDS_Shape& s : joined) builder.Add(compound, s);
   model.impl().shape = compound;
   TopTools_IndexedMapOfShape shells, faces, edges;
   TopExp::MapShapes(compound, TopAbs_SHELL, shells);
@@ -359,6 +407,19 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
       else
         patch_name[fi] = uses[it->second] > 1 ? it->second + "_" + std::to_string(++seen[it->second]) : it->second;
     }
+    // A face of two solids (an interface of an assembly, see join_touching_solids) is
+    // triangulated once and enters the surface twice, wound outward from each solid.
+    std::vector<int> solids_of_face(faces.Extent() + 1, 0);
+    for (TopExp_Explorer solid(shape, TopAbs_SOLID); solid.More(); solid.Next()) {
+      TopTools_IndexedMapOfShape own;
+      TopExp::MapShapes(solid.Current(), TopAbs_FACE, own);
+      for (int k = 1; k <= own.Extent(); ++k) {
+        const int fi = faces.FindIndex(own(k));
+        if (++solids_of_face[fi] > 2)
+          throw Error(ErrorCode::FileFormat,
+                      info.path + ": CAD face " + std::to_string(fi) + " belongs to more than two solids");
+      }
+    }
     std::vector<geometry::Index> vertex_id(vertices.Extent() + 1, geometry::NO_INDEX);
     std::vector<std::vector<geometry::Index>> edge_ids(edges.Extent() + 1);  // global ids along each edge
     for (int fi = 1; fi <= faces.Extent(); ++fi) {
@@ -431,6 +492,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         }
       }
       const bool reversed = face.Orientation() == TopAbs_REVERSED;
+      const std::size_t first_triangle = mesh.triangles.size();
       for (int t = 1; t <= tri->NbTriangles(); ++t) {
         int a, b, c;
         tri->Triangle(t).Get(a, b, c);
@@ -440,6 +502,14 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         mesh.triangles.push_back(f);
         mesh.patch.push_back(fi);
         mesh.patch_names[fi] = patch_name[fi];
+      }
+      if (solids_of_face[fi] == 2) {
+        const std::size_t end = mesh.triangles.size();
+        for (std::size_t t = first_triangle; t < end; ++t) {
+          const geometry::Triangle& f = mesh.triangles[t];
+          mesh.triangles.push_back({f[0], f[2], f[1]});
+          mesh.patch.push_back(fi);
+        }
       }
     }
   } catch (const Standard_Failure& e) {

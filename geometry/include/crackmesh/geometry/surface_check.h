@@ -47,6 +47,7 @@ struct SurfaceCheck {
   std::vector<SurfaceDefect> defects;  // in triangle order, at most `limit` of them
   double enclosed_volume = 0.0;        // sum of signed volumes against the centroid
   Index interface_pairs = 0;           // triangles whose reverse is in the surface too
+  Index shared_edges = 0;              // edges used by four triangles or more (shells meeting)
   bool ok() const { return defects.empty(); }
   // One line per defect (up to `max_lines`), e.g. "open edge (12, 40) of triangle 7".
   std::string describe(std::size_t max_lines = 5) const;
