@@ -50,6 +50,7 @@
 #include "cad_impl.h"
 #include "cleanup.h"
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/surface_check.h"
 #include "remesh.h"
 
 namespace crackmesh::surface {
@@ -309,19 +310,22 @@ class FaceProjector {
 };
 
 // Puts every point back on its exact CAD geometry: a point inside one face onto the face's
-// surface, a point on the border of two faces onto the CAD edge they share; points on
-// three or more faces (CAD vertices) stay.
+// surface, a point on the border of faces that one CAD edge bounds (two, or in an assembly
+// also three or four) onto that edge; other points (CAD vertices) stay.
 void project_onto_cad(const CadModel& model, FaceProjector& projector, geometry::SurfaceMesh& mesh) {
   const TopoDS_Shape& shape = model.impl().shape;
   const TopTools_IndexedMapOfShape& faces_map = projector.faces();
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
-  std::map<std::pair<int, int>, std::vector<TopoDS_Edge>> shared_edges;
+  // Each edge of two faces or more, by the pairs of its faces, with all its faces.
+  std::map<std::pair<int, int>, std::vector<std::pair<TopoDS_Edge, std::set<int>>>> shared_edges;
   for (int i = 1; i <= edge_faces.Extent(); ++i) {
     std::set<int> ids;
     for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next())
       ids.insert(faces_map.FindIndex(it.Value()));
-    if (ids.size() == 2) shared_edges[{*ids.begin(), *ids.rbegin()}].push_back(TopoDS::Edge(edge_faces.FindKey(i)));
+    for (auto a = ids.begin(); a != ids.end(); ++a)
+      for (auto b = std::next(a); b != ids.end(); ++b)
+        shared_edges[{*a, *b}].push_back({TopoDS::Edge(edge_faces.FindKey(i)), ids});
   }
   std::vector<std::set<int>> around(mesh.points.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
@@ -331,14 +335,17 @@ void project_onto_cad(const CadModel& model, FaceProjector& projector, geometry:
       if (const auto q = projector.onto(*around[v].begin(), mesh.points[v])) mesh.points[v] = *q;
       continue;
     }
-    if (around[v].size() != 2) continue;
+    if (around[v].size() < 2) continue;
     gp_Pnt q(mesh.points[v].x, mesh.points[v].y, mesh.points[v].z);
     try {
-      const auto it = shared_edges.find({*around[v].begin(), *around[v].rbegin()});
+      const auto it = shared_edges.find({*around[v].begin(), *std::next(around[v].begin())});
       double best = HUGE_VAL;
       gp_Pnt best_point = q;
+      bool on_edge = false;
       if (it != shared_edges.end())
-        for (const TopoDS_Edge& edge : it->second) {
+        for (const auto& [edge, of] : it->second) {
+          if (!std::includes(of.begin(), of.end(), around[v].begin(), around[v].end())) continue;
+          on_edge = true;
           TopLoc_Location loc;
           double first, last;
           const Handle(Geom_Curve) curve = BRep_Tool::Curve(edge, loc, first, last);
@@ -349,6 +356,7 @@ void project_onto_cad(const CadModel& model, FaceProjector& projector, geometry:
             best_point = proj.NearestPoint().Transformed(loc.Transformation());
           }
         }
+      if (!on_edge) continue;  // a CAD vertex
       q = best_point;
     } catch (const Standard_Failure&) {
       // Keep the remeshed position: it lies on the BRepMesh triangulation, within the deflection.
@@ -387,8 +395,13 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
                   info.path + ": the size of CAD face " + std::to_string(id) + " must be a positive number");
   }
   geometry::SurfaceMesh mesh;
+  std::vector<int> owner;  // per triangle: the solid whose shell it belongs to
   std::map<geometry::Index, std::vector<std::pair<double, double>>> face_radii;  // (radius, area) at nodes
   try {
+    // BRepMesh keeps a triangulation the faces already hold when it is finer than asked:
+    // drop it, so that a model triangulated before (with other options) gives what a fresh
+    // one would.
+    BRepTools::Clean(shape);
     BRepMesh_IncrementalMesh mesher(shape, deflection, false, params.angle_deg * M_PI / 180.0, false);
     if (!mesher.IsDone()) throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed");
     TopTools_IndexedMapOfShape faces, edges, vertices;
@@ -409,13 +422,16 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     }
     // A face of two solids (an interface of an assembly, see join_touching_solids) is
     // triangulated once and enters the surface twice, wound outward from each solid.
-    std::vector<int> solids_of_face(faces.Extent() + 1, 0);
-    for (TopExp_Explorer solid(shape, TopAbs_SOLID); solid.More(); solid.Next()) {
+    // (solid, the face's orientation in it), for the solids that have each face
+    std::vector<std::vector<std::pair<int, TopAbs_Orientation>>> solids_of_face(faces.Extent() + 1);
+    int solid_index = 0;
+    for (TopExp_Explorer solid(shape, TopAbs_SOLID); solid.More(); solid.Next(), ++solid_index) {
       TopTools_IndexedMapOfShape own;
       TopExp::MapShapes(solid.Current(), TopAbs_FACE, own);
       for (int k = 1; k <= own.Extent(); ++k) {
         const int fi = faces.FindIndex(own(k));
-        if (++solids_of_face[fi] > 2)
+        solids_of_face[fi].push_back({solid_index, own(k).Orientation()});
+        if (solids_of_face[fi].size() > 2)
           throw Error(ErrorCode::FileFormat,
                       info.path + ": CAD face " + std::to_string(fi) + " belongs to more than two solids");
       }
@@ -493,6 +509,11 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
       }
       const bool reversed = face.Orientation() == TopAbs_REVERSED;
       const std::size_t first_triangle = mesh.triangles.size();
+      // The solid the triangles as wound here bound (the one that has the face as the map
+      // does), and the other one, for the reversed copy.
+      const auto& of = solids_of_face[fi];
+      const int own_solid = of.empty() ? 0 : (of.size() == 2 && of[1].second == face.Orientation() ? of[1].first : of[0].first);
+      const int other_solid = of.size() == 2 ? (own_solid == of[0].first ? of[1].first : of[0].first) : own_solid;
       for (int t = 1; t <= tri->NbTriangles(); ++t) {
         int a, b, c;
         tri->Triangle(t).Get(a, b, c);
@@ -502,13 +523,15 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         mesh.triangles.push_back(f);
         mesh.patch.push_back(fi);
         mesh.patch_names[fi] = patch_name[fi];
+        owner.push_back(own_solid);
       }
-      if (solids_of_face[fi] == 2) {
+      if (of.size() == 2) {
         const std::size_t end = mesh.triangles.size();
         for (std::size_t t = first_triangle; t < end; ++t) {
           const geometry::Triangle& f = mesh.triangles[t];
           mesh.triangles.push_back({f[0], f[2], f[1]});
           mesh.patch.push_back(fi);
+          owner.push_back(other_solid);
         }
       }
     }
@@ -558,8 +581,21 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     if (params.min_size > 0) h = std::max(h, params.min_size);
     if (params.max_size > 0) h = std::min(h, params.max_size);
   }
-  geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
+  // An assembly (shared faces or edges: no single closed manifold) is remeshed solid by solid.
   FaceProjector projector(shape);
+  const geometry::SurfaceCheck shells = geometry::check_closed_surface(mesh);
+  const auto onto_face = [&](geometry::Index face, const geometry::Vec3& p) {
+    return projector.onto(static_cast<int>(face), p).value_or(p);
+  };
+  if (shells.interface_pairs > 0 || shells.shared_edges > 0)
+    return remesh_assembly(
+        mesh, owner, size, patch_size, [&](geometry::SurfaceMesh& m) { project_onto_cad(model, projector, m); },
+        [&](geometry::SurfaceMesh& shell, const std::set<geometry::Index>& frozen) {
+          project_onto_cad(model, projector, shell);
+          clean_up_triangles(shell, patch_size, size, onto_face, 0.3, 8, frozen);
+          project_onto_cad(model, projector, shell);
+        });
+  geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
   // Onto the CAD geometry before the cleanup as well as after: a border point can move by
   // the sag of BRepMesh's chords of its CAD edge (0.08 on the rim of a screw's head), more
   // than the small triangles beside a finely meshed neighbour face can take unfolded; the
@@ -568,9 +604,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   // Points the cleanup makes or moves inside a face go onto the face at once, so that its
   // angle decisions see the surface (midpoints of chords across a small cylinder lie far
   // inside it).
-  clean_up_triangles(remeshed, patch_size, size, [&](geometry::Index face, const geometry::Vec3& p) {
-    return projector.onto(static_cast<int>(face), p).value_or(p);
-  });
+  clean_up_triangles(remeshed, patch_size, size, onto_face);
   project_onto_cad(model, projector, remeshed);
   return remeshed;
 }

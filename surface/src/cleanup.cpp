@@ -34,7 +34,8 @@ double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) {  // at p
 
 class Cleaner {
  public:
-  Cleaner(geometry::SurfaceMesh& mesh, const PatchProjection& onto_patch) : m_(mesh), onto_patch_(onto_patch) {
+  Cleaner(geometry::SurfaceMesh& mesh, const PatchProjection& onto_patch, const std::set<Index>& frozen)
+      : m_(mesh), onto_patch_(onto_patch), frozen_(frozen) {
     rebuild();
   }
 
@@ -78,7 +79,9 @@ class Cleaner {
       for (int k = 0; k < 3; ++k) {
         const Triangle f = m_.triangles[t];
         const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
-        if (is_border(a, b) || patches_of(a).size() < 2 || patches_of(b).size() < 2 || !share_border(a, b)) continue;
+        if (is_frozen(t) || is_border(a, b) || patches_of(a).size() < 2 || patches_of(b).size() < 2 ||
+            !share_border(a, b))
+          continue;
         const auto other = across(t, a, b);
         if (!other) continue;
         const Index d = other->second;
@@ -170,7 +173,7 @@ class Cleaner {
           longest = k;
         }
       }
-      if (longest >= 0 && split_interior_edge(t, longest)) ++splits;
+      if (longest >= 0 && !is_frozen(t) && split_interior_edge(t, longest)) ++splits;
     }
     return splits;
   }
@@ -185,6 +188,8 @@ class Cleaner {
  private:
   geometry::SurfaceMesh& m_;
   const PatchProjection& onto_patch_;
+  const std::set<Index>& frozen_;
+  bool is_frozen(Index t) const { return !frozen_.empty() && frozen_.count(m_.patch[t]) > 0; }
   std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris_;
   std::vector<double> size_;     // compute_sizes(), by point
   std::vector<char> on_border_;  // compute_sizes(): the point is on a patch border
@@ -257,7 +262,7 @@ class Cleaner {
     const auto other = across(t, a, b);
     if (!other) return false;
     const auto [u, d] = *other;
-    if (m_.patch[u] != m_.patch[t]) return false;
+    if (m_.patch[u] != m_.patch[t] || is_frozen(t)) return false;
     const Triangle g = m_.triangles[u];
     const auto cd = edge_tris_.find(edge_key(c, d));
     if (d == c || (cd != edge_tris_.end() && !cd->second.empty())) return false;
@@ -352,6 +357,7 @@ class Cleaner {
     const auto& tris = vertex_tris_[v];
     if (tris.size() < 3) return false;
     const Index patch = m_.patch[tris[0]];
+    if (is_frozen(tris[0])) return false;
     Vec3 n{}, centroid{};
     std::set<Index> ring;
     for (Index t : tris) {
@@ -395,9 +401,10 @@ class Cleaner {
 }  // namespace
 
 CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Index, double>& patch_target,
-                                double default_target, const PatchProjection& onto_patch, double grading, int passes) {
+                                double default_target, const PatchProjection& onto_patch, double grading, int passes,
+                                const std::set<Index>& frozen) {
   CleanupStats stats;
-  Cleaner cleaner(mesh, onto_patch);
+  Cleaner cleaner(mesh, onto_patch, frozen);
   for (int pass = 0; pass < 8; ++pass) {
     const std::int64_t flips = cleaner.chord_pass();
     stats.flips += flips;

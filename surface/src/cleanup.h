@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <set>
 
 #include "crackmesh/geometry/mesh.h"
 
@@ -24,10 +25,10 @@ struct CleanupStats {
 // angle of the triangles it touches and keep them within ~14 degrees of the triangles
 // they replace. Stops after `passes` rounds or when a round changes nothing.
 // `onto_patch(patch, p)` puts a point made or moved inside a patch onto its surface (the
-// CAD face), or returns p.
+// CAD face), or returns p. Patches in `frozen` are left as they are.
 using PatchProjection = std::function<geometry::Vec3(geometry::Index, const geometry::Vec3&)>;
 CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<geometry::Index, double>& patch_target,
                                 double default_target, const PatchProjection& onto_patch, double grading = 0.3,
-                                int passes = 8);
+                                int passes = 8, const std::set<geometry::Index>& frozen = {});
 
 }  // namespace crackmesh::surface

@@ -8,6 +8,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -33,8 +34,9 @@ using geometry::NO_INDEX;
 // which bisection would only split into more: each is flipped across its longest edge with
 // the triangle on the other side, which splits that triangle at the flat one's middle
 // point. When the two lie in different patches, that point joins their border and both
-// new triangles take the other triangle's patch.
-void flip_flat_triangles(geometry::SurfaceMesh& mesh) {
+// new triangles take the other triangle's patch. `owner` (if given) is a per-triangle
+// tag that follows the patch.
+void flip_flat_triangles(geometry::SurfaceMesh& mesh, std::vector<int>* owner = nullptr) {
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> edge_tris;
   auto link = [&](std::size_t t, bool add) {
     for (int k = 0; k < 3; ++k) {
@@ -74,6 +76,7 @@ void flip_flat_triangles(geometry::SurfaceMesh& mesh) {
       mesh.triangles[t] = {c, a, d};
       mesh.triangles[u] = {c, d, b};
       mesh.patch[t] = mesh.patch[u];
+      if (owner) (*owner)[t] = (*owner)[u];
       link(t, true);
       link(u, true);
       ++flips;
@@ -87,8 +90,12 @@ void flip_flat_triangles(geometry::SurfaceMesh& mesh) {
 // strips as long as the cylinder; CGAL's remeshing splits their long edges into fans of
 // hundreds of triangles around the strips' ends, whose normals its tangential relaxation
 // computes again for every patch, at a cost growing with the cube of their valence. Split
-// longest first, each edge is the longest of both its triangles: no fans.
-void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(Index)>& size_of, double factor) {
+// longest first, each edge is the longest of both its triangles: no fans. With
+// `borders_only`, only edges between patches are split. `owner` (if given) is a
+// per-triangle tag that the halves keep. Edges of more than two triangles (an assembly's)
+// are split in all of them.
+void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(Index)>& size_of, double factor,
+                       std::vector<int>* owner = nullptr, bool borders_only = false) {
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> edge_tris;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) edge_tris[edge_key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])].push_back(t);
@@ -103,6 +110,9 @@ void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(I
     if (a > b) std::swap(a, b);
     const auto it = edge_tris.find(edge_key(a, b));
     if (it == edge_tris.end()) return;
+    if (borders_only && std::all_of(it->second.begin(), it->second.end(),
+                                    [&](std::size_t t) { return mesh.patch[t] == mesh.patch[it->second[0]]; }))
+      return;
     const double l = geometry::distance(mesh.points[a], mesh.points[b]);
     if (l > limit(it->second)) heap.push({l, a, b});
   };
@@ -127,6 +137,7 @@ void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(I
       mesh.triangles[t] = {x, m, z};
       mesh.triangles.push_back({m, y, z});
       mesh.patch.push_back(mesh.patch[t]);
+      if (owner) owner->push_back((*owner)[t]);
       auto& yz = edge_tris[edge_key(y, z)];
       std::replace(yz.begin(), yz.end(), t, u);
       edge_tris[edge_key(x, m)].push_back(t);
@@ -145,24 +156,20 @@ void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(I
   }
 }
 
-}  // namespace
-
-geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double target,
-                                     const std::map<geometry::Index, double>& patch_size) {
-  geometry::SurfaceMesh in = input;
-  flip_flat_triangles(in);
-  bisect_long_edges(
-      in,
-      [&](Index p) {
-        const auto it = patch_size.find(p);
-        return it != patch_size.end() ? it->second : target;
-      },
-      4.0);
+// CGAL's isotropic remeshing of the closed manifold `in`, patch by patch, except the
+// patches in `frozen` (kept as they are). With `protect`, no edge between two patches
+// changes (they must be no longer than 4/3 of the finer size beside them). `source` (if
+// given) receives for each point of the result the point of `in` it is, or NO_INDEX.
+geometry::SurfaceMesh remesh_closed(const geometry::SurfaceMesh& in, double target,
+                                    const std::map<geometry::Index, double>& patch_size, const std::set<Index>& frozen,
+                                    bool protect, std::vector<Index>* source = nullptr) {
   Mesh mesh;
   std::vector<Mesh::Vertex_index> vertex(in.points.size());
   for (std::size_t v = 0; v < in.points.size(); ++v)
     vertex[v] = mesh.add_vertex(Kernel::Point_3(in.points[v].x, in.points[v].y, in.points[v].z));
   auto patch = mesh.add_property_map<Mesh::Face_index, int>("f:patch", 0).first;
+  auto from = mesh.add_property_map<Mesh::Vertex_index, Index>("v:source", NO_INDEX).first;
+  for (std::size_t v = 0; v < in.points.size(); ++v) from[vertex[v]] = static_cast<Index>(v);
   for (std::size_t t = 0; t < in.triangles.size(); ++t) {
     const auto& f = in.triangles[t];
     const Mesh::Face_index fi = mesh.add_face(vertex[f[0]], vertex[f[1]], vertex[f[2]]);
@@ -187,6 +194,7 @@ geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double 
   std::map<int, std::vector<Mesh::Face_index>> by_patch;
   for (Mesh::Face_index f : mesh.faces()) by_patch[patch[f]].push_back(f);
   for (auto& [p, list] : by_patch) {
+    if (frozen.count(p)) continue;
     const auto it = patch_size.find(p);
     const double h = it != patch_size.end() ? it->second : target;
     // Faces made while remeshing other patches carry their patch in `patch`; gather again.
@@ -198,7 +206,7 @@ geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double 
                                  .edge_is_constrained_map(constrained)
                                  .vertex_is_constrained_map(fixed)
                                  .face_patch_map(patch)
-                                 .protect_constraints(false)
+                                 .protect_constraints(protect)
                                  .collapse_constraints(false)
                                  .number_of_relaxation_steps(2));
   }
@@ -211,6 +219,7 @@ geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double 
     const Kernel::Point_3& p = mesh.point(v);
     id[v] = out.nb_points();
     out.points.push_back({p.x(), p.y(), p.z()});
+    if (source) source->push_back(from[v]);
   }
   for (Mesh::Face_index f : mesh.faces()) {
     geometry::Triangle t;
@@ -220,6 +229,128 @@ geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double 
     out.patch.push_back(patch[f]);
   }
   return out;
+}
+
+}  // namespace
+
+geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double target,
+                                     const std::map<geometry::Index, double>& patch_size) {
+  geometry::SurfaceMesh in = input;
+  flip_flat_triangles(in);
+  bisect_long_edges(
+      in,
+      [&](Index p) {
+        const auto it = patch_size.find(p);
+        return it != patch_size.end() ? it->second : target;
+      },
+      4.0);
+  return remesh_closed(in, target, patch_size, {}, false);
+}
+
+geometry::SurfaceMesh remesh_assembly(const geometry::SurfaceMesh& input, const std::vector<int>& input_owner,
+                                      double target, const std::map<geometry::Index, double>& patch_size,
+                                      const std::function<void(geometry::SurfaceMesh&)>& onto_geometry,
+                                      const FinishShell& finish) {
+  geometry::SurfaceMesh in = input;
+  std::vector<int> owner = input_owner;
+  const auto size_of = [&](Index p) {
+    const auto it = patch_size.find(p);
+    return it != patch_size.end() ? it->second : target;
+  };
+  flip_flat_triangles(in, &owner);
+  bisect_long_edges(in, size_of, 4.0, &owner);
+  bisect_long_edges(in, size_of, 4.0 / 3.0, &owner, true);
+  onto_geometry(in);
+  const int solids = owner.empty() ? 0 : *std::max_element(owner.begin(), owner.end()) + 1;
+  std::map<Index, std::set<int>> owners_of_patch;
+  for (std::size_t t = 0; t < in.triangles.size(); ++t) owners_of_patch[in.patch[t]].insert(owner[t]);
+
+  // The joined result, its points with the solid that made them: a point the shells share
+  // (on a border or a shared face) takes its place from the first, and later solids only
+  // refer to it.
+  geometry::SurfaceMesh out;
+  out.patch_names = in.patch_names;
+  std::vector<int> made_by;
+  auto new_point = [&](const geometry::Vec3& p, int s) {
+    out.points.push_back(p);
+    made_by.push_back(s);
+    return out.nb_points() - 1;
+  };
+  std::vector<Index> out_of_in(in.points.size(), NO_INDEX);
+  std::set<Index> done;  // shared patches already in `out`
+  for (int s = 0; s < solids; ++s) {
+    // The solid's shell: its own triangles, and the shared faces that an earlier solid
+    // remeshed, as they came out (reversed, frozen).
+    geometry::SurfaceMesh shell;
+    shell.patch_names = in.patch_names;
+    std::vector<Index> global;  // shell point -> point of `out`
+    std::unordered_map<Index, Index> local;
+    auto shell_point = [&](Index g) {
+      const auto [it, added] = local.try_emplace(g, shell.nb_points());
+      if (added) {
+        shell.points.push_back(out.points[g]);
+        global.push_back(g);
+      }
+      return it->second;
+    };
+    std::set<Index> frozen;
+    for (std::size_t t = 0; t < in.triangles.size(); ++t) {
+      if (owner[t] != s) continue;
+      if (done.count(in.patch[t])) {
+        frozen.insert(in.patch[t]);
+        continue;
+      }
+      geometry::Triangle f;
+      for (int k = 0; k < 3; ++k) {
+        Index& g = out_of_in[in.triangles[t][k]];
+        if (g == NO_INDEX) g = new_point(in.points[in.triangles[t][k]], s);
+        f[k] = shell_point(g);
+      }
+      shell.triangles.push_back(f);
+      shell.patch.push_back(in.patch[t]);
+    }
+    const std::size_t earlier = out.triangles.size();
+    for (std::size_t t = 0; t < earlier; ++t)
+      if (frozen.count(out.patch[t])) {
+        const geometry::Triangle& f = out.triangles[t];
+        shell.triangles.push_back({shell_point(f[0]), shell_point(f[2]), shell_point(f[1])});
+        shell.patch.push_back(out.patch[t]);
+      }
+    std::vector<Index> source;
+    geometry::SurfaceMesh remeshed = remesh_closed(shell, target, patch_size, frozen, true, &source);
+    std::vector<Index> id(remeshed.points.size());
+    for (std::size_t v = 0; v < remeshed.points.size(); ++v)
+      id[v] = source[v] != NO_INDEX ? global[source[v]] : new_point(remeshed.points[v], s);
+    finish(remeshed, frozen);
+    for (std::size_t v = 0; v < remeshed.points.size(); ++v) {
+      if (v >= id.size())
+        id.push_back(new_point(remeshed.points[v], s));
+      else if (made_by[id[v]] == s)
+        out.points[id[v]] = remeshed.points[v];
+    }
+    for (std::size_t t = 0; t < remeshed.triangles.size(); ++t) {
+      const geometry::Triangle& f = remeshed.triangles[t];
+      out.triangles.push_back({id[f[0]], id[f[1]], id[f[2]]});
+      out.patch.push_back(remeshed.patch[t]);
+    }
+    for (const auto& [patch, of] : owners_of_patch)
+      if (of.count(s) && of.size() > 1) done.insert(patch);
+  }
+  // Points no triangle uses any more (removed by remeshing) go; the others keep their order.
+  std::vector<Index> renumber(out.points.size(), NO_INDEX);
+  for (const geometry::Triangle& f : out.triangles)
+    for (Index v : f) renumber[v] = 0;
+  geometry::SurfaceMesh joined;
+  joined.patch_names = out.patch_names;
+  for (std::size_t v = 0; v < out.points.size(); ++v)
+    if (renumber[v] == 0) {
+      renumber[v] = joined.nb_points();
+      joined.points.push_back(out.points[v]);
+    }
+  joined.patch = out.patch;
+  for (const geometry::Triangle& f : out.triangles)
+    joined.triangles.push_back({renumber[f[0]], renumber[f[1]], renumber[f[2]]});
+  return joined;
 }
 
 }  // namespace crackmesh::surface

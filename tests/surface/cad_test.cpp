@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/quality.h"
 #include "crackmesh/surface/surface.h"
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/validate.h"
@@ -35,23 +36,6 @@ std::vector<fs::path> corpus_parts() {
   return out;
 }
 
-// The shell of each triangle: connected components through shared points (solids are
-// triangulated apart, so solids that only touch share no point).
-std::vector<int> shell_of_triangles(const geometry::SurfaceMesh& m) {
-  std::vector<int> parent(m.points.size());
-  for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
-  auto find = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const auto& t : m.triangles) {
-    parent[find(t[1])] = find(t[0]);
-    parent[find(t[2])] = find(t[0]);
-  }
-  std::vector<int> out;
-  for (const auto& t : m.triangles) out.push_back(find(t[0]));
-  return out;
-}
 }  // namespace
 
 TEST(Cad, CorpusPartsTriangulateWatertight) {
@@ -65,18 +49,7 @@ TEST(Cad, CorpusPartsTriangulateWatertight) {
     EXPECT_GT(info.volume, 0.0);
     const geometry::SurfaceMesh mesh = surface::triangulate(model);
     const geometry::SurfaceCheck check = surface::check(mesh);
-    if (!check.ok() && info.solids > 1) {
-      // An assembly whose solids touch (occt_OCC23123: six boxes in face and edge contact):
-      // each solid's shell is sound, they only meet one another. Meshing such an assembly
-      // needs shared interface faces, which triangulate does not make yet.
-      const std::vector<int> shell = shell_of_triangles(mesh);
-      for (const auto& d : check.defects) {
-        EXPECT_EQ(d.kind, geometry::SurfaceDefectKind::SelfIntersection) << check.describe();
-        EXPECT_NE(shell[d.triangle], shell[d.other]) << "a solid crosses itself: " << check.describe();
-      }
-    } else {
-      EXPECT_TRUE(check.ok()) << check.describe();
-    }
+    EXPECT_TRUE(check.ok()) << check.describe();
     EXPECT_NEAR(check.enclosed_volume, info.volume, 0.005 * info.volume);
     for (geometry::Index p : mesh.patch) {
       EXPECT_GE(p, 1);
@@ -163,7 +136,6 @@ TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
   const auto parts = corpus_parts();
   if (parts.empty()) GTEST_SKIP() << "no ../shared/corpus";
   const std::map<std::string, std::string> known = {
-      {"occt_OCC23123-test.step", "touching solids (an assembly): no shared interface faces yet"},
   };
   int meshed = 0;
   for (const auto& part : parts) {
@@ -214,6 +186,61 @@ std::vector<double> min_angles(const geometry::SurfaceMesh& mesh) {
   return out;
 }
 }  // namespace
+
+// An assembly (samples/parts/joint.step: a plate with a block, a pin and a second block on
+// it, the blocks touching along an edge): the solids share the faces where they touch,
+// each shared face comes twice (once per solid), and the volume mesh has one region per
+// solid, of the solid's volume, joined node for node.
+TEST(Cad, AssemblyMeshesOneRegionPerSolid) {
+  const surface::CadModel model = surface::import_cad(fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts/joint.step");
+  EXPECT_EQ(model.info().solids, 4);
+  // 24 faces, three of them (the bottoms of the blocks and of the pin) shared with the plate
+  EXPECT_EQ(model.info().faces, 21);
+  const double volumes[4] = {60 * 40 * 6, 20 * 20 * 15, M_PI * 25 * 15, 10 * 10 * 10};
+  EXPECT_NEAR(model.info().volume, volumes[0] + volumes[1] + volumes[2] + volumes[3], 1e-6 * model.info().volume);
+  for (const bool remesh : {false, true}) {
+    SCOPED_TRACE(remesh ? "remeshed" : "BRepMesh");
+    surface::TriangulationParams params;
+    params.remesh = remesh;
+    const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
+    const geometry::SurfaceCheck check = surface::check(mesh);
+    ASSERT_TRUE(check.ok()) << check.describe();
+    EXPECT_GT(check.interface_pairs, 0);
+    EXPECT_GT(check.shared_edges, 0);
+    EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.005 * model.info().volume);
+    const geometry::TetMesh tets = volume::generate(mesh);
+    const auto report = volume::validate(tets, mesh);
+    ASSERT_TRUE(report.ok()) << report.describe();
+    std::vector<double> region_volume(4, 0.0);
+    ASSERT_EQ(*std::max_element(tets.region.begin(), tets.region.end()), 3);
+    for (geometry::Index t = 0; t < tets.nb_tets(); ++t) {
+      const auto& k = tets.tets[t];
+      region_volume[tets.region[t]] +=
+          geometry::signed_volume(tets.points[k[0]], tets.points[k[1]], tets.points[k[2]], tets.points[k[3]]);
+    }
+    std::sort(region_volume.begin(), region_volume.end());
+    std::vector<double> expected(volumes, volumes + 4);
+    std::sort(expected.begin(), expected.end());
+    for (int r = 0; r < 4; ++r) EXPECT_NEAR(region_volume[r], expected[r], 0.01 * expected[r]) << r;
+    if (remesh) {
+      const auto angles = min_angles(mesh);
+      EXPECT_GE(*std::min_element(angles.begin(), angles.end()), 25.0);
+    }
+  }
+}
+
+// Solids that share a volume are not an assembly: refused, naming both.
+TEST(Cad, OverlappingSolidsAreRefused) {
+  test::TempDir d;
+  ASSERT_EQ(std::system((std::string(CRACKMESH_MAKE_CAD_SAMPLES) + " --bad " + d.path().string() + " > /dev/null").c_str()), 0);
+  try {
+    surface::import_cad(d / "overlapping_boxes.step");
+    ADD_FAILURE() << "overlapping solids accepted";
+  } catch (const geometry::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("overlapping_boxes.step: solid 1 overlaps solid 2"), std::string::npos)
+        << e.what();
+  }
+}
 
 // Remeshing grades each face from its borders and cleans up small angles: on the housing
 // no angle is below 19.5 degrees (19.8 measured, 3 of 16,268 triangles below 25); on the
