@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <memory>
@@ -23,6 +24,12 @@
 
 namespace crackmesh::cracks::detail {
 namespace {
+
+std::string vec_text(const Vec3& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%g, %g, %g", p.x, p.y, p.z);
+  return buf;
+}
 
 using geometry::Error;
 using geometry::ErrorCode;
@@ -160,6 +167,10 @@ std::vector<Loop> section(const SurfaceMesh& body, const Outline& o) {
       loop.tri.push_back(t);
       const std::uint64_t next = cut_edges[t][0] == e ? cut_edges[t][1] : cut_edges[t][0];
       const auto& tris = edge_tris[next];
+      if (tris.size() > 2)
+        throw Error(ErrorCode::InvalidArgument,
+                    "the crack plane cuts an edge that solids of the assembly share, at (" + vec_text(crossing(next).p) +
+                        "): surface-breaking cracks are only placed where the plane meets no other solid yet");
       if (tris.size() != 2)
         throw Error(ErrorCode::InvalidMesh, "the body's surface is not closed where the crack plane cuts it");
       t = tris[0] == t ? tris[1] : tris[0];

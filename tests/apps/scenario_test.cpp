@@ -383,10 +383,11 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
     }
   }
   // The five: penny in a cube, semi-elliptical in a plate, corner crack at a bolt
-  // hole (the demo), gear tooth root, CT specimen; and a curved crack surface from a file.
+  // hole (the demo), gear tooth root, CT specimen; a curved crack surface from a file; and a
+  // penny in an assembly.
   EXPECT_EQ(cracked,
-            (std::set<std::string>{"bent_surface_crack", "ct_specimen", "demo", "gear_root_crack", "penny_cube",
-                                   "semi_elliptical_plate"}));
+            (std::set<std::string>{"bent_surface_crack", "ct_specimen", "demo", "gear_root_crack", "joint_penny",
+                                   "penny_cube", "semi_elliptical_plate"}));
 }
 
 }  // namespace
@@ -399,6 +400,45 @@ namespace {
 app::RunSummary run_yaml(const test::TempDir& dir, const std::string& yaml) {
   test::write_text(dir / "s.yaml", yaml);
   return app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+}
+
+// An assembly (samples/scenarios/joint_penny.yaml: four solids in contact, a penny crack
+// in the plate): one region per solid in the file, the solids joined node for node where
+// they touch. A surface-breaking crack whose plane meets an edge that two solids share is
+// refused, saying so.
+TEST(Pipeline, AssemblyScenario) {
+  test::TempDir dir;
+  const fs::path yaml = fs::path(CRACKMESH_SOURCE_DIR) / "samples/scenarios/joint_penny.yaml";
+  const app::RunSummary sum = app::run_scenario(
+      app::load_scenario(yaml, {"outputs=[" + (dir / "j.msh").string() + "]", "report=" + (dir / "j.html").string()}),
+      app::RunOptions{false, true});
+  EXPECT_EQ(sum.regions, 4);
+  const geometry::TetMesh mesh = geometry::read_volume(dir / "j.msh");
+  ASSERT_EQ(mesh.region.size(), mesh.tets.size());
+  std::vector<std::set<geometry::Index>> regions_of(mesh.points.size());
+  for (geometry::Index t = 0; t < mesh.nb_tets(); ++t)
+    for (geometry::Index v : mesh.tets[t]) regions_of[v].insert(mesh.region[t]);
+  std::set<geometry::Index> regions;
+  int joined = 0;
+  for (const auto& r : regions_of) {
+    regions.insert(r.begin(), r.end());
+    joined += r.size() > 1;
+  }
+  EXPECT_EQ(regions.size(), 4u);
+  EXPECT_GT(joined, 50);  // the points of the three contact faces
+  EXPECT_TRUE(volume::validate(mesh).ok()) << volume::validate(mesh).describe();
+  try {
+    run_yaml(dir,
+             "model: " + (fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts/joint.step").string() +
+                 "\nmesh: {size: 3}\ncracks:\n  - {name: s, type: semi_ellipse, center: [50, 8, 0], normal: [1, 0, 0], "
+                 "depth_dir: [0, 0, 1], a: 2, c: 3, front_size: 0.3}\noutputs: [out/s.msh]\n");
+    ADD_FAILURE() << "a crack plane through a shared edge was accepted";
+  } catch (const geometry::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the crack plane cuts an edge that solids of the assembly share"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/s.msh"));
 }
 
 // A penny crack in a box, through the whole pipeline: the crack's faces are named sets,
