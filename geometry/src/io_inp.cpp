@@ -173,11 +173,13 @@ void write_inp(const TetMesh& mesh, const std::filesystem::path& path) {
     out << static_cast<std::int64_t>(v + 1) << ", " << inp_number(p.x) << ", " << inp_number(p.y) << ", "
         << inp_number(p.z) << '\n';
   }
-  for (std::size_t t = 0; t < mesh.tets.size();) {
-    const Index r = mesh.region[t];
+  // One block per region (element ids are the tets' positions, in any order within it).
+  std::map<Index, std::vector<std::size_t>> region_tets;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) region_tets[mesh.region[t]].push_back(t);
+  for (const auto& [r, list] : region_tets) {
     out << "** crackmesh region " << r << '\n';
     out << "*ELEMENT, TYPE=" << type << ", ELSET=" << set_name(mesh.region_names, r, "region") << '\n';
-    for (; t < mesh.tets.size() && mesh.region[t] == r; ++t) {
+    for (const std::size_t t : list) {
       const Tet& k = mesh.tets[t];
       out << static_cast<std::int64_t>(t + 1) << ", " << k[0] + 1 << ", " << k[1] + 1 << ", " << k[2] + 1 << ", "
           << k[3] + 1;
@@ -406,6 +408,8 @@ TetMesh read_inp(const std::filesystem::path& path) {
       throw Error(ErrorCode::FileFormat, p + ": node " + std::to_string(id) + " is defined twice");
     mesh.points.push_back(pt);
   }
+  // Tets in the order of their ids (the writer groups them by region).
+  std::stable_sort(tets.begin(), tets.end(), [](const RawTet& a, const RawTet& b) { return a.id < b.id; });
   std::unordered_map<std::int64_t, Index> tet_index;
   for (const RawTet& t : tets) {
     Index k10[10];

@@ -538,6 +538,22 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   } catch (const Standard_Failure& e) {
     throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed: " + e.GetMessageString());
   }
+  // Solid by solid (a shared face's second copy moves to its solid), so that the volume
+  // mesh numbers its regions as the solids.
+  if (!std::is_sorted(owner.begin(), owner.end())) {
+    std::vector<std::size_t> order(owner.size());
+    for (std::size_t t = 0; t < order.size(); ++t) order[t] = t;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return owner[a] < owner[b]; });
+    geometry::SurfaceMesh sorted = mesh;
+    std::vector<int> sorted_owner(owner.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      sorted.triangles[k] = mesh.triangles[order[k]];
+      sorted.patch[k] = mesh.patch[order[k]];
+      sorted_owner[k] = owner[order[k]];
+    }
+    mesh = std::move(sorted);
+    owner = std::move(sorted_owner);
+  }
   if (!params.remesh) return mesh;
   // Curvature limits per CAD face. A chord of length h on a radius R deviates from the
   // surface by about h^2 / (8 R), so h <= sqrt(8 R deflection), and turns by h / R, so

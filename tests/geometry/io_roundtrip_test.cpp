@@ -102,6 +102,11 @@ TEST(VolumeRoundTrip, Inp) {
   EXPECT_EQ(r.patch_names, m.patch_names);
   EXPECT_EQ(r.region_names, m.region_names);
   EXPECT_EQ(r.lines, m.lines);
+  // One *ELEMENT block per region, though the regions' tets are interleaved.
+  const std::string text = crackmesh::test::read_text(dir / "box.inp");
+  std::size_t blocks = 0;
+  for (std::size_t at = text.find("*ELEMENT,"); at != std::string::npos; at = text.find("*ELEMENT,", at + 1)) ++blocks;
+  EXPECT_EQ(blocks, 2u);
 }
 
 TEST(VolumeRoundTrip, Medit) {

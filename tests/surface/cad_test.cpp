@@ -190,7 +190,7 @@ std::vector<double> min_angles(const geometry::SurfaceMesh& mesh) {
 // An assembly (samples/parts/joint.step: a plate with a block, a pin and a second block on
 // it, the blocks touching along an edge): the solids share the faces where they touch,
 // each shared face comes twice (once per solid), and the volume mesh has one region per
-// solid, of the solid's volume, joined node for node.
+// solid, numbered as the solids, each of the solid's volume.
 TEST(Cad, AssemblyMeshesOneRegionPerSolid) {
   const surface::CadModel model = surface::import_cad(fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts/joint.step");
   EXPECT_EQ(model.info().solids, 4);
@@ -218,10 +218,8 @@ TEST(Cad, AssemblyMeshesOneRegionPerSolid) {
       region_volume[tets.region[t]] +=
           geometry::signed_volume(tets.points[k[0]], tets.points[k[1]], tets.points[k[2]], tets.points[k[3]]);
     }
-    std::sort(region_volume.begin(), region_volume.end());
-    std::vector<double> expected(volumes, volumes + 4);
-    std::sort(expected.begin(), expected.end());
-    for (int r = 0; r < 4; ++r) EXPECT_NEAR(region_volume[r], expected[r], 0.01 * expected[r]) << r;
+    // Region r is solid r (the plate, the block, the pin, the small block).
+    for (int r = 0; r < 4; ++r) EXPECT_NEAR(region_volume[r], volumes[r], 0.01 * volumes[r]) << r;
     if (remesh) {
       const auto angles = min_angles(mesh);
       EXPECT_GE(*std::min_element(angles.begin(), angles.end()), 25.0);

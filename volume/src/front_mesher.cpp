@@ -410,7 +410,7 @@ geometry::TetMesh FrontMesher::result(const geometry::SurfaceMesh& boundary) con
       new_id[v] = mesh.nb_points();
       mesh.points.push_back(points_[v]);
     }
-  // Regions: connected sets of tets across interior faces, numbered by first tet.
+  // Regions: connected sets of tets across interior faces (first found by first tet).
   std::vector<Index> alive_index(tets_.size(), NO_INDEX);
   for (std::size_t t = 0; t < tets_.size(); ++t)
     if (tet_alive_[t]) {
@@ -436,6 +436,29 @@ geometry::TetMesh FrontMesher::result(const geometry::SurfaceMesh& boundary) con
     }
     ++region;
   }
+  // Numbered in the order of the first input triangle that bounds each (a solid's shell
+  // bounds its region: an assembly's regions follow its solids when the surface lists
+  // them solid by solid).
+  FaceTable input(boundary.triangles.size());
+  for (std::size_t b = 0; b < boundary.triangles.size(); ++b) {
+    const Triangle& f = boundary.triangles[b];
+    input.insert(key_of(f[0], f[1], f[2]), static_cast<Index>(b));
+  }
+  std::vector<Index> first_triangle(region, std::numeric_limits<Index>::max());
+  for (Index t = 0; t < mesh.nb_tets(); ++t)
+    for (const auto& lf : geometry::TET_FACES) {
+      const Tet& k = mesh.tets[t];
+      const Index b = input.find(key_of(k[lf[0]], k[lf[1]], k[lf[2]]));
+      if (b != NO_INDEX) first_triangle[mesh.region[t]] = std::min(first_triangle[mesh.region[t]], b);
+    }
+  std::vector<Index> order(region);
+  for (Index r = 0; r < region; ++r) order[r] = r;
+  std::sort(order.begin(), order.end(), [&](Index x, Index y) {
+    return first_triangle[x] != first_triangle[y] ? first_triangle[x] < first_triangle[y] : x < y;
+  });
+  std::vector<Index> number(region);
+  for (Index r = 0; r < region; ++r) number[order[r]] = r;
+  for (Index& r : mesh.region) r = number[r];
   mesh.boundary = boundary.triangles;
   mesh.boundary_patch = boundary.patch.empty() ? std::vector<Index>(boundary.triangles.size(), 0) : boundary.patch;
   mesh.patch_names = boundary.patch_names;

@@ -55,8 +55,9 @@ struct MesherStats {
 };
 
 // Fills the closed surface `boundary` with tetrahedra. Several shells are allowed (voids,
-// disjoint solids); each connected set of tets becomes a region (0, 1, ... in the order
-// in which their first tet was made), and the boundary keeps its patch ids.
+// disjoint solids, and the solids of an assembly, which share faces: see
+// geometry/surface_check.h); each connected set of tets becomes a region (0, 1, ... in the
+// order of the first input triangle bounding each), and the boundary keeps its patch ids.
 // Throws geometry::Error:
 //   InvalidMesh    the boundary is not closed, manifold and outward oriented, has
 //                  degenerate, duplicate or self-intersecting triangles, or points no
