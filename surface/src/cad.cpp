@@ -608,7 +608,10 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         mesh, owner, size, patch_size, [&](geometry::SurfaceMesh& m) { project_onto_cad(model, projector, m); },
         [&](geometry::SurfaceMesh& shell, const std::set<geometry::Index>& frozen) {
           project_onto_cad(model, projector, shell);
-          clean_up_triangles(shell, patch_size, size, onto_face, 0.3, 8, frozen);
+          CleanupOptions options;
+          options.frozen = frozen;
+          options.keep_unused_points = true;  // remesh_assembly follows the points by their ids
+          clean_up_triangles(shell, patch_size, size, onto_face, options);
           project_onto_cad(model, projector, shell);
         });
   geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);

@@ -18,6 +18,7 @@ namespace crackmesh::surface {
 namespace {
 
 using geometry::Index;
+using geometry::NO_INDEX;
 using geometry::Triangle;
 using geometry::Vec3;
 
@@ -176,6 +177,48 @@ class Cleaner {
       if (longest >= 0 && !is_frozen(t) && split_interior_edge(t, longest)) ++splits;
     }
     return splits;
+  }
+
+  // Removes points inside one patch that sit among bad triangles by collapsing them onto
+  // a neighbour, when that raises the smallest angle around them and keeps every triangle
+  // flat with its old self (a band narrower than the size takes no point inside it:
+  // triangles from border to border are better than any through a point in between).
+  // Returns the number of collapses; the removed triangles go at the end of the pass.
+  std::int64_t collapse_pass() {
+    std::int64_t collapses = 0;
+    std::vector<char> dead(m_.triangles.size(), 0);
+    for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v)
+      if (try_collapse(v, dead)) ++collapses;
+    if (collapses == 0) return 0;
+    std::size_t n = 0;
+    for (std::size_t t = 0; t < m_.triangles.size(); ++t)
+      if (!dead[t]) {
+        m_.triangles[n] = m_.triangles[t];
+        m_.patch[n] = m_.patch[t];
+        ++n;
+      }
+    m_.triangles.resize(n);
+    m_.patch.resize(n);
+    rebuild();
+    return collapses;
+  }
+
+  // Points that collapses left without a triangle go; the others keep their order.
+  void drop_unused_points() {
+    std::vector<Index> id(m_.points.size(), NO_INDEX);
+    for (const Triangle& f : m_.triangles)
+      for (Index v : f) id[v] = 0;
+    Index n = 0;
+    for (std::size_t v = 0; v < m_.points.size(); ++v)
+      if (id[v] == 0) {
+        id[v] = n;
+        m_.points[n++] = m_.points[v];
+      }
+    if (n == static_cast<Index>(m_.points.size())) return;
+    m_.points.resize(n);
+    for (Triangle& f : m_.triangles)
+      for (Index& v : f) v = id[v];
+    rebuild();
   }
 
   std::int64_t smooth_pass() {
@@ -350,6 +393,76 @@ class Cleaner {
     return true;
   }
 
+  bool try_collapse(Index v, std::vector<char>& dead) {
+    constexpr double BAD = 30.0 * M_PI / 180.0;  // only around triangles below this
+    const std::vector<Index> tris = vertex_tris_[v];
+    if (tris.size() < 3 || on_border_[v]) return false;
+    const Index patch = m_.patch[tris[0]];
+    double before = M_PI;
+    for (Index t : tris) {
+      if (m_.patch[t] != patch || dead[t]) return false;
+      before = std::min(before, min_angle(m_.triangles[t]));
+    }
+    if (is_frozen(tris[0]) || !(before < BAD)) return false;
+    std::set<Index> ring;
+    for (Index t : tris)
+      for (Index w : m_.triangles[t])
+        if (w != v) ring.insert(w);
+    Index best_w = NO_INDEX;
+    double best = before + 1e-3;
+    for (Index w : ring) {
+      // The two triangles on edge (v, w) go; the link condition: v and w have no other
+      // common neighbour than their third points (else the collapse pinches the surface).
+      std::vector<Index> gone;
+      std::set<Index> thirds;
+      for (Index t : tris) {
+        const Triangle& f = m_.triangles[t];
+        if (f[0] == w || f[1] == w || f[2] == w) {
+          gone.push_back(t);
+          for (Index x : f)
+            if (x != v && x != w) thirds.insert(x);
+        }
+      }
+      if (gone.size() != 2 || thirds.size() != 2) continue;
+      std::set<Index> around_w;
+      for (Index t : vertex_tris_[w])
+        for (Index x : m_.triangles[t]) around_w.insert(x);
+      bool pinch = false;
+      for (Index x : ring) pinch = pinch || (x != w && !thirds.count(x) && around_w.count(x));
+      if (pinch) continue;
+      double after = M_PI;
+      bool ok = true;
+      for (Index t : tris) {
+        if (t == gone[0] || t == gone[1]) continue;
+        Triangle f = m_.triangles[t];
+        for (Index& x : f)
+          if (x == v) x = w;
+        if (!same_side(normal(f), normal(m_.triangles[t]))) {
+          ok = false;
+          break;
+        }
+        after = std::min(after, min_angle(f));
+      }
+      if (ok && after > best) {
+        best = after;
+        best_w = w;
+      }
+    }
+    if (best_w == NO_INDEX) return false;
+    for (Index t : tris) {
+      Triangle f = m_.triangles[t];
+      if (f[0] == best_w || f[1] == best_w || f[2] == best_w) {
+        remove(t);
+        dead[t] = 1;
+        continue;
+      }
+      for (Index& x : f)
+        if (x == v) x = best_w;
+      replace(t, f);
+    }
+    return true;
+  }
+
   // A point inside one patch moves toward the centroid of its neighbours, in its tangent
   // plane, when that raises the smallest angle around it and keeps every triangle flat
   // with its old self.
@@ -401,25 +514,28 @@ class Cleaner {
 }  // namespace
 
 CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Index, double>& patch_target,
-                                double default_target, const PatchProjection& onto_patch, double grading, int passes,
-                                const std::set<Index>& frozen) {
+                                double default_target, const PatchProjection& onto_patch,
+                                const CleanupOptions& options) {
   CleanupStats stats;
-  Cleaner cleaner(mesh, onto_patch, frozen);
+  Cleaner cleaner(mesh, onto_patch, options.frozen);
   for (int pass = 0; pass < 8; ++pass) {
     const std::int64_t flips = cleaner.chord_pass();
     stats.flips += flips;
     if (flips == 0) break;
   }
-  cleaner.compute_sizes(patch_target, default_target, grading);
-  for (int pass = 0; pass < passes; ++pass) {
+  cleaner.compute_sizes(patch_target, default_target, options.grading);
+  for (int pass = 0; pass < options.passes; ++pass) {
     const std::int64_t refined = cleaner.refine_pass();
     stats.refinements += refined;
     const std::int64_t flips = cleaner.flip_pass();
+    const std::int64_t collapses = cleaner.collapse_pass();
     const std::int64_t moves = cleaner.smooth_pass();
     stats.flips += flips;
+    stats.collapses += collapses;
     stats.moves += moves;
-    if (refined + flips + moves == 0) break;
+    if (refined + flips + collapses + moves == 0) break;
   }
+  if (!options.keep_unused_points) cleaner.drop_unused_points();
   return stats;
 }
 

@@ -11,7 +11,7 @@
 namespace crackmesh::surface {
 
 struct CleanupStats {
-  std::int64_t refinements = 0, flips = 0, moves = 0;
+  std::int64_t refinements = 0, flips = 0, moves = 0, collapses = 0;
 };
 
 // Grades and cleans up `mesh`: edges inside a patch are split until no longer than 4/3 of
@@ -20,15 +20,25 @@ struct CleanupStats {
 // by `grading` per unit distance: remeshing to a uniform target leaves short border edges
 // beside long ones). Then raises the smallest angles without leaving the surface: edges
 // inside one patch are flipped when both triangles are flat together and the flip raises their minimum angle;
-// points inside one patch move toward their neighbours' centroid in their tangent plane
-// when that raises the minimum angle around them. Every change must raise the minimum
-// angle of the triangles it touches and keep them within ~14 degrees of the triangles
-// they replace. Stops after `passes` rounds or when a round changes nothing.
+// points inside one patch among triangles below 30 degrees are collapsed onto a neighbour
+// when that raises the minimum angle around them (no pinch: the link condition); points
+// inside one patch move toward their neighbours' centroid in their tangent plane when that
+// raises the minimum angle around them. Every change must raise the minimum angle of the
+// triangles it touches and keep them within ~14 degrees of the triangles they replace.
+// Stops after `passes` rounds or when a round changes nothing.
 // `onto_patch(patch, p)` puts a point made or moved inside a patch onto its surface (the
-// CAD face), or returns p. Patches in `frozen` are left as they are.
+// CAD face), or returns p.
 using PatchProjection = std::function<geometry::Vec3(geometry::Index, const geometry::Vec3&)>;
+struct CleanupOptions {
+  double grading = 0.3;
+  int passes = 8;
+  std::set<geometry::Index> frozen;  // patches left as they are
+  // Collapsed points stay in `mesh.points` (unused), so that point ids keep their
+  // meaning; by default they go and the others are renumbered in order.
+  bool keep_unused_points = false;
+};
 CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<geometry::Index, double>& patch_target,
-                                double default_target, const PatchProjection& onto_patch, double grading = 0.3,
-                                int passes = 8, const std::set<geometry::Index>& frozen = {});
+                                double default_target, const PatchProjection& onto_patch,
+                                const CleanupOptions& options = {});
 
 }  // namespace crackmesh::surface
