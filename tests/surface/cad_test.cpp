@@ -129,46 +129,6 @@ TEST(Cad, RemeshedSamplePartsVolumeMesh) {
   }
 }
 
-// Every corpus part, remeshed as the pipeline does, is a sound boundary (closed, outward,
-// no self-intersection) within 0.5% of the CAD volume, and fills with validated tets;
-// except those named here, which fail for the reason given (and are checked to).
-TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
-  const auto parts = corpus_parts();
-  if (parts.empty()) GTEST_SKIP() << "no ../shared/corpus";
-  const std::map<std::string, std::string> known = {
-  };
-  int meshed = 0;
-  for (const auto& part : parts) {
-    const std::string name = part.filename().string();
-    SCOPED_TRACE(name);
-    const surface::CadModel model = surface::import_cad(part);
-    surface::TriangulationParams params;
-    params.remesh = true;
-    const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
-    const geometry::SurfaceCheck check = surface::check(mesh);
-    bool ok = check.ok();
-    if (ok) {
-      EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.005 * model.info().volume);
-      try {
-        const geometry::TetMesh tets = volume::generate(mesh);
-        const auto report = volume::validate(tets, mesh);
-        EXPECT_TRUE(report.ok()) << report.describe();
-      } catch (const geometry::Error& e) {
-        ok = false;
-        if (!known.count(name)) ADD_FAILURE() << e.what();
-      }
-    } else if (!known.count(name)) {
-      ADD_FAILURE() << check.describe();
-    }
-    if (known.count(name)) {
-      std::printf("  %s: %s (%s)\n", name.c_str(), ok ? "meshes now" : "fails", known.at(name).c_str());
-      EXPECT_FALSE(ok) << name << " meshes now: take it off the list of known failures";
-    }
-    meshed += ok ? 1 : 0;
-  }
-  EXPECT_EQ(meshed, static_cast<int>(parts.size() - known.size()));
-}
-
 namespace {
 // The smallest angle of each triangle, in degrees.
 std::vector<double> min_angles(const geometry::SurfaceMesh& mesh) {
@@ -185,7 +145,67 @@ std::vector<double> min_angles(const geometry::SurfaceMesh& mesh) {
   }
   return out;
 }
+
+// The fraction of triangles with an angle below `limit` degrees that the CAD does not force:
+// none of their points is a corner of their face narrower than twice the limit, and not all
+// three lie on face borders (a strip between two close CAD edges).
+double free_small_angles(const geometry::SurfaceMesh& mesh, double limit) {
+  auto angle = [&](geometry::Index at, geometry::Index b, geometry::Index c) {
+    const geometry::Vec3 u = mesh.points[b] - mesh.points[at], v = mesh.points[c] - mesh.points[at];
+    return std::acos(std::clamp(geometry::dot(u, v) / (geometry::norm(u) * geometry::norm(v)), -1.0, 1.0)) * 180.0 / M_PI;
+  };
+  std::map<std::pair<geometry::Index, geometry::Index>, double> corner;  // (point, patch) -> angle sum
+  std::map<geometry::Index, std::set<geometry::Index>> patches;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& f = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      corner[{f[k], mesh.patch[t]}] += angle(f[k], f[(k + 1) % 3], f[(k + 2) % 3]);
+      patches[f[k]].insert(mesh.patch[t]);
+    }
+  }
+  const std::vector<double> smallest = min_angles(mesh);
+  std::size_t free = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (smallest[t] >= limit) continue;
+    bool forced = false, all_border = true;
+    for (geometry::Index v : mesh.triangles[t]) {
+      forced = forced || (patches[v].size() >= 2 && corner[{v, mesh.patch[t]}] < 2 * limit);
+      all_border = all_border && patches[v].size() >= 2;
+    }
+    free += !forced && !all_border;
+  }
+  return static_cast<double>(free) / static_cast<double>(mesh.triangles.size());
+}
 }  // namespace
+
+// Every corpus part, remeshed as the pipeline does, is a sound boundary (closed, outward,
+// no self-intersection) within 0.5% of the CAD volume, fills with validated tets, and has
+// at most 1% of its triangles below 25 degrees where the CAD does not force them (measured:
+// 0 to 0.77%, gmsh_part the most; the M6 screw's thread has 3.8% more between its close
+// CAD edges).
+TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
+  const auto parts = corpus_parts();
+  if (parts.empty()) GTEST_SKIP() << "no ../shared/corpus";
+  for (const auto& part : parts) {
+    const std::string name = part.filename().string();
+    SCOPED_TRACE(name);
+    const surface::CadModel model = surface::import_cad(part);
+    surface::TriangulationParams params;
+    params.remesh = true;
+    const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
+    const geometry::SurfaceCheck check = surface::check(mesh);
+    ASSERT_TRUE(check.ok()) << check.describe();
+    EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.005 * model.info().volume);
+    EXPECT_LE(free_small_angles(mesh, 25.0), 0.01);
+    try {
+      const geometry::TetMesh tets = volume::generate(mesh);
+      const auto report = volume::validate(tets, mesh);
+      EXPECT_TRUE(report.ok()) << report.describe();
+    } catch (const geometry::Error& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+}
 
 // An assembly (samples/parts/joint.step: a plate with a block, a pin and a second block on
 // it, the blocks touching along an edge): the solids share the faces where they touch,
@@ -241,20 +261,19 @@ TEST(Cad, OverlappingSolidsAreRefused) {
 }
 
 // Remeshing grades each face from its borders and cleans up small angles: on the housing
-// no angle is below 19.5 degrees (19.8 measured, 3 of 16,268 triangles below 25); on the
-// bracket fewer than 0.25% are below 20, nearly all where the fillet's arc meets the side
-// faces tangentially (two below 10 degrees, at the tips of the thin horns between the arc
-// and the straight edge it touches).
+// no angle is below 25 degrees (28.6 measured); on the bracket fewer than 0.1% are below
+// 20 (4 of 7,576), where the fillet's arc meets the side faces tangentially (two below 10
+// degrees, at the tips of the thin horns between the arc and the straight edge it touches).
 TEST(Cad, RemeshedSamplePartsHaveGoodAngles) {
   const fs::path dir = fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts";
   surface::TriangulationParams params;
   params.remesh = true;
   params.size = 3.0;
   const auto housing = min_angles(surface::triangulate(surface::import_cad(dir / "housing.step"), params));
-  EXPECT_GE(*std::min_element(housing.begin(), housing.end()), 19.5);
+  EXPECT_GE(*std::min_element(housing.begin(), housing.end()), 25.0);
   const auto bracket = min_angles(surface::triangulate(surface::import_cad(dir / "bracket.step"), params));
   const auto below = std::count_if(bracket.begin(), bracket.end(), [](double a) { return a < 20.0; });
-  EXPECT_LT(below, static_cast<long>(bracket.size() / 400)) << below << " of " << bracket.size();
+  EXPECT_LT(below, static_cast<long>(bracket.size() / 1000)) << below << " of " << bracket.size();
   EXPECT_LE(std::count_if(bracket.begin(), bracket.end(), [](double a) { return a < 10.0; }), 2);
 }
 
