@@ -280,7 +280,8 @@ TEST(Cad, RemeshedSamplePartsHaveGoodAngles) {
 // Same model, same options, same triangulation, bit for bit (CGAL's remeshing of a mesh
 // with a border was not: its result followed the addresses of the memory it was given).
 TEST(Cad, RemeshingIsDeterministic) {
-  std::vector<fs::path> models = {fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts/bracket.step"};
+  std::vector<fs::path> models = {fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts/bracket.step",
+                                  fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts/joint.step"};
   const fs::path bolt = fs::path(CRACKMESH_SHARED_DIR) / "corpus/occt_xr1-tc-blt.stp";
   if (fs::exists(bolt)) models.push_back(bolt);
   surface::TriangulationParams params;
