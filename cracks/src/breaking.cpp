@@ -700,15 +700,7 @@ std::vector<PatchSplit> MouthCutter::retriangulate(Index patch, const std::vecto
   // Replace the face's triangles.
   std::vector<char> old(body_.triangles.size(), 0);
   for (Index t : tris) old[t] = 1;
-  std::size_t kept = 0;
-  for (std::size_t t = 0; t < body_.triangles.size(); ++t)
-    if (!old[t]) {
-      body_.triangles[kept] = body_.triangles[t];
-      body_.patch[kept] = body_.patch[t];
-      ++kept;
-    }
-  body_.triangles.resize(kept);
-  body_.patch.resize(kept);
+  geometry::erase_triangles(body_, old);
   std::vector<PatchSplit> splits;
   for (auto& [k, points] : on) {
     std::sort(points.begin(), points.end());

@@ -190,35 +190,9 @@ class Cleaner {
     for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v)
       if (try_collapse(v, dead)) ++collapses;
     if (collapses == 0) return 0;
-    std::size_t n = 0;
-    for (std::size_t t = 0; t < m_.triangles.size(); ++t)
-      if (!dead[t]) {
-        m_.triangles[n] = m_.triangles[t];
-        m_.patch[n] = m_.patch[t];
-        ++n;
-      }
-    m_.triangles.resize(n);
-    m_.patch.resize(n);
+    geometry::erase_triangles(m_, dead);
     rebuild();
     return collapses;
-  }
-
-  // Points that collapses left without a triangle go; the others keep their order.
-  void drop_unused_points() {
-    std::vector<Index> id(m_.points.size(), NO_INDEX);
-    for (const Triangle& f : m_.triangles)
-      for (Index v : f) id[v] = 0;
-    Index n = 0;
-    for (std::size_t v = 0; v < m_.points.size(); ++v)
-      if (id[v] == 0) {
-        id[v] = n;
-        m_.points[n++] = m_.points[v];
-      }
-    if (n == static_cast<Index>(m_.points.size())) return;
-    m_.points.resize(n);
-    for (Triangle& f : m_.triangles)
-      for (Index& v : f) v = id[v];
-    rebuild();
   }
 
   std::int64_t smooth_pass() {
@@ -535,7 +509,7 @@ CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Inde
     stats.moves += moves;
     if (refined + flips + collapses + moves == 0) break;
   }
-  if (!options.keep_unused_points) cleaner.drop_unused_points();
+  if (!options.keep_unused_points) geometry::drop_unused_points(mesh);  // those collapses left
   return stats;
 }
 

@@ -336,21 +336,8 @@ geometry::SurfaceMesh remesh_assembly(const geometry::SurfaceMesh& input, const 
     for (const auto& [patch, of] : owners_of_patch)
       if (of.count(s) && of.size() > 1) done.insert(patch);
   }
-  // Points no triangle uses any more (removed by remeshing) go; the others keep their order.
-  std::vector<Index> renumber(out.points.size(), NO_INDEX);
-  for (const geometry::Triangle& f : out.triangles)
-    for (Index v : f) renumber[v] = 0;
-  geometry::SurfaceMesh joined;
-  joined.patch_names = out.patch_names;
-  for (std::size_t v = 0; v < out.points.size(); ++v)
-    if (renumber[v] == 0) {
-      renumber[v] = joined.nb_points();
-      joined.points.push_back(out.points[v]);
-    }
-  joined.patch = out.patch;
-  for (const geometry::Triangle& f : out.triangles)
-    joined.triangles.push_back({renumber[f[0]], renumber[f[1]], renumber[f[2]]});
-  return joined;
+  geometry::drop_unused_points(out);  // those remeshing and the cleanup removed
+  return out;
 }
 
 }  // namespace crackmesh::surface

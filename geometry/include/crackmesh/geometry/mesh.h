@@ -135,6 +135,14 @@ inline std::uint64_t edge_key(Index a, Index b) {
 // Bounding box of a point set.
 Box3 bounding_box(const std::vector<Vec3>& points);
 
+// Removes the triangles t with erase[t] != 0 (and their patch entries); the others keep
+// their order.
+void erase_triangles(SurfaceMesh& mesh, const std::vector<char>& erase);
+
+// Removes the points no triangle uses; the others keep their order, and the triangles
+// refer to their new ids.
+void drop_unused_points(SurfaceMesh& mesh);
+
 // Name of a patch or region: the stored name, else "<prefix>_<id>".
 std::string patch_name(const std::map<Index, std::string>& names, Index id, const char* prefix);
 
