@@ -1,6 +1,7 @@
 // Isotropic remeshing of a patch-tagged triangulation with CGAL: edges between two
 // patches stay on their polylines (constrained), points where three or more patches meet
-// never move. (No OpenCASCADE here: its Handle macro and CGAL's do not mix.)
+// never move; an assembly is remeshed shell by shell with its borders kept. (No
+// OpenCASCADE here: its Handle macro and CGAL's do not mix.)
 #include "remesh.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -8,7 +9,6 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
-#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
