@@ -309,24 +309,63 @@ class FaceProjector {
   std::map<int, Face> by_id_;
 };
 
+// Projection onto the CAD edges: each edge of two faces or more, found by the faces it bounds.
+class EdgeProjector {
+ public:
+  EdgeProjector(const TopoDS_Shape& shape, const TopTools_IndexedMapOfShape& faces) {
+    TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+    TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+    for (int i = 1; i <= edge_faces.Extent(); ++i) {
+      std::set<int> ids;
+      for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next()) ids.insert(faces.FindIndex(it.Value()));
+      for (auto a = ids.begin(); a != ids.end(); ++a)
+        for (auto b = std::next(a); b != ids.end(); ++b)
+          by_pair_[{*a, *b}].push_back({TopoDS::Edge(edge_faces.FindKey(i)), ids});
+    }
+  }
+
+  // The point nearest p on the CAD edges that bound every face of `around` (two or more;
+  // in an assembly an edge may bound three or four). nullopt when no edge bounds them all
+  // (p is at a CAD vertex), or when OpenCASCADE fails (p then stays on the BRepMesh
+  // triangulation, within the deflection).
+  std::optional<geometry::Vec3> onto(const std::set<int>& around, const geometry::Vec3& p) const {
+    if (around.size() < 2) return std::nullopt;
+    const auto it = by_pair_.find({*around.begin(), *std::next(around.begin())});
+    if (it == by_pair_.end()) return std::nullopt;
+    const gp_Pnt q(p.x, p.y, p.z);
+    double best = HUGE_VAL;
+    gp_Pnt best_point = q;
+    bool on_edge = false;
+    try {
+      for (const auto& [edge, of] : it->second) {
+        if (!std::includes(of.begin(), of.end(), around.begin(), around.end())) continue;
+        on_edge = true;
+        TopLoc_Location loc;
+        double first, last;
+        const Handle(Geom_Curve) curve = BRep_Tool::Curve(edge, loc, first, last);
+        if (curve.IsNull()) continue;
+        GeomAPI_ProjectPointOnCurve proj(q.Transformed(loc.Transformation().Inverted()), curve, first, last);
+        if (proj.NbPoints() > 0 && proj.LowerDistance() < best) {
+          best = proj.LowerDistance();
+          best_point = proj.NearestPoint().Transformed(loc.Transformation());
+        }
+      }
+    } catch (const Standard_Failure&) {
+      return std::nullopt;
+    }
+    if (!on_edge) return std::nullopt;
+    return geometry::Vec3{best_point.X(), best_point.Y(), best_point.Z()};
+  }
+
+ private:
+  std::map<std::pair<int, int>, std::vector<std::pair<TopoDS_Edge, std::set<int>>>> by_pair_;
+};
+
 // Puts every point back on its exact CAD geometry: a point inside one face onto the face's
 // surface, a point on the border of faces that one CAD edge bounds (two, or in an assembly
 // also three or four) onto that edge; other points (CAD vertices) stay.
 void project_onto_cad(const CadModel& model, FaceProjector& projector, geometry::SurfaceMesh& mesh) {
-  const TopoDS_Shape& shape = model.impl().shape;
-  const TopTools_IndexedMapOfShape& faces_map = projector.faces();
-  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
-  TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
-  // Each edge of two faces or more, by the pairs of its faces, with all its faces.
-  std::map<std::pair<int, int>, std::vector<std::pair<TopoDS_Edge, std::set<int>>>> shared_edges;
-  for (int i = 1; i <= edge_faces.Extent(); ++i) {
-    std::set<int> ids;
-    for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next())
-      ids.insert(faces_map.FindIndex(it.Value()));
-    for (auto a = ids.begin(); a != ids.end(); ++a)
-      for (auto b = std::next(a); b != ids.end(); ++b)
-        shared_edges[{*a, *b}].push_back({TopoDS::Edge(edge_faces.FindKey(i)), ids});
-  }
+  const EdgeProjector edges(model.impl().shape, projector.faces());
   std::vector<std::set<int>> around(mesh.points.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (geometry::Index v : mesh.triangles[t]) around[v].insert(mesh.patch[t]);
@@ -335,33 +374,7 @@ void project_onto_cad(const CadModel& model, FaceProjector& projector, geometry:
       if (const auto q = projector.onto(*around[v].begin(), mesh.points[v])) mesh.points[v] = *q;
       continue;
     }
-    if (around[v].size() < 2) continue;
-    gp_Pnt q(mesh.points[v].x, mesh.points[v].y, mesh.points[v].z);
-    try {
-      const auto it = shared_edges.find({*around[v].begin(), *std::next(around[v].begin())});
-      double best = HUGE_VAL;
-      gp_Pnt best_point = q;
-      bool on_edge = false;
-      if (it != shared_edges.end())
-        for (const auto& [edge, of] : it->second) {
-          if (!std::includes(of.begin(), of.end(), around[v].begin(), around[v].end())) continue;
-          on_edge = true;
-          TopLoc_Location loc;
-          double first, last;
-          const Handle(Geom_Curve) curve = BRep_Tool::Curve(edge, loc, first, last);
-          if (curve.IsNull()) continue;
-          GeomAPI_ProjectPointOnCurve proj(q.Transformed(loc.Transformation().Inverted()), curve, first, last);
-          if (proj.NbPoints() > 0 && proj.LowerDistance() < best) {
-            best = proj.LowerDistance();
-            best_point = proj.NearestPoint().Transformed(loc.Transformation());
-          }
-        }
-      if (!on_edge) continue;  // a CAD vertex
-      q = best_point;
-    } catch (const Standard_Failure&) {
-      // Keep the remeshed position: it lies on the BRepMesh triangulation, within the deflection.
-    }
-    mesh.points[v] = {q.X(), q.Y(), q.Z()};
+    if (const auto q = edges.onto(around[v], mesh.points[v])) mesh.points[v] = *q;
   }
 }
 
@@ -603,6 +616,10 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   const auto onto_face = [&](geometry::Index face, const geometry::Vec3& p) {
     return projector.onto(static_cast<int>(face), p).value_or(p);
   };
+  const EdgeProjector edges(shape, projector.faces());
+  const auto onto_edge = [&](geometry::Index a, geometry::Index b, const geometry::Vec3& p) {
+    return edges.onto({static_cast<int>(a), static_cast<int>(b)}, p);
+  };
   if (shells.interface_pairs > 0 || shells.shared_edges > 0)
     return remesh_assembly(
         mesh, owner, size, patch_size, [&](geometry::SurfaceMesh& m) { project_onto_cad(model, projector, m); },
@@ -611,6 +628,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           CleanupOptions options;
           options.frozen = frozen;
           options.keep_unused_points = true;  // remesh_assembly follows the points by their ids
+          options.onto_border = onto_edge;
           clean_up_triangles(shell, patch_size, size, onto_face, options);
           project_onto_cad(model, projector, shell);
         });
@@ -623,7 +641,9 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   // Points the cleanup makes or moves inside a face go onto the face at once, so that its
   // angle decisions see the surface (midpoints of chords across a small cylinder lie far
   // inside it).
-  clean_up_triangles(remeshed, patch_size, size, onto_face);
+  CleanupOptions options;
+  options.onto_border = onto_edge;
+  clean_up_triangles(remeshed, patch_size, size, onto_face, options);
   project_onto_cad(model, projector, remeshed);
   return remeshed;
 }

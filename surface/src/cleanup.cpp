@@ -35,8 +35,9 @@ double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) {  // at p
 
 class Cleaner {
  public:
-  Cleaner(geometry::SurfaceMesh& mesh, const PatchProjection& onto_patch, const std::set<Index>& frozen)
-      : m_(mesh), onto_patch_(onto_patch), frozen_(frozen) {
+  Cleaner(geometry::SurfaceMesh& mesh, const PatchProjection& onto_patch, const std::set<Index>& frozen,
+          const BorderProjection& onto_border)
+      : m_(mesh), onto_patch_(onto_patch), frozen_(frozen), onto_border_(onto_border) {
     rebuild();
   }
 
@@ -195,6 +196,20 @@ class Cleaner {
     return collapses;
   }
 
+  // Caps over a border edge: their apex, a point inside their patch, moves onto the CAD
+  // edge at the border edge's middle and splits the triangle across the edge.
+  std::int64_t cap_pass() {
+    if (!onto_border_) return 0;
+    std::int64_t snaps = 0;
+    for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t)
+      for (int k = 0; k < 3; ++k)
+        if (try_snap_apex(t, k)) {
+          ++snaps;
+          break;
+        }
+    return snaps;
+  }
+
   std::int64_t smooth_pass() {
     std::int64_t moves = 0;
     for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v)
@@ -206,6 +221,7 @@ class Cleaner {
   geometry::SurfaceMesh& m_;
   const PatchProjection& onto_patch_;
   const std::set<Index>& frozen_;
+  const BorderProjection& onto_border_;
   bool is_frozen(Index t) const { return !frozen_.empty() && frozen_.count(m_.patch[t]) > 0; }
   std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris_;
   std::vector<double> size_;     // compute_sizes(), by point
@@ -367,6 +383,54 @@ class Cleaner {
     return true;
   }
 
+  // t = (a, b, c) with the border edge k (a, b) and its apex c: c moves onto the CAD edge
+  // at the middle of (a, b), and the triangle u = (b, a, d) across becomes (b, c, d) and
+  // (c, a, d); t goes (it is replaced by the border's new point, see cap_pass).
+  bool try_snap_apex(Index t, int k) {
+    constexpr double CAP = 120.0 * M_PI / 180.0;
+    const Triangle f = m_.triangles[t];
+    const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
+    if (!(corner_angle(m_.points[c], m_.points[a], m_.points[b]) > CAP) || !is_border(a, b) || is_frozen(t))
+      return false;
+    const auto other = across(t, a, b);
+    if (!other || is_frozen(other->first) || on_border_[c]) return false;
+    const auto [u, d] = *other;
+    const std::vector<Index> tris = vertex_tris_[c];
+    for (Index s : tris)
+      if (m_.patch[s] != m_.patch[t]) return false;
+    for (Index s : vertex_tris_[d])
+      for (Index x : m_.triangles[s])
+        if (x == c) return false;  // c and d are neighbours already: (c, d) cannot be made
+    const auto at = onto_border_(m_.patch[t], m_.patch[u], 0.5 * (m_.points[a] + m_.points[b]));
+    if (!at) return false;
+    double before = min_angle(m_.triangles[u]);
+    for (Index s : tris) before = std::min(before, min_angle(m_.triangles[s]));
+    const Vec3 old = m_.points[c];
+    std::vector<Vec3> old_normals;
+    for (Index s : tris) old_normals.push_back(normal(m_.triangles[s]));
+    const Vec3 n_u = normal(m_.triangles[u]);
+    m_.points[c] = *at;
+    const Triangle u1{b, c, d}, u2{c, a, d};
+    double after = std::min(min_angle(u1), min_angle(u2));
+    bool ok = same_side(normal(u1), n_u) && same_side(normal(u2), n_u);
+    for (std::size_t i = 0; i < tris.size() && ok; ++i) {
+      if (tris[i] == t) continue;
+      ok = same_side(normal(m_.triangles[tris[i]]), old_normals[i]);
+      after = std::min(after, min_angle(m_.triangles[tris[i]]));
+    }
+    if (!ok || !(after > before + 1e-3)) {
+      m_.points[c] = old;
+      return false;
+    }
+    // t becomes u2's place holder: t = (c, a, d) in u's patch, u = (b, c, d).
+    const Index patch_u = m_.patch[u];
+    replace(u, u1);
+    replace(t, u2);
+    m_.patch[t] = patch_u;
+    on_border_[c] = 1;
+    return true;
+  }
+
   bool try_collapse(Index v, std::vector<char>& dead) {
     constexpr double BAD = 30.0 * M_PI / 180.0;  // only around triangles below this
     const std::vector<Index> tris = vertex_tris_[v];
@@ -491,7 +555,7 @@ CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Inde
                                 double default_target, const PatchProjection& onto_patch,
                                 const CleanupOptions& options) {
   CleanupStats stats;
-  Cleaner cleaner(mesh, onto_patch, options.frozen);
+  Cleaner cleaner(mesh, onto_patch, options.frozen, options.onto_border);
   for (int pass = 0; pass < 8; ++pass) {
     const std::int64_t flips = cleaner.chord_pass();
     stats.flips += flips;
@@ -502,7 +566,7 @@ CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Inde
     const std::int64_t refined = cleaner.refine_pass();
     stats.refinements += refined;
     const std::int64_t flips = cleaner.flip_pass();
-    const std::int64_t collapses = cleaner.collapse_pass();
+    const std::int64_t collapses = cleaner.collapse_pass() + cleaner.cap_pass();
     const std::int64_t moves = cleaner.smooth_pass();
     stats.flips += flips;
     stats.collapses += collapses;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "crackmesh/geometry/mesh.h"
@@ -27,8 +28,13 @@ struct CleanupStats {
 // triangles it touches and keep them within ~14 degrees of the triangles they replace.
 // Stops after `passes` rounds or when a round changes nothing.
 // `onto_patch(patch, p)` puts a point made or moved inside a patch onto its surface (the
-// CAD face), or returns p.
+// CAD face), or returns p. `onto_border(patch_a, patch_b, p)` (optional) puts a point onto
+// the CAD edge between two patches, or returns nullopt; with it, the apex of a cap (an
+// angle above 120 degrees) over a border edge moves onto that edge, splitting the triangle
+// across it, when that raises the smallest angle.
 using PatchProjection = std::function<geometry::Vec3(geometry::Index, const geometry::Vec3&)>;
+using BorderProjection =
+    std::function<std::optional<geometry::Vec3>(geometry::Index, geometry::Index, const geometry::Vec3&)>;
 struct CleanupOptions {
   double grading = 0.3;
   int passes = 8;
@@ -36,6 +42,7 @@ struct CleanupOptions {
   // Collapsed points stay in `mesh.points` (unused), so that point ids keep their
   // meaning; by default they go and the others are renumbered in order.
   bool keep_unused_points = false;
+  BorderProjection onto_border;
 };
 CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<geometry::Index, double>& patch_target,
                                 double default_target, const PatchProjection& onto_patch,

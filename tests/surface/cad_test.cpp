@@ -180,8 +180,8 @@ double free_small_angles(const geometry::SurfaceMesh& mesh, double limit) {
 
 // Every corpus part, remeshed as the pipeline does, is a sound boundary (closed, outward,
 // no self-intersection) within 0.5% of the CAD volume, fills with validated tets, and has
-// at most 1% of its triangles below 25 degrees where the CAD does not force them (measured:
-// 0 to 0.77%, gmsh_part the most; the M6 screw's thread has 3.8% more between its close
+// at most 0.6% of its triangles below 25 degrees where the CAD does not force them (measured:
+// 0 to 0.45%, the lever the most; the M6 screw's thread has 3.8% more between its close
 // CAD edges).
 TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
   const auto parts = corpus_parts();
@@ -196,7 +196,7 @@ TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
     const geometry::SurfaceCheck check = surface::check(mesh);
     ASSERT_TRUE(check.ok()) << check.describe();
     EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.005 * model.info().volume);
-    EXPECT_LE(free_small_angles(mesh, 25.0), 0.01);
+    EXPECT_LE(free_small_angles(mesh, 25.0), 0.006);
     try {
       const geometry::TetMesh tets = volume::generate(mesh);
       const auto report = volume::validate(tets, mesh);
