@@ -628,7 +628,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           CleanupOptions options;
           options.frozen = frozen;
           options.keep_unused_points = true;  // remesh_assembly follows the points by their ids
-          options.onto_border = onto_edge;
+          // (No caps snapped onto borders: another solid may have the same border.)
           clean_up_triangles(shell, patch_size, size, onto_face, options);
           project_onto_cad(model, projector, shell);
         });
