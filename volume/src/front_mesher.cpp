@@ -328,15 +328,18 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   // The faces that share a point with the tet first: they are the ones that most often
   // cross it (the base face's neighbours across its edges above all), and one crossing
   // face decides. The order changes nothing but the time.
+  auto touches = [&](const NearFace& f) {
+    for (Index v : f.v)
+      if (v == a || v == b || v == c || v == p) return true;
+    return false;
+  };
   std::int32_t deferred[128];
   std::size_t nb_deferred = 0;
   bool overflow = false;
   for (std::size_t k = 0; k < near_faces_.size(); ++k) {
     const NearFace& f = near_faces_[k];
     if (f.id == base || !f.box.overlaps(fbox)) continue;
-    const bool touches = f.v[0] == a || f.v[0] == b || f.v[0] == c || f.v[0] == p || f.v[1] == a || f.v[1] == b ||
-                         f.v[1] == c || f.v[1] == p || f.v[2] == a || f.v[2] == b || f.v[2] == c || f.v[2] == p;
-    if (touches) {
+    if (touches(f)) {
       if (!clears(f)) return false;
     } else if (nb_deferred < std::size(deferred)) {
       deferred[nb_deferred++] = static_cast<std::int32_t>(k);
@@ -350,9 +353,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     for (std::size_t k = 0; k < near_faces_.size(); ++k) {
       const NearFace& f = near_faces_[k];
       if (f.id == base || !f.box.overlaps(fbox)) continue;
-      const bool touches = f.v[0] == a || f.v[0] == b || f.v[0] == c || f.v[0] == p || f.v[1] == a || f.v[1] == b ||
-                           f.v[1] == c || f.v[1] == p || f.v[2] == a || f.v[2] == b || f.v[2] == c || f.v[2] == p;
-      if (!touches && !clears(f)) return false;
+      if (!touches(f) && !clears(f)) return false;
     }
   if (must_close != 0) return false;
   for (const Index q : near_points_) {
