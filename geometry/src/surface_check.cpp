@@ -95,13 +95,6 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
   std::unordered_map<std::uint64_t, Index> seen;  // hash of the sorted triple -> first triangle
   seen.reserve(mesh.triangles.size());
   std::vector<char> paired(mesh.triangles.size(), 0);  // a first triangle that met its reverse
-  auto odd_winding = [](Triangle f) {  // whether f is an odd permutation of its sorted ids
-    bool odd = false;
-    if (f[0] > f[1]) std::swap(f[0], f[1]), odd = !odd;
-    if (f[1] > f[2]) std::swap(f[1], f[2]), odd = !odd;
-    if (f[0] > f[1]) odd = !odd;
-    return odd;
-  };
   bool indices_ok = true;
   for (Index t = 0; t < mesh.nb_triangles(); ++t) {
     const Triangle& f = mesh.triangles[t];
@@ -124,7 +117,9 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
       Triangle o = mesh.triangles[it->second];
       std::sort(o.begin(), o.end());
       if (o == s) {
-        if (paired[it->second] || odd_winding(f) == odd_winding(mesh.triangles[it->second])) {
+        const Triangle& first = mesh.triangles[it->second];
+        if (paired[it->second] ||
+            sort_ids(f[0], f[1], f[2]).odd == sort_ids(first[0], first[1], first[2]).odd) {
           add({SurfaceDefectKind::DuplicateTriangle, t, it->second});
           continue;
         }

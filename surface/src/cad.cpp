@@ -364,8 +364,7 @@ class EdgeProjector {
 // Puts every point back on its exact CAD geometry: a point inside one face onto the face's
 // surface, a point on the border of faces that one CAD edge bounds (two, or in an assembly
 // also three or four) onto that edge; other points (CAD vertices) stay.
-void project_onto_cad(const CadModel& model, FaceProjector& projector, geometry::SurfaceMesh& mesh) {
-  const EdgeProjector edges(model.impl().shape, projector.faces());
+void project_onto_cad(FaceProjector& projector, const EdgeProjector& edges, geometry::SurfaceMesh& mesh) {
   std::vector<std::set<int>> around(mesh.points.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (geometry::Index v : mesh.triangles[t]) around[v].insert(mesh.patch[t]);
@@ -610,41 +609,40 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     if (params.min_size > 0) h = std::max(h, params.min_size);
     if (params.max_size > 0) h = std::min(h, params.max_size);
   }
-  // An assembly (shared faces or edges: no single closed manifold) is remeshed solid by solid.
   FaceProjector projector(shape);
-  const geometry::SurfaceCheck shells = geometry::check_closed_surface(mesh);
+  const EdgeProjector edges(shape, projector.faces());
   const auto onto_face = [&](geometry::Index face, const geometry::Vec3& p) {
     return projector.onto(static_cast<int>(face), p).value_or(p);
   };
-  const EdgeProjector edges(shape, projector.faces());
-  const auto onto_edge = [&](geometry::Index a, geometry::Index b, const geometry::Vec3& p) {
-    return edges.onto({static_cast<int>(a), static_cast<int>(b)}, p);
+  // Onto the CAD geometry before the cleanup as well as after: a border point can move by
+  // the sag of BRepMesh's chords of its CAD edge (0.08 on the rim of a screw's head), more
+  // than the small triangles beside a finely meshed neighbour face can take unfolded; the
+  // cleanup then sees, and mends, what the projection did to their angles. Points the
+  // cleanup makes or moves inside a face go onto the face at once, so that its angle
+  // decisions see the surface (midpoints of chords across a small cylinder lie far inside it).
+  const auto project_and_clean = [&](geometry::SurfaceMesh& m, const CleanupOptions& options) {
+    project_onto_cad(projector, edges, m);
+    clean_up_triangles(m, patch_size, size, onto_face, options);
+    project_onto_cad(projector, edges, m);
   };
+  // An assembly (shared faces or edges: no single closed manifold) is remeshed solid by solid.
+  const geometry::SurfaceCheck shells = geometry::check_closed_surface(mesh);
   if (shells.interface_pairs > 0 || shells.shared_edges > 0)
     return remesh_assembly(
-        mesh, owner, size, patch_size, [&](geometry::SurfaceMesh& m) { project_onto_cad(model, projector, m); },
+        mesh, owner, size, patch_size, [&](geometry::SurfaceMesh& m) { project_onto_cad(projector, edges, m); },
         [&](geometry::SurfaceMesh& shell, const std::set<geometry::Index>& frozen) {
-          project_onto_cad(model, projector, shell);
           CleanupOptions options;
           options.frozen = frozen;
           options.keep_unused_points = true;  // remesh_assembly follows the points by their ids
           // (No caps snapped onto borders: another solid may have the same border.)
-          clean_up_triangles(shell, patch_size, size, onto_face, options);
-          project_onto_cad(model, projector, shell);
+          project_and_clean(shell, options);
         });
   geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
-  // Onto the CAD geometry before the cleanup as well as after: a border point can move by
-  // the sag of BRepMesh's chords of its CAD edge (0.08 on the rim of a screw's head), more
-  // than the small triangles beside a finely meshed neighbour face can take unfolded; the
-  // cleanup then sees, and mends, what the projection did to their angles.
-  project_onto_cad(model, projector, remeshed);
-  // Points the cleanup makes or moves inside a face go onto the face at once, so that its
-  // angle decisions see the surface (midpoints of chords across a small cylinder lie far
-  // inside it).
   CleanupOptions options;
-  options.onto_border = onto_edge;
-  clean_up_triangles(remeshed, patch_size, size, onto_face, options);
-  project_onto_cad(model, projector, remeshed);
+  options.onto_border = [&](geometry::Index a, geometry::Index b, const geometry::Vec3& p) {
+    return edges.onto({static_cast<int>(a), static_cast<int>(b)}, p);
+  };
+  project_and_clean(remeshed, options);
   return remeshed;
 }
 

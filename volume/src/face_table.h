@@ -21,11 +21,8 @@ struct FaceKey {
 };
 
 inline FaceKey key_of(geometry::Index a, geometry::Index b, geometry::Index c) {
-  bool odd = false;
-  if (a > b) std::swap(a, b), odd = !odd;
-  if (b > c) std::swap(b, c), odd = !odd;
-  if (a > b) std::swap(a, b), odd = !odd;
-  return {a, b, odd ? ~c : c};
+  const geometry::SortedIds s = geometry::sort_ids(a, b, c);
+  return {s.a, s.b, s.odd ? ~s.c : s.c};
 }
 
 class FaceTable {

@@ -23,12 +23,9 @@ struct FaceKey {
 // A face keyed by its sorted ids; `parity` says whether the given winding is an even
 // permutation of the sorted order (same orientation) or odd (opposite).
 FaceKey key_of(Index a, Index b, Index c, bool& parity) {
-  int swaps = 0;
-  if (a > b) std::swap(a, b), ++swaps;
-  if (b > c) std::swap(b, c), ++swaps;
-  if (a > b) std::swap(a, b), ++swaps;
-  parity = (swaps % 2) == 0;
-  return {a, b, c};
+  const geometry::SortedIds s = geometry::sort_ids(a, b, c);
+  parity = !s.odd;
+  return {s.a, s.b, s.c};
 }
 
 std::string tet_text(Index t, const Tet& k) {

@@ -126,6 +126,20 @@ struct CrackedSurface {
   bool has_cracks() const { return !crack_names.empty(); }
 };
 
+// A triangle's ids in ascending order, and whether (a, b, c) is an odd permutation of
+// that order (wound the other way).
+struct SortedIds {
+  Index a, b, c;
+  bool odd;
+};
+inline SortedIds sort_ids(Index a, Index b, Index c) {
+  bool odd = false;
+  if (a > b) std::swap(a, b), odd = !odd;
+  if (b > c) std::swap(b, c), odd = !odd;
+  if (a > b) std::swap(a, b), odd = !odd;
+  return {a, b, c, odd};
+}
+
 // A key for the undirected edge (a, b): the same for (b, a).
 inline std::uint64_t edge_key(Index a, Index b) {
   if (a > b) std::swap(a, b);
