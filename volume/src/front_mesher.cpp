@@ -101,7 +101,6 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
   face.behind_tet = behind_tet;
   face.behind_local = static_cast<std::int8_t>(behind_local);
   face.phase = GEOMETRY;
-  face.fails = 0;
   face.alive = true;
   face.waiting = false;
   face.stamp += 1;

@@ -7,7 +7,7 @@
 //
 // Records (DESIGN.md, "The advancing front in practice"):
 //   FrontFace   three ids, area, the tet behind it (NO_INDEX for an original boundary
-//               face) and its local face there, phase and failure count, alive flag,
+//               face) and its local face there, phase, alive and waiting flags,
 //               a stamp for lazy heap deletion;
 //   points      coordinates; the candidates for a base face are the vertices of the live
 //               front faces near it, so a point that left the front is never one again;
@@ -46,9 +46,8 @@ struct FrontFace {
   Index behind_tet = NO_INDEX;
   std::int8_t behind_local = -1;
   std::int8_t phase = GEOMETRY;
-  std::int8_t fails = 0;
   bool alive = false;
-  bool waiting = false;  // failed, and not retried until the front near it changes
+  bool waiting = false;  // failed in the topology phase: not retried until the front near it changes
   std::uint32_t stamp = 0;
   double area = 0.0;
 };
