@@ -130,10 +130,13 @@ bool FrontMesher::try_topology(Index f) {
   Aabb region = box_around(centroid, 2.0 * h);
   for (const Vec3& v : {a, b, c}) region.extend(v);
   gather(region);
+  // Most nearby points lie behind a face across a base edge (the valid one came 14th in
+  // the ranking, on average, without this filter).
+  find_edge_guards(f);
   for (const Index q : near_points_) {
     if (q == face.v[0] || q == face.v[1] || q == face.v[2]) continue;
     const Vec3& pq = points_[q];
-    if (geometry::orient3d(a, b, c, pq) <= 0) continue;
+    if (geometry::orient3d(a, b, c, pq) <= 0 || behind_guard(pq)) continue;
     const double ratio = geometry::radius_ratio(a, b, c, pq);
     // Four boundary points in one plane (a planar crack or face) make a tet that is positive
     // only by rounding, and that no later stage can mend: its points cannot move.

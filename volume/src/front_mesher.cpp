@@ -238,6 +238,47 @@ void FrontMesher::gather(const Aabb& box) {
     }
 }
 
+void FrontMesher::find_edge_guards(Index base) {
+  const Index* bv = faces_[base].v;
+  const Index a = bv[0], b = bv[1], c = bv[2];
+  int on_edge[3] = {0, 0, 0};  // edge k is (bv[k], bv[k + 1])
+  for (Index& g : edge_guard_) g = NO_INDEX;
+  for (const NearFace& n : near_faces_) {
+    // Which base points the face holds, as bits (1 a, 2 b, 4 c).
+    unsigned held = 0;
+    for (const Index v : n.v) held |= unsigned(v == a) | unsigned(v == b) << 1 | unsigned(v == c) << 2;
+    if (held == 0 || held == 1 || held == 2 || held == 4 || n.id == base) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int k1 = (k + 1) % 3;
+      if (!((held >> k) & 1) || !((held >> k1) & 1)) continue;
+      ++on_edge[k];
+      // Wound the other way along the edge: bv[k1] right before bv[k].
+      int i = 0;
+      while (n.v[i] != bv[k1]) ++i;
+      edge_guard_[k] = n.v[(i + 1) % 3] == bv[k] ? n.id : NO_INDEX;
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    const Index g = edge_guard_[k];
+    if (g == NO_INDEX) continue;
+    const Index* gv = faces_[g].v;
+    const Index third = gv[0] != bv[k] && gv[0] != bv[(k + 1) % 3] ? gv[0]
+                        : gv[1] != bv[k] && gv[1] != bv[(k + 1) % 3] ? gv[1]
+                                                                     : gv[2];
+    if (on_edge[k] != 1 || geometry::orient3d(points_[a], points_[b], points_[c], points_[third]) <= 0)
+      edge_guard_[k] = NO_INDEX;
+  }
+}
+
+bool FrontMesher::behind_guard(const Vec3& q) const {
+  for (const Index g : edge_guard_)
+    if (g != NO_INDEX) {
+      const Index* gv = faces_[g].v;
+      if (geometry::orient3d(points_[gv[0]], points_[gv[1]], points_[gv[2]], q) < 0) return true;
+    }
+  return false;
+}
+
 bool FrontMesher::is_valid_tet(Index base, Index p) const {
   const FrontFace& bf = faces_[base];
   const Index a = bf.v[0], b = bf.v[1], c = bf.v[2];

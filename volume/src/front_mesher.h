@@ -97,6 +97,14 @@ class FrontMesher {
   // contain every candidate tet tried before the next gather().
   void gather(const Aabb& box);
   bool is_valid_tet(Index base, Index p) const;
+  // After gather() around `base`: the front face across each of base's edges, in
+  // edge_guard_, when it is the only other face on that edge, is wound the other way along
+  // it, and bends toward the base's open side (its third point strictly in front of the
+  // base); NO_INDEX elsewhere. The open space at such an edge is the wedge between the two
+  // faces, so a point strictly behind the guard makes a tet that holds part of it, which
+  // is_valid_tet would refuse: behind_guard() refuses it with one orient3d per edge.
+  void find_edge_guards(Index base);
+  bool behind_guard(const Vec3& q) const;
   // Cracks: a tet may not have points of both sides, and it must lie on the material side
   // of the crack faces around each of its crack points (the paper's side test, exact).
   bool on_crack_sides(const Index (&tv)[4]) const;
@@ -162,6 +170,7 @@ class FrontMesher {
     BoxF box;
   };
   std::vector<NearFace> near_faces_;
+  Index edge_guard_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   std::vector<Index> near_points_;
   std::vector<std::pair<double, Index>> ranked_;
 };
