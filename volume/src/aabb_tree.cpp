@@ -208,18 +208,25 @@ void AabbTree::remove_from_tree(std::int32_t id) {
   refit_upward(grand);
 }
 
-// From node n up to the root: rebalance, then refresh height and the box the parent
-// keeps for it.
+// From node n up toward the root: rebalance, then refresh height and the box the parent
+// keeps for it. It stops at the first node where none of the three changed: nothing above
+// it depends on anything else below.
 void AabbTree::refit_upward(std::int32_t n) {
   while (n != NONE) {
-    n = balance(n);
-    Node& node = nodes_[n];
-    node.height = 1 + std::max(height_of(node.child[0]), height_of(node.child[1]));
+    const std::int32_t at = balance(n);
+    Node& node = nodes_[at];
+    const std::int32_t height = 1 + std::max(height_of(node.child[0]), height_of(node.child[1]));
+    bool changed = at != n || height != node.height;
+    node.height = height;
     const std::int32_t p = node.parent;
     if (p != NONE) {
       Node& pn = nodes_[p];
-      pn.box[pn.child[0] == n ? 0 : 1] = BoxF::merge(node.box[0], node.box[1]);
+      BoxF& kept = pn.box[pn.child[0] == at ? 0 : 1];
+      const BoxF box = BoxF::merge(node.box[0], node.box[1]);
+      for (int k = 0; k < 3; ++k) changed |= kept.lo[k] != box.lo[k] || kept.hi[k] != box.hi[k];
+      kept = box;
     }
+    if (!changed) return;
     n = p;
   }
 }

@@ -79,6 +79,15 @@ bool FrontMesher::try_geometry(Index f) {
   std::sort(ranked_.begin(), ranked_.end(),
             [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
 
+  const double ideal_quality = geometry::radius_ratio(a, b, c, ideal);
+  // Existing points first when they are nearly as good as a new one.
+  std::size_t good = 0;
+  while (good < ranked_.size() && ranked_[good].first >= 0.8 * ideal_quality) ++good;
+  const std::span<const std::pair<double, Index>> all(ranked_);
+  if (try_candidates(f, all.first(good), 8)) {
+    ++stats_.geometry_tets;
+    return true;
+  }
   // The ideal point may be inserted when nothing crowds it and no front face is near.
   bool may_insert = !crowded;
   if (may_insert) {
@@ -91,15 +100,6 @@ bool FrontMesher::try_geometry(Index f) {
         break;
       }
     }
-  }
-  const double ideal_quality = geometry::radius_ratio(a, b, c, ideal);
-  // Existing points first when they are nearly as good as a new one.
-  std::size_t good = 0;
-  while (good < ranked_.size() && ranked_[good].first >= 0.8 * ideal_quality) ++good;
-  const std::span<const std::pair<double, Index>> all(ranked_);
-  if (try_candidates(f, all.first(good), 8)) {
-    ++stats_.geometry_tets;
-    return true;
   }
   if (may_insert) {
     const Index p = add_point(ideal);
