@@ -44,7 +44,6 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   morton_origin_ = box.min;
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
   faces_.reserve(boundary.triangles.size() * 2);
-  face_index_ = FaceTable(boundary.triangles.size());
   for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
 }
 
@@ -106,7 +105,6 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
   face.stamp += 1;
   face.area = 0.5 * geometry::norm(geometry::cross(points_[b] - points_[a], points_[c] - points_[a]));
   face_tree_.insert(f, face_box(f));
-  face_index_.insert(key_of(a, b, c), f);
   ++nb_alive_faces_;
   push(f);
   return f;
@@ -119,7 +117,6 @@ void FrontMesher::remove_face(Index f) {
   face.alive = false;
   face.stamp += 1;
   face_tree_.remove(f);
-  face_index_.erase(key_of(face.v[0], face.v[1], face.v[2]));
   free_faces_.push_back(f);
   --nb_alive_faces_;
 }
@@ -144,7 +141,20 @@ void FrontMesher::wake_gathered() {
   }
 }
 
-Index FrontMesher::find_face(Index a, Index b, Index c) const { return face_index_.find(key_of(a, b, c)); }
+Index FrontMesher::find_face(Index a, Index b, Index c) const {
+  Aabb box = Aabb::of(points_[a]);
+  box.extend(points_[b]);
+  box.extend(points_[c]);
+  const FaceKey key = key_of(a, b, c);
+  Index found = NO_INDEX;
+  face_tree_.query(box, [&](std::int32_t g) {
+    const FrontFace& f = faces_[g];
+    if (key_of(f.v[0], f.v[1], f.v[2]) != key) return true;
+    found = g;
+    return false;
+  });
+  return found;
+}
 
 Index FrontMesher::add_point(const Vec3& p) {
   const Index v = static_cast<Index>(points_.size());
@@ -157,6 +167,14 @@ Index FrontMesher::add_point(const Vec3& p) {
 // new face closes the front face wound the other way (facing the tet), if there is one.
 Index FrontMesher::make_tet(Index base, Index p) {
   const FrontFace bf = faces_[base];
+  Index closed[3];
+  const bool known = closed_base_ == base && closed_apex_ == p;  // is_valid_tet found them
+  for (int i = 0; i < 3; ++i) {
+    const auto& lf = geometry::TET_FACES[i];
+    const Index v[4] = {bf.v[0], bf.v[1], bf.v[2], p};
+    closed[i] = known ? closed_[i] : find_face(v[lf[0]], v[lf[2]], v[lf[1]]);
+  }
+  closed_base_ = NO_INDEX;
   const Index t = static_cast<Index>(tets_.size());
   const Tet tet{bf.v[0], bf.v[1], bf.v[2], p};
   tets_.push_back(tet);
@@ -171,7 +189,7 @@ Index FrontMesher::make_tet(Index base, Index p) {
   for (int i = 0; i < 3; ++i) {
     const auto& lf = geometry::TET_FACES[i];
     const Index a = tet[lf[0]], b = tet[lf[1]], c = tet[lf[2]];
-    const Index existing = find_face(a, c, b);
+    const Index existing = closed[i];
     if (existing != NO_INDEX) {
       link(i, faces_[existing].behind_tet, faces_[existing].behind_local);
       remove_face(existing);
@@ -280,6 +298,7 @@ bool FrontMesher::behind_guard(const Vec3& q) const {
 }
 
 bool FrontMesher::is_valid_tet(Index base, Index p) const {
+  closed_base_ = NO_INDEX;
   const FrontFace& bf = faces_[base];
   const Index a = bf.v[0], b = bf.v[1], c = bf.v[2];
   if (p == a || p == b || p == c) return false;
@@ -299,6 +318,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   const Index tv[4] = {a, b, c, p};
   if (has_cracks_ && !on_crack_sides(tv)) return false;
   const Index ctv[4] = {canon(a), canon(b), canon(c), canon(p)};
+  Index closed[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   // A new face of three crack points must be one the tet closes: any other lies along the
   // crack and leaves a sliver between itself and the crack's faces that only a flat tet of
   // crack points could fill. Such a face clears the crack's faces where a crack is curved
@@ -321,6 +341,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       // A face the tet would close: the tet must lie on its open side.
       if (geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[opposite[closing]]) <= 0) return false;
       must_close &= ~(1 << closing);
+      closed[closing] = f.id;
       return true;
     }
     // Quick accept: a plane of the tet with every vertex of f that is not a tet vertex
@@ -407,6 +428,9 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       continue;
     if (geometry::locate_in_tet(P[q], P[a], P[b], P[c], P[p]) != geometry::TetLocation::Outside) return false;
   }
+  closed_base_ = base;
+  closed_apex_ = p;
+  for (int i = 0; i < 3; ++i) closed_[i] = closed[i];
   return true;
 }
 

@@ -13,9 +13,9 @@
 //               front faces near it, so a point that left the front is never one again;
 //   tets        four ids, four neighbours across faces 0..3 (face i opposite vertex i,
 //               NO_INDEX for none), alive flag (back-tracking deletes tets).
-// The heap holds (phase, area, face) with lazy deletion; a hash of the sorted id triple
-// finds the face a new tet closes; an AABB tree finds the faces near a candidate, and the
-// front points near it are the vertices of those faces.
+// The heap holds (phase, area, face) with lazy deletion; an AABB tree finds the faces
+// near a candidate, and the front points near it are the vertices of those faces. The
+// faces a new tet closes are among those its validity test looked at, which records them.
 #pragma once
 
 #include <cstdint>
@@ -82,6 +82,7 @@ class FrontMesher {
   // ---- Front records (front_mesher.cpp) ----
   Index add_face(Index a, Index b, Index c, Index behind_tet, int behind_local);
   void remove_face(Index f);
+  // The live front face (a, b, c), with that winding, or NO_INDEX: a tree query around it.
   Index find_face(Index a, Index b, Index c) const;
   void push(Index f);
   void push(Index f, std::int8_t priority);  // with an explicit phase key (back-tracking: < 0)
@@ -147,7 +148,6 @@ class FrontMesher {
 
   std::vector<FrontFace> faces_;
   std::vector<Index> free_faces_;
-  FaceTable face_index_;
   std::priority_queue<HeapEntry> heap_;
   Index nb_alive_faces_ = 0;
   Index nb_waiting_ = 0;  // live faces with the waiting flag
@@ -170,6 +170,10 @@ class FrontMesher {
     BoxF box;
   };
   std::vector<NearFace> near_faces_;
+  // What the last is_valid_tet that passed found: the front faces its tet closes (by its
+  // new faces 0..2, NO_INDEX for none), for make_tet, which follows it.
+  mutable Index closed_base_ = NO_INDEX, closed_apex_ = NO_INDEX;
+  mutable Index closed_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   Index edge_guard_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   std::vector<Index> near_points_;
   std::vector<std::pair<double, Index>> ranked_;
