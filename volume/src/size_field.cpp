@@ -370,6 +370,13 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   // The paper's interior limit is the largest boundary cell; a cell's edge is a power of
   // two, so the limit is taken as the size of the largest triangle rather than the
   // calibrated size of its (up to twice too large) cell.
+  // Step c split some of the leaves that hold triangle centroids: each triangle's size
+  // goes to the leaf that holds its centroid now.
+  for (std::size_t k = 0; k < leaf_of_face.size(); ++k) {
+    const auto& t = boundary.triangles[k];
+    const Vec3 g = (P[t[0]] + P[t[1]] + P[t[2]]) / 3.0;
+    leaf_of_face[k].first = m.locate(g);
+  }
   m.grade(leaf_of_face);
 }
 
