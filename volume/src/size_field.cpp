@@ -113,9 +113,40 @@ struct SizeField::Impl {
     return out;
   }
 
-  // The leaves (in depth-first order) and their face neighbours, as CSR over that order;
-  // the cell across each face is found from the leaf's lowest common ancestor with a point
-  // just across it (descend_near), not from the root.
+  // Calls visit(n) for every leaf n across a face of leaf `at`: the cell across each face
+  // is found from the leaf's lowest common ancestor with a point just across it
+  // (descend_near), not from the root; when it is split, its leaves that touch the shared
+  // face are the neighbours.
+  template <class Visit>
+  void for_each_face_neighbour(const Located& at, std::vector<Located>& finer, Visit&& visit) const {
+    const int level = cells[at.cell].level;
+    const std::int64_t s = std::int64_t{1} << (DEPTH - level);
+    const std::int64_t corner[3] = {at.ix, at.iy, at.iz};
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side) {
+        // A point just across the face, at its centre.
+        std::int64_t q[3] = {at.ix + s / 2, at.iy + s / 2, at.iz + s / 2};
+        q[axis] = side ? corner[axis] + s : corner[axis] - 1;
+        if (q[axis] < 0 || q[axis] >= SPAN) continue;
+        finer.assign(1, descend_near(at, q[0], q[1], q[2], level));
+        while (!finer.empty()) {
+          const Located f = finer.back();
+          finer.pop_back();
+          if (cells[f.cell].child < 0) {
+            visit(f);
+            continue;
+          }
+          const std::int64_t half = std::int64_t{1} << (DEPTH - cells[f.cell].level - 1);
+          for (int c = 0; c < 8; ++c) {
+            if (((c >> axis) & 1) == side) continue;  // the far half from the leaf
+            finer.push_back({cells[f.cell].child + c, f.ix + ((c & 1) ? half : 0), f.iy + ((c & 2) ? half : 0),
+                             f.iz + ((c & 4) ? half : 0)});
+          }
+        }
+      }
+  }
+
+  // The leaves (in depth-first order) and their face neighbours, as CSR over that order.
   struct LeafGraph {
     std::vector<Located> leaves;
     std::vector<std::int32_t> start, adjacent;  // leaf k's neighbours: adjacent[start[k] .. start[k + 1])
@@ -129,35 +160,8 @@ struct SizeField::Impl {
     g.adjacent.reserve(g.leaves.size() * 7);
     std::vector<Located> finer;
     for (std::size_t k = 0; k < g.leaves.size(); ++k) {
-      const Located& at = g.leaves[k];
       g.start[k] = static_cast<std::int32_t>(g.adjacent.size());
-      const int level = cells[at.cell].level;
-      const std::int64_t s = std::int64_t{1} << (DEPTH - level);
-      const std::int64_t corner[3] = {at.ix, at.iy, at.iz};
-      for (int axis = 0; axis < 3; ++axis)
-        for (int side = 0; side < 2; ++side) {
-          // A point just across the face, at its centre.
-          std::int64_t q[3] = {at.ix + s / 2, at.iy + s / 2, at.iz + s / 2};
-          q[axis] = side ? corner[axis] + s : corner[axis] - 1;
-          if (q[axis] < 0 || q[axis] >= SPAN) continue;
-          const Located n = descend_near(at, q[0], q[1], q[2], level);
-          // The neighbour itself, or the leaves of a finer one that touch the shared face.
-          finer.assign(1, n);
-          while (!finer.empty()) {
-            const Located f = finer.back();
-            finer.pop_back();
-            if (cells[f.cell].child < 0) {
-              g.adjacent.push_back(slot[f.cell]);
-              continue;
-            }
-            const std::int64_t half = std::int64_t{1} << (DEPTH - cells[f.cell].level - 1);
-            for (int c = 0; c < 8; ++c) {
-              if (((c >> axis) & 1) == side) continue;  // the far half from the leaf
-              finer.push_back({cells[f.cell].child + c, f.ix + ((c & 1) ? half : 0), f.iy + ((c & 2) ? half : 0),
-                               f.iz + ((c & 4) ? half : 0)});
-            }
-          }
-        }
+      for_each_face_neighbour(g.leaves[k], finer, [&](const Located& n) { g.adjacent.push_back(slot[n.cell]); });
     }
     g.start.back() = static_cast<std::int32_t>(g.adjacent.size());
     return g;
@@ -319,27 +323,25 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
           Impl::push_children(m.cells, at, stack);
       }
     }
-    const Impl::LeafGraph graph = m.leaf_graph();
-    std::vector<std::int32_t> front;
-    for (std::size_t k = 0; k < graph.leaves.size(); ++k) {
-      const Located& at = graph.leaves[k];
+    // A flood from the root's faces through the face neighbours of the leaves it reaches.
+    std::vector<Located> front, finer;
+    for (const Located& at : m.all_leaves()) {
       const std::int64_t size = std::int64_t{1} << (DEPTH - m.cells[at.cell].level);
       const bool on_root = at.ix == 0 || at.iy == 0 || at.iz == 0 || at.ix + size == SPAN || at.iy + size == SPAN ||
                            at.iz + size == SPAN;
       if (on_root && !wall[at.cell]) {
         outside[at.cell] = 1;
-        front.push_back(static_cast<std::int32_t>(k));
+        front.push_back(at);
       }
     }
     while (!front.empty()) {
-      const std::int32_t k = front.back();
+      const Located at = front.back();
       front.pop_back();
-      for (std::int32_t e = graph.start[k]; e < graph.start[k + 1]; ++e) {
-        const std::int32_t c = graph.leaves[graph.adjacent[e]].cell;
-        if (wall[c] || outside[c]) continue;
-        outside[c] = 1;
-        front.push_back(graph.adjacent[e]);
-      }
+      m.for_each_face_neighbour(at, finer, [&](const Located& n) {
+        if (wall[n.cell] || outside[n.cell]) return;
+        outside[n.cell] = 1;
+        front.push_back(n);
+      });
     }
   }
   auto meets_box = [&](const Located& at) {
