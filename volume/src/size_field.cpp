@@ -168,17 +168,26 @@ struct SizeField::Impl {
   }
 
   // Step c: neighbours across a face differ by at most one level. One sweep from the
-  // finest level down: a leaf of level L splits every face neighbour coarser than L - 1
-  // down to L - 1; the cells this creates are coarser than L, so the sweep reaches them.
+  // finest level down: the leaves of level L need every face neighbour at level L - 1 or
+  // finer. Across a face of their parent (level L - 1) that is one cell of the parent's
+  // size, the same for every child on that face, and across the other faces lie siblings;
+  // so each parent of a level-L leaf splits the cells across its six faces down to L - 1.
+  // The cells this creates are coarser than L, so the sweep reaches them.
   void balance() {
     std::vector<std::vector<Located>> by_level(DEPTH + 1);
     for (const Located& at : all_leaves()) by_level[cells[at.cell].level].push_back(at);
     std::vector<Located> children;
+    std::vector<char> done(cells.size(), 0);  // parents already treated
     for (int level = max_level; level >= 2; --level) {
+      const std::int64_t s = std::int64_t{1} << (DEPTH - level + 1);  // the parents' edge
+      const std::int64_t h = s / 2;
       for (std::size_t k = 0; k < by_level[level].size(); ++k) {
-        const Located at = by_level[level][k];
-        const std::int64_t s = std::int64_t{1} << (DEPTH - level);
-        const std::int64_t h = s / 2;
+        const Located child = by_level[level][k];
+        const std::int32_t pc = parent[child.cell];
+        if (static_cast<std::size_t>(pc) >= done.size()) done.resize(cells.size(), 0);
+        if (done[pc]) continue;
+        done[pc] = 1;
+        const Located at{pc, child.ix & ~(s - 1), child.iy & ~(s - 1), child.iz & ~(s - 1)};
         const std::int64_t probes[6][3] = {{at.ix - 1, at.iy + h, at.iz + h}, {at.ix + s, at.iy + h, at.iz + h},
                                            {at.ix + h, at.iy - 1, at.iz + h}, {at.ix + h, at.iy + s, at.iz + h},
                                            {at.ix + h, at.iy + h, at.iz - 1}, {at.ix + h, at.iy + h, at.iz + s}};
