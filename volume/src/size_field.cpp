@@ -146,27 +146,6 @@ struct SizeField::Impl {
       }
   }
 
-  // The leaves (in depth-first order) and their face neighbours, as CSR over that order.
-  struct LeafGraph {
-    std::vector<Located> leaves;
-    std::vector<std::int32_t> start, adjacent;  // leaf k's neighbours: adjacent[start[k] .. start[k + 1])
-  };
-  LeafGraph leaf_graph() const {
-    LeafGraph g;
-    g.leaves = all_leaves();
-    std::vector<std::int32_t> slot(cells.size(), -1);
-    for (std::size_t k = 0; k < g.leaves.size(); ++k) slot[g.leaves[k].cell] = static_cast<std::int32_t>(k);
-    g.start.assign(g.leaves.size() + 1, 0);
-    g.adjacent.reserve(g.leaves.size() * 7);
-    std::vector<Located> finer;
-    for (std::size_t k = 0; k < g.leaves.size(); ++k) {
-      g.start[k] = static_cast<std::int32_t>(g.adjacent.size());
-      for_each_face_neighbour(g.leaves[k], finer, [&](const Located& n) { g.adjacent.push_back(slot[n.cell]); });
-    }
-    g.start.back() = static_cast<std::int32_t>(g.adjacent.size());
-    return g;
-  }
-
   // Step c: neighbours across a face differ by at most one level. One sweep from the
   // finest level down: the leaves of level L need every face neighbour at level L - 1 or
   // finer. Across a face of their parent (level L - 1) that is one cell of the parent's
@@ -207,8 +186,7 @@ struct SizeField::Impl {
   }
   // Sizes per leaf from the (leaf, mean edge) of every boundary triangle: see the constructor.
   void grade(const std::vector<std::pair<std::int32_t, double>>& leaf_of_face) {
-    const LeafGraph graph = leaf_graph();
-    const std::vector<Located>& leaves = graph.leaves;
+    const std::vector<Located> leaves = all_leaves();
     double cap = 0.0;
     for (const auto& entry : leaf_of_face) cap = std::max(cap, entry.second);
     std::vector<double> size(cells.size(), HUGE_VAL);
@@ -221,39 +199,42 @@ struct SizeField::Impl {
       mean[cell].sum += edge;
       mean[cell].count += 1;
     }
-    using Entry = std::pair<double, std::int32_t>;  // (size, leaf index)
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-    for (std::size_t k = 0; k < leaves.size(); ++k) {
-      const std::int32_t c = leaves[k].cell;
-      if (mean[c].count > 0) {
-        size[c] = std::min(cap, mean[c].sum / mean[c].count);
-        queue.push({size[c], static_cast<std::int32_t>(k)});
+    // The search enumerates a leaf's face neighbours when it settles it (each once).
+    std::vector<Located> located(cells.size());
+    for (const Located& at : leaves) located[at.cell] = at;
+    using Entry = std::pair<double, std::int32_t>;  // (size, cell)
+    std::vector<Entry> seeds;
+    for (const Located& at : leaves)
+      if (mean[at.cell].count > 0) {
+        size[at.cell] = std::min(cap, mean[at.cell].sum / mean[at.cell].count);
+        seeds.push_back({size[at.cell], at.cell});
       }
-    }
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue(std::greater<Entry>(), std::move(seeds));
     const double unit = root_edge / static_cast<double>(SPAN);
     auto cell_centre = [&](const Located& at) {
       const double half = 0.5 * edge(cells[at.cell].level);
       return origin + unit * Vec3{double(at.ix), double(at.iy), double(at.iz)} + Vec3{half, half, half};
     };
+    std::vector<Located> finer;
     while (!queue.empty()) {
-      const auto [h, k] = queue.top();
+      const auto [h, c] = queue.top();
       queue.pop();
-      const Located at = leaves[k];
-      if (h > size[at.cell]) continue;
+      if (h > size[c]) continue;
+      const Located at = located[c];
       const Vec3 c0 = cell_centre(at);
-      for (std::int32_t e = graph.start[k]; e < graph.start[k + 1]; ++e) {
-        const Located& n = leaves[graph.adjacent[e]];
+      for_each_face_neighbour(at, finer, [&](const Located& n) {
         const double candidate = std::min(cap, h + params.grading * distance(c0, cell_centre(n)));
         if (candidate < size[n.cell]) {
           size[n.cell] = candidate;
-          queue.push({candidate, graph.adjacent[e]});
+          queue.push({candidate, n.cell});
         }
-      }
+      });
     }
     leaf_size.assign(cells.size(), 0.0f);
     for (const Located& at : leaves)
       leaf_size[at.cell] = static_cast<float>(size[at.cell] == HUGE_VAL ? cap : size[at.cell]);
   }
+
 };
 
 SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParams& params)
