@@ -209,8 +209,8 @@ void AabbTree::remove_from_tree(std::int32_t id) {
 }
 
 // From node n up toward the root: rebalance, then refresh height and the box the parent
-// keeps for it. It stops at the first node where none of the three changed: nothing above
-// it depends on anything else below.
+// keeps for it. It stops at the first node where none of the three changed (no rotation,
+// same height, same box): then nothing above it changes either.
 void AabbTree::refit_upward(std::int32_t n) {
   while (n != NONE) {
     const std::int32_t at = balance(n);

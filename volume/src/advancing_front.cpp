@@ -6,7 +6,7 @@
 // to the topology phase at once, behind every geometry face: by its turn the front around
 // it has moved on, and most such faces have been closed by their neighbours' tets. (The
 // paper retries a rejected face once in the geometry phase; measured, that retry is
-// futile: 6 of 66,565 retries made a tet on sphere_l, and it cost 10% of the attempts.)
+// futile: 6 of 66,565 retries made a tet on sphere_l, and they were 14% of the attempts.)
 // A face that fails in the topology phase waits, and is retried once a tet is made near
 // it. When every live face waits, the front is stuck and the smallest stuck face is
 // back-tracked (paper 2.2.3).
