@@ -226,7 +226,8 @@ struct SizeField::Impl {
         const double candidate = std::min(cap, h + params.grading * distance(c0, cell_centre(n)));
         if (candidate < size[n.cell]) {
           size[n.cell] = candidate;
-          queue.push({candidate, n.cell});
+          // A leaf at the cap lowers no neighbour below it: nothing to search from there.
+          if (candidate < cap) queue.push({candidate, n.cell});
         }
       });
     }
