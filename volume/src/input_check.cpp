@@ -6,7 +6,6 @@
 
 #include "aabb_tree.h"
 #include "crackmesh/geometry/intersect.h"
-#include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/surface_check.h"
 #include "crackmesh/volume/mesher.h"
 
@@ -40,18 +39,6 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
   boxes.reserve(boundary.triangles.size());
   for (const auto& t : boundary.triangles) boxes.push_back(box_of(t));
   tree.assign(boxes);
-  // A quick accept: the points of v that u does not share all strictly on one side of u's
-  // plane. v then meets u's plane only in what they share, so they only touch.
-  auto apart = [&](const geometry::Triangle& u, const geometry::Triangle& v) {
-    int sign = 0;
-    for (const geometry::Index w : v) {
-      if (w == u[0] || w == u[1] || w == u[2]) continue;
-      const int o = geometry::orient3d(P[u[0]], P[u[1]], P[u[2]], P[w]);
-      if (o == 0 || (sign != 0 && o != sign)) return false;
-      sign = o;
-    }
-    return sign != 0;
-  };
   int found = 0;
   for (std::size_t t = 0; t < boundary.triangles.size() && found < 5; ++t) {
     const auto& tri = boundary.triangles[t];
@@ -69,7 +56,6 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
       std::sort(sa.begin(), sa.end());
       std::sort(sb.begin(), sb.end());
       if (sa == sb) return true;
-      if (apart(a, b) || apart(b, a)) return true;
       if (geometry::triangles_cross(P, a, b)) {
         out << (found ? "\n" : "") << "self-intersection: triangle " << t << " crosses triangle " << u;
         ++found;

@@ -264,7 +264,10 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   double largest_boundary_edge = 0.0;
   std::vector<double> ratios;
   ratios.reserve(boundary.triangles.size());
-  std::vector<std::pair<std::int32_t, double>> leaf_of_face;
+  std::vector<Vec3> centroids;
+  std::vector<double> mean_edges;
+  centroids.reserve(boundary.triangles.size());
+  mean_edges.reserve(boundary.triangles.size());
   for (const auto& t : boundary.triangles) {
     const Vec3 a = P[t[0]], b = P[t[1]], c = P[t[2]];
     const double area = 0.5 * geometry::norm(geometry::cross(b - a, c - a));
@@ -282,7 +285,8 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
     deepest_touched = std::max(deepest_touched, m.cells[cell].level);
     const double mean_edge = (geometry::distance(a, b) + geometry::distance(b, c) + geometry::distance(c, a)) / 3.0;
     ratios.push_back(mean_edge / leaf_edge);
-    leaf_of_face.push_back({cell, mean_edge});
+    centroids.push_back(g);
+    mean_edges.push_back(mean_edge);
   }
   // Step b: no cell larger than the largest boundary cell, in the material. Cells outside
   // the boundary's bounding box, and leaves outside the boundary, hold no element and stay
@@ -363,13 +367,10 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   // The paper's interior limit is the largest boundary cell; a cell's edge is a power of
   // two, so the limit is taken as the size of the largest triangle rather than the
   // calibrated size of its (up to twice too large) cell.
-  // Step c split some of the leaves that hold triangle centroids: each triangle's size
-  // goes to the leaf that holds its centroid now.
-  for (std::size_t k = 0; k < leaf_of_face.size(); ++k) {
-    const auto& t = boundary.triangles[k];
-    const Vec3 g = (P[t[0]] + P[t[1]] + P[t[2]]) / 3.0;
-    leaf_of_face[k].first = m.locate(g);
-  }
+  // Each triangle's size goes to the leaf that holds its centroid once the refinement is
+  // done (steps b and c split some of the leaves that step a ended in).
+  std::vector<std::pair<std::int32_t, double>> leaf_of_face(centroids.size());
+  for (std::size_t k = 0; k < centroids.size(); ++k) leaf_of_face[k] = {m.locate(centroids[k]), mean_edges[k]};
   m.grade(leaf_of_face);
 }
 
