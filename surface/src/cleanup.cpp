@@ -123,7 +123,8 @@ class Cleaner {
       ++border_count[a];
       ++border_count[b];
     }
-    std::vector<double> cap(n, HUGE_VAL);  // the smallest target of the patches around a point
+    std::vector<double>& cap = cap_;
+    cap.assign(n, HUGE_VAL);
     for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t) {
       const auto it = patch_target.find(m_.patch[t]);
       const double target = it != patch_target.end() ? it->second : default_target;
@@ -189,7 +190,7 @@ class Cleaner {
     std::int64_t collapses = 0;
     std::vector<char> dead(m_.triangles.size(), 0);
     for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v)
-      if (try_collapse(v, dead)) ++collapses;
+      if (on_border_[v] ? try_border_collapse(v, dead) : try_collapse(v, dead)) ++collapses;
     if (collapses == 0) return 0;
     geometry::erase_triangles(m_, dead);
     rebuild();
@@ -213,7 +214,7 @@ class Cleaner {
   std::int64_t smooth_pass() {
     std::int64_t moves = 0;
     for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v)
-      if (try_smooth(v)) ++moves;
+      if (on_border_[v] ? try_slide(v) : try_smooth(v)) ++moves;
     return moves;
   }
 
@@ -226,6 +227,7 @@ class Cleaner {
   std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris_;
   std::vector<double> size_;     // compute_sizes(), by point
   std::vector<char> on_border_;  // compute_sizes(): the point is on a patch border
+  std::vector<double> cap_;      // compute_sizes(): the smallest target of the patches around a point
   std::vector<std::vector<Index>> vertex_tris_;
 
   void rebuild() {
@@ -369,6 +371,7 @@ class Cleaner {
     m_.points.push_back(at);
     size_.push_back(0.5 * (size_[a] + size_[b]));
     on_border_.push_back(0);
+    cap_.push_back(cap_[a]);
     vertex_tris_.resize(m_.points.size());
     // t = (a, b, c); u holds b -> a, so u = (b, a, d) up to rotation.
     replace(t, {a, m, c});
@@ -446,11 +449,26 @@ class Cleaner {
     for (Index t : tris)
       for (Index w : m_.triangles[t])
         if (w != v) ring.insert(w);
+    const Index w = best_collapse(v, std::vector<Index>(ring.begin(), ring.end()), before);
+    if (w == NO_INDEX) return false;
+    collapse(v, w, dead);
+    return true;
+  }
+
+  // Of `targets`, the neighbour of v whose edge with v collapses (v goes onto it) to the
+  // largest smallest angle around v, above `before`; NO_INDEX if none. The two triangles
+  // on the edge go; the link condition holds (v and the target have no other common
+  // neighbour than their third points, else the collapse pinches the surface), and every
+  // triangle left stays flat with its old self.
+  Index best_collapse(Index v, const std::vector<Index>& targets, double before) const {
+    const std::vector<Index>& tris = vertex_tris_[v];
+    std::set<Index> ring;
+    for (Index t : tris)
+      for (Index w : m_.triangles[t])
+        if (w != v) ring.insert(w);
     Index best_w = NO_INDEX;
     double best = before + 1e-3;
-    for (Index w : ring) {
-      // The two triangles on edge (v, w) go; the link condition: v and w have no other
-      // common neighbour than their third points (else the collapse pinches the surface).
+    for (Index w : targets) {
       std::vector<Index> gone;
       std::set<Index> thirds;
       for (Index t : tris) {
@@ -486,19 +504,103 @@ class Cleaner {
         best_w = w;
       }
     }
-    if (best_w == NO_INDEX) return false;
+    return best_w;
+  }
+
+  // v goes onto its neighbour w: the triangles on edge (v, w) are marked dead.
+  void collapse(Index v, Index w, std::vector<char>& dead) {
+    const std::vector<Index> tris = vertex_tris_[v];
     for (Index t : tris) {
       Triangle f = m_.triangles[t];
-      if (f[0] == best_w || f[1] == best_w || f[2] == best_w) {
+      if (f[0] == w || f[1] == w || f[2] == w) {
         remove(t);
         dead[t] = 1;
         continue;
       }
       for (Index& x : f)
-        if (x == v) x = best_w;
+        if (x == v) x = w;
       replace(t, f);
     }
+  }
+
+  // The point v and its two border neighbours, when v lies inside a CAD edge (on the
+  // border of two patches, with two border edges), none of its triangles frozen, and it
+  // can go onto that edge (`onto_border`); else nullopt.
+  struct EdgePoint {
+    Index patch_a, patch_b, end_a, end_b;
+  };
+  std::optional<EdgePoint> edge_point(Index v) const {
+    const std::vector<Index>& tris = vertex_tris_[v];
+    if (!onto_border_ || tris.size() < 2) return std::nullopt;
+    const std::set<Index> patches = patches_of(v);
+    if (patches.size() != 2) return std::nullopt;
+    std::vector<Index> ends;
+    for (Index t : tris) {
+      if (is_frozen(t)) return std::nullopt;
+      for (Index w : m_.triangles[t])
+        if (w != v && is_border(v, w) && std::find(ends.begin(), ends.end(), w) == ends.end()) ends.push_back(w);
+    }
+    if (ends.size() != 2) return std::nullopt;
+    return EdgePoint{*patches.begin(), *patches.rbegin(), ends[0], ends[1]};
+  }
+
+  // A point inside a CAD edge among triangles below 30 degrees collapses onto one of its
+  // two border neighbours along the edge, when that raises the smallest angle around it
+  // and keeps every triangle flat with its old self, and the border edge it leaves is no
+  // longer than 4/3 of the finer target of the two patches. Short border edges next to a
+  // CAD vertex or between two close points of one CAD edge go this way.
+  bool try_border_collapse(Index v, std::vector<char>& dead) {
+    constexpr double BAD = 30.0 * M_PI / 180.0;
+    const auto ep = edge_point(v);
+    if (!ep) return false;
+    double before = M_PI;
+    for (Index t : vertex_tris_[v]) {
+      if (dead[t]) return false;
+      before = std::min(before, min_angle(m_.triangles[t]));
+    }
+    if (!(before < BAD)) return false;
+    if (!(geometry::distance(m_.points[ep->end_a], m_.points[ep->end_b]) <= (4.0 / 3.0) * cap_[v])) return false;
+    const Index w = best_collapse(v, std::vector<Index>{ep->end_a, ep->end_b}, before);
+    if (w == NO_INDEX) return false;
+    collapse(v, w, dead);
     return true;
+  }
+
+  // A point inside a CAD edge (on the border of two patches, with two border edges) slides
+  // along the edge between its two border neighbours, to where the smallest angle around
+  // it is largest, when it is among triangles below 30 degrees and that raises the angle
+  // and keeps every triangle flat with its old self. Needs `onto_border`.
+  bool try_slide(Index v) {
+    constexpr double BAD = 30.0 * M_PI / 180.0;
+    const auto ep = edge_point(v);
+    if (!ep) return false;
+    const std::vector<Index>& tris = vertex_tris_[v];
+    double before = M_PI;
+    for (Index t : tris) before = std::min(before, min_angle(m_.triangles[t]));
+    if (!(before < BAD)) return false;
+    const Vec3 old = m_.points[v];
+    std::vector<Vec3> old_normals;
+    for (Index t : tris) old_normals.push_back(normal(m_.triangles[t]));
+    const Vec3 a = m_.points[ep->end_a], b = m_.points[ep->end_b];
+    double best = before + 1e-3;
+    std::optional<Vec3> best_at;
+    for (const double s : {0.3, 0.4, 0.5, 0.6, 0.7}) {
+      const auto at = onto_border_(ep->patch_a, ep->patch_b, a + s * (b - a));
+      if (!at) break;  // not inside one CAD edge
+      m_.points[v] = *at;
+      double after = M_PI;
+      bool flat = true;
+      for (std::size_t i = 0; i < tris.size() && flat; ++i) {
+        after = std::min(after, min_angle(m_.triangles[tris[i]]));
+        flat = same_side(normal(m_.triangles[tris[i]]), old_normals[i]);
+      }
+      if (flat && after > best) {
+        best = after;
+        best_at = *at;
+      }
+    }
+    m_.points[v] = best_at.value_or(old);
+    return best_at.has_value();
   }
 
   // A point inside one patch moves toward the centroid of its neighbours, in its tangent
