@@ -189,8 +189,13 @@ class Cleaner {
   std::int64_t collapse_pass() {
     std::int64_t collapses = 0;
     std::vector<char> dead(m_.triangles.size(), 0);
-    for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v)
-      if (on_border_[v] ? try_border_collapse(v, dead) : try_collapse(v, dead)) ++collapses;
+    for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v) {
+      if (settled(v, COLLAPSE)) continue;
+      if (on_border_[v] ? try_border_collapse(v, dead) : try_collapse(v, dead))
+        ++collapses;
+      else
+        settled_[v] |= COLLAPSE;
+    }
     if (collapses == 0) return 0;
     geometry::erase_triangles(m_, dead);
     rebuild();
@@ -213,8 +218,15 @@ class Cleaner {
 
   std::int64_t smooth_pass() {
     std::int64_t moves = 0;
-    for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v)
-      if (on_border_[v] ? try_slide(v) : try_smooth(v)) ++moves;
+    for (Index v = 0; v < static_cast<Index>(m_.points.size()); ++v) {
+      if (settled(v, MOVE)) continue;
+      if (on_border_[v] ? try_slide(v) : try_smooth(v)) {
+        moved(v);
+        ++moves;
+      } else {
+        settled_[v] |= MOVE;
+      }
+    }
     return moves;
   }
 
@@ -229,14 +241,32 @@ class Cleaner {
   std::vector<char> on_border_;  // compute_sizes(): the point is on a patch border
   std::vector<double> cap_;      // compute_sizes(): the smallest target of the patches around a point
   std::vector<std::vector<Index>> vertex_tris_;
+  // By point, a bit per operation (COLLAPSE, MOVE): its last try at the point changed
+  // nothing, and neither its triangles nor their points have changed since, so a new try
+  // would fail again. (The link condition of a collapse also looks one ring further; a
+  // change there alone does not clear the bit.)
+  enum : char { COLLAPSE = 1, MOVE = 2 };
+  std::vector<char> settled_;
+
+  bool settled(Index v, char op) const { return (settled_[v] & op) != 0; }
+  // v has moved: the triangles around it have changed.
+  void moved(Index v) {
+    for (Index t : vertex_tris_[v])
+      for (Index x : m_.triangles[t]) settled_[x] = 0;
+  }
 
   void rebuild() {
+    std::vector<char> settled = std::move(settled_);
     edge_tris_.clear();
     vertex_tris_.assign(m_.points.size(), {});
     for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t) add(t);
+    settled_ = std::move(settled);
+    settled_.resize(m_.points.size(), 0);
   }
   void add(Index t) {
     const Triangle& f = m_.triangles[t];
+    for (Index v : f)
+      if (static_cast<std::size_t>(v) < settled_.size()) settled_[v] = 0;
     for (int k = 0; k < 3; ++k) {
       edge_tris_[edge_key(f[k], f[(k + 1) % 3])].push_back(t);
       if (static_cast<std::size_t>(f[k]) >= vertex_tris_.size()) vertex_tris_.resize(f[k] + 1);
@@ -245,6 +275,7 @@ class Cleaner {
   }
   void remove(Index t) {
     const Triangle& f = m_.triangles[t];
+    for (Index v : f) settled_[v] = 0;
     for (int k = 0; k < 3; ++k) {
       auto& e = edge_tris_[edge_key(f[k], f[(k + 1) % 3])];
       e.erase(std::find(e.begin(), e.end(), t));
@@ -372,6 +403,7 @@ class Cleaner {
     size_.push_back(0.5 * (size_[a] + size_[b]));
     on_border_.push_back(0);
     cap_.push_back(cap_[a]);
+    settled_.push_back(0);
     vertex_tris_.resize(m_.points.size());
     // t = (a, b, c); u holds b -> a, so u = (b, a, d) up to rotation.
     replace(t, {a, m, c});
@@ -427,6 +459,7 @@ class Cleaner {
     }
     // t becomes u2's place holder: t = (c, a, d) in u's patch, u = (b, c, d).
     const Index patch_u = m_.patch[u];
+    moved(c);
     replace(u, u1);
     replace(t, u2);
     m_.patch[t] = patch_u;
@@ -582,31 +615,43 @@ class Cleaner {
     std::vector<Vec3> old_normals;
     for (Index t : tris) old_normals.push_back(normal(m_.triangles[t]));
     const Vec3 a = m_.points[ep->end_a], b = m_.points[ep->end_b];
-    double best = before + 1e-3;
-    std::optional<Vec3> best_at;
-    for (const double s : {0.3, 0.4, 0.5, 0.6, 0.7}) {
-      const auto at = onto_border_(ep->patch_a, ep->patch_b, a + s * (b - a));
-      if (!at) break;  // not inside one CAD edge
-      m_.points[v] = *at;
+    // The smallest angle around v at p, or -1 when a triangle would not stay flat.
+    const auto angle_at = [&](const Vec3& p) {
+      m_.points[v] = p;
       double after = M_PI;
-      bool flat = true;
-      for (std::size_t i = 0; i < tris.size() && flat; ++i) {
+      for (std::size_t i = 0; i < tris.size(); ++i) {
+        if (!same_side(normal(m_.triangles[tris[i]]), old_normals[i])) return -1.0;
         after = std::min(after, min_angle(m_.triangles[tris[i]]));
-        flat = same_side(normal(m_.triangles[tris[i]]), old_normals[i]);
       }
-      if (flat && after > best) {
-        best = after;
-        best_at = *at;
+      return after;
+    };
+    // The places tried lie on the chord (a, b), lifted off it as v is (the edge's bow
+    // there); only the best goes onto the CAD edge (projection is the costly part).
+    const Vec3 ab = b - a;
+    const double ab2 = geometry::dot(ab, ab);
+    if (!(ab2 > 0.0)) return false;
+    const Vec3 lift = old - (a + (geometry::dot(old - a, ab) / ab2) * ab);
+    double best = before + 1e-3, best_s = -1.0;
+    for (const double s : {0.3, 0.4, 0.5, 0.6, 0.7})
+      if (const double angle = angle_at(a + s * ab + lift); angle > best) {
+        best = angle;
+        best_s = s;
       }
-    }
-    m_.points[v] = best_at.value_or(old);
-    return best_at.has_value();
+    m_.points[v] = old;
+    if (best_s < 0.0) return false;
+    const auto at = onto_border_(ep->patch_a, ep->patch_b, a + best_s * ab + lift);
+    if (at && angle_at(*at) > before + 1e-3) return true;
+    m_.points[v] = old;
+    return false;
   }
 
   // A point inside one patch moves toward the centroid of its neighbours, in its tangent
   // plane, when that raises the smallest angle around it and keeps every triangle flat
-  // with its old self.
+  // with its old self. Among triangles below 30 degrees, a pattern search in the tangent
+  // plane follows (steps from a quarter of the shortest edge around it down to a 32nd),
+  // for where the centroid is not the best place (next to a short edge).
   bool try_smooth(Index v) {
+    constexpr double BAD = 30.0 * M_PI / 180.0;
     const auto& tris = vertex_tris_[v];
     if (tris.size() < 3) return false;
     const Index patch = m_.patch[tris[0]];
@@ -625,29 +670,57 @@ class Cleaner {
     if (!(len > 0.0)) return false;
     n = n / len;
     const Vec3 old = m_.points[v];
-    const Vec3 step = centroid - old;
-    const Vec3 target = old + (step - geometry::dot(step, n) * n);
     double before = M_PI;
     std::vector<Vec3> old_normals;
-    double max_edge2 = 0.0;
-    for (Index w : ring) max_edge2 = std::max(max_edge2, geometry::squared_distance(m_.points[w], old));
+    double max_edge2 = 0.0, min_edge2 = HUGE_VAL;
+    for (Index w : ring) {
+      const double l2 = geometry::squared_distance(m_.points[w], old);
+      max_edge2 = std::max(max_edge2, l2);
+      min_edge2 = std::min(min_edge2, l2);
+    }
     for (Index t : tris) {
       before = std::min(before, min_angle(m_.triangles[t]));
       old_normals.push_back(normal(m_.triangles[t]));
     }
-    m_.points[v] = target;
-    double after = M_PI;
-    bool flat = true;
-    for (std::size_t i = 0; i < tris.size(); ++i) {
-      after = std::min(after, min_angle(m_.triangles[tris[i]]));
-      // A triangle that was flat (its points on one line) has no normal of its own: the
-      // point's mean normal stands in for it.
-      const Vec3& reference = geometry::norm(old_normals[i]) > 1e-9 * max_edge2 ? old_normals[i] : n;
-      flat = flat && same_side(normal(m_.triangles[tris[i]]), reference);
+    // The smallest angle around v at p, or -1 when a triangle would not stay flat with its
+    // old self (one that was flat, its points on one line, has no normal of its own: the
+    // point's mean normal stands in for it).
+    const auto angle_at = [&](const Vec3& p) {
+      m_.points[v] = p;
+      double after = M_PI;
+      for (std::size_t i = 0; i < tris.size(); ++i) {
+        const Vec3& reference = geometry::norm(old_normals[i]) > 1e-9 * max_edge2 ? old_normals[i] : n;
+        if (!same_side(normal(m_.triangles[tris[i]]), reference)) return -1.0;
+        after = std::min(after, min_angle(m_.triangles[tris[i]]));
+      }
+      return after;
+    };
+    const Vec3 step = centroid - old;
+    Vec3 best_at = old;
+    double best = before + 1e-3;
+    if (const double a = angle_at(old + (step - geometry::dot(step, n) * n)); a > best) {
+      best = a;
+      best_at = m_.points[v];
     }
-    if (flat && after > before + 1e-3) return true;
-    m_.points[v] = old;
-    return false;
+    if (best < BAD) {
+      // Two directions in the tangent plane.
+      const Vec3 axis = std::fabs(n.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+      Vec3 e1 = geometry::cross(n, axis);
+      e1 = e1 / geometry::norm(e1);
+      const Vec3 e2 = geometry::cross(n, e1);
+      for (double h = 0.25 * std::sqrt(min_edge2); h > std::sqrt(min_edge2) / 40.0; h *= 0.5)
+        for (int moves = 0, moved = 1; moved && moves < 8; ++moves) {
+          moved = 0;
+          for (const Vec3& d : {e1, -e1, e2, -e2})
+            if (const double a = angle_at(best_at + h * d); a > best) {
+              best = a;
+              best_at = m_.points[v];
+              moved = 1;
+            }
+        }
+    }
+    m_.points[v] = best_at;
+    return best > before + 1e-3;
   }
 };
 

@@ -180,8 +180,9 @@ double free_small_angles(const geometry::SurfaceMesh& mesh, double limit) {
 
 // Every corpus part, remeshed as the pipeline does, is a sound boundary (closed, outward,
 // no self-intersection) within 0.5% of the CAD volume, fills with validated tets, and has
-// at most 0.6% of its triangles below 25 degrees where the CAD does not force them (measured:
-// 0 to 0.45%, the lever the most; the M6 screw's thread has 3.8% more between its close
+// at most 0.15% of its triangles below 25 degrees where the CAD does not force them (measured:
+// 0 to 0.09%, gmsh_part the most, at a CAD edge 0.22 long among triangles of 2; 12 of 16
+// parts have none. The M6 screw's thread has 0.4% more, in the strips between its close
 // CAD edges).
 TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
   const auto parts = corpus_parts();
@@ -196,7 +197,7 @@ TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
     const geometry::SurfaceCheck check = surface::check(mesh);
     ASSERT_TRUE(check.ok()) << check.describe();
     EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.005 * model.info().volume);
-    EXPECT_LE(free_small_angles(mesh, 25.0), 0.006);
+    EXPECT_LE(free_small_angles(mesh, 25.0), 0.0015);
     try {
       const geometry::TetMesh tets = volume::generate(mesh);
       const auto report = volume::validate(tets, mesh);
@@ -261,9 +262,11 @@ TEST(Cad, OverlappingSolidsAreRefused) {
 }
 
 // Remeshing grades each face from its borders and cleans up small angles: on the housing
-// no angle is below 25 degrees (28.6 measured); on the bracket fewer than 0.1% are below
-// 20 (4 of 7,576), where the fillet's arc meets the side faces tangentially (two below 10
-// degrees, at the tips of the thin horns between the arc and the straight edge it touches).
+// and the hub no angle is below 25 degrees (30.3 and 27.8 measured); on the gear at most
+// 0.3% of the triangles are below 25 where the CAD does not force them (0.15% measured);
+// on the bracket fewer than 0.1% are below 20 (2 of 7,596), where the fillet's arc meets
+// the side faces tangentially (both below 10 degrees, at the tips of the thin horns
+// between the arc and the straight edge it touches).
 TEST(Cad, RemeshedSamplePartsHaveGoodAngles) {
   const fs::path dir = fs::path(CRACKMESH_SOURCE_DIR) / "samples/parts";
   surface::TriangulationParams params;
@@ -271,6 +274,9 @@ TEST(Cad, RemeshedSamplePartsHaveGoodAngles) {
   params.size = 3.0;
   const auto housing = min_angles(surface::triangulate(surface::import_cad(dir / "housing.step"), params));
   EXPECT_GE(*std::min_element(housing.begin(), housing.end()), 25.0);
+  const auto hub = min_angles(surface::triangulate(surface::import_cad(dir / "hub.step"), params));
+  EXPECT_GE(*std::min_element(hub.begin(), hub.end()), 25.0);
+  EXPECT_LE(free_small_angles(surface::triangulate(surface::import_cad(dir / "gear.step"), params), 25.0), 0.003);
   const auto bracket = min_angles(surface::triangulate(surface::import_cad(dir / "bracket.step"), params));
   const auto below = std::count_if(bracket.begin(), bracket.end(), [](double a) { return a < 20.0; });
   EXPECT_LT(below, static_cast<long>(bracket.size() / 1000)) << below << " of " << bracket.size();
