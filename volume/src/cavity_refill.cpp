@@ -14,19 +14,36 @@
 
 namespace crackmesh::volume::detail {
 
+// The tets of `region` across the inner faces of the tets in `cavity`, added to it.
+void Improver::grow_cavity(std::vector<Index>& cavity, Index region) const {
+  const std::size_t n = cavity.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Tet k = mesh_.tets[cavity[i]];
+    for (const auto& lf : geometry::TET_FACES) {
+      const Index a = k[lf[0]], b = k[lf[1]], c = k[lf[2]];
+      if (is_boundary_face(a, b, c)) continue;
+      for (Index u : tets_with(a, b)) {
+        if (mesh_.region[u] != region || std::find(cavity.begin(), cavity.end(), u) != cavity.end()) continue;
+        const Tet& w = mesh_.tets[u];
+        if (w[0] == c || w[1] == c || w[2] == c || w[3] == c) cavity.push_back(u);
+      }
+    }
+  }
+}
+
+// The tet and its face neighbours first; when that cavity cannot be refilled better, the
+// neighbours of those too (a flat tet between two boundary faces that meet at nearly 180
+// degrees often needs the wider cavity).
 bool Improver::refill_cavity(Index t) {
   const Index region = mesh_.region[t];
   std::vector<Index> cavity{t};
-  const Tet k = mesh_.tets[t];
-  for (const auto& lf : geometry::TET_FACES) {
-    const Index a = k[lf[0]], b = k[lf[1]], c = k[lf[2]];
-    if (is_boundary_face(a, b, c)) continue;
-    for (Index u : tets_with(a, b)) {
-      if (u == t || mesh_.region[u] != region) continue;
-      const Tet& w = mesh_.tets[u];
-      if (w[0] == c || w[1] == c || w[2] == c || w[3] == c) cavity.push_back(u);
-    }
-  }
+  grow_cavity(cavity, region);
+  if (refill(cavity, region)) return true;
+  grow_cavity(cavity, region);
+  return refill(cavity, region);
+}
+
+bool Improver::refill(const std::vector<Index>& cavity, Index region) {
   // The cavity's boundary: tet faces not shared inside it, wound toward the inside.
   std::map<std::array<Index, 3>, std::pair<int, Triangle>> faces;
   double old_worst = HUGE_VAL;

@@ -46,6 +46,8 @@ class Improver {
   bool flip_face(Index t, int local);     // edge_removal.cpp
   bool remove_faces(Index t, int local);  // edge_removal.cpp: multi-face removal
   bool refill_cavity(Index t);            // cavity_refill.cpp
+  void grow_cavity(std::vector<Index>& cavity, Index region) const;
+  bool refill(const std::vector<Index>& cavity, Index region);
   bool refill_by_front(const std::vector<Index>& cavity, const std::vector<Triangle>& hull, double old_worst,
                        Index region);  // cavity_refill.cpp
   Index add_point(const Vec3& p);      // a new free point
