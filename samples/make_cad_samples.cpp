@@ -13,8 +13,11 @@
 //   joint.step    an assembly of four solids in contact, not fused: a plate 60 x 40 x 6, on
 //                 it a block 20 x 20 x 15 and a pin (radius 5, 15 high), and a second block
 //                 10 x 10 x 10 on the plate that touches the first along a vertical edge
-// With --bad OUTDIR it writes instead overlapping_boxes.step (two boxes sharing a volume),
-// an input that must be refused.
+// With --bad OUTDIR it writes instead inputs that must be refused:
+//   overlapping_boxes.step  two boxes sharing a volume
+//   wire_only.step          a closed polygon wire, no face
+//   open_box.step           five faces of a box (an open shell no healing closes)
+//   flat_solid.step         a box whose void is the box itself (zero volume)
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
@@ -34,6 +37,10 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Shell.hxx>
+#include <TopoDS_Solid.hxx>
+#include <TopoDS_Wire.hxx>
 #include <cmath>
 #include <filesystem>
 #include <gp_Ax2.hxx>
@@ -145,6 +152,32 @@ TopoDS_Shape joint() {
                       BRepPrimAPI_MakeBox(gp_Pnt(30, 30, 6), 10, 10, 10).Shape()});
 }
 
+TopoDS_Shape wire_only() {
+  BRepBuilderAPI_MakePolygon polygon(gp_Pnt(0, 0, 0), gp_Pnt(10, 0, 0), gp_Pnt(10, 10, 0), gp_Pnt(0, 10, 0), true);
+  return polygon.Wire();
+}
+
+TopoDS_Shape open_box() {
+  std::vector<TopoDS_Shape> faces;
+  int k = 0;
+  for (TopExp_Explorer ex(BRepPrimAPI_MakeBox(10, 10, 10).Shape(), TopAbs_FACE); ex.More(); ex.Next())
+    if (k++ != 5) faces.push_back(ex.Current());
+  return compound_of(faces);
+}
+
+// A box with a void that is the box itself: an outer shell and the same shell reversed.
+TopoDS_Shape flat_solid() {
+  const TopoDS_Shape box = BRepPrimAPI_MakeBox(10, 10, 10).Shape();
+  TopExp_Explorer ex(box, TopAbs_SHELL);
+  const TopoDS_Shell shell = TopoDS::Shell(ex.Current());
+  TopoDS_Solid solid;
+  BRep_Builder builder;
+  builder.MakeSolid(solid);
+  builder.Add(solid, shell);
+  builder.Add(solid, shell.Reversed());
+  return solid;
+}
+
 TopoDS_Shape overlapping_boxes() {
   return compound_of(
       {BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), 10, 10, 10).Shape(), BRepPrimAPI_MakeBox(gp_Pnt(5, 5, 5), 10, 10, 10).Shape()});
@@ -169,11 +202,13 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   try {
     if (bad) {
-      if (!write(overlapping_boxes(), dir / "overlapping_boxes.step")) {
+      if (!write(overlapping_boxes(), dir / "overlapping_boxes.step") || !write(wire_only(), dir / "wire_only.step") ||
+          !write(open_box(), dir / "open_box.step") || !write(flat_solid(), dir / "flat_solid.step")) {
         std::cerr << "make_cad_samples: writing STEP failed\n";
         return 1;
       }
-      std::cout << "wrote overlapping_boxes.step in " << dir.string() << '\n';
+      std::cout << "wrote overlapping_boxes.step, wire_only.step, open_box.step and flat_solid.step in " << dir.string()
+                << '\n';
       return 0;
     }
     if (!write(bracket(), dir / "bracket.step") || !write(housing(), dir / "housing.step") ||

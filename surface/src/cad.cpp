@@ -158,13 +158,19 @@ void adopt_shape(CadModel& model, TopoDS_Shape shape) {
     shape = close->Shape();
     TopExp::MapShapes(shape, TopAbs_SOLID, solids);
     if (solids.Extent() == 0)
-      throw Error(ErrorCode::FileFormat, p + ": the file holds no solid, and its " + std::to_string(faces.Extent()) +
-                                             " faces do not close into one");
+      throw Error(ErrorCode::FileFormat,
+                  p + ": the file holds no solid, and " +
+                      (faces.Extent() == 1 ? std::string("its one face does not")
+                                           : "its " + std::to_string(faces.Extent()) + " faces do not") +
+                      " close into one");
   }
   std::vector<double> volumes;
+  Bnd_Box bounds;
+  BRepBndLib::Add(shape, bounds);
+  const double diagonal = bounds.IsVoid() ? 0.0 : std::sqrt(bounds.SquareExtent());
   for (int i = 1; i <= solids.Extent(); ++i) {
     const double v = solid_volume(solids(i));
-    if (!(std::fabs(v) > 0.0))
+    if (!(std::fabs(v) > 1e-12 * diagonal * diagonal * diagonal))  // zero, to rounding
       throw Error(ErrorCode::FileFormat, p + ": solid " + std::to_string(i) + " has zero volume");
     volumes.push_back(std::fabs(v));
     info.volume += std::fabs(v);

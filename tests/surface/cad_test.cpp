@@ -248,16 +248,31 @@ TEST(Cad, AssemblyMeshesOneRegionPerSolid) {
   }
 }
 
-// Solids that share a volume are not an assembly: refused, naming both.
-TEST(Cad, OverlappingSolidsAreRefused) {
+// Models that are no solid to mesh (make_cad_samples --bad) are refused with the file and
+// the problem named, by the library and by the command (non-zero exit, no output file).
+// Solids that share a volume are not an assembly: both are named.
+TEST(Cad, BadModelsAreRefused) {
   test::TempDir d;
   ASSERT_EQ(std::system((std::string(CRACKMESH_MAKE_CAD_SAMPLES) + " --bad " + d.path().string() + " > /dev/null").c_str()), 0);
-  try {
-    surface::import_cad(d / "overlapping_boxes.step");
-    ADD_FAILURE() << "overlapping solids accepted";
-  } catch (const geometry::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("overlapping_boxes.step: solid 1 overlaps solid 2"), std::string::npos)
-        << e.what();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"overlapping_boxes.step", "overlapping_boxes.step: solid 1 overlaps solid 2"},
+      {"wire_only.step", "wire_only.step: the file holds no solid and no face"},
+      {"open_box.step", "open_box.step: the file holds no solid, and its 5 faces do not close into one"},
+      {"flat_solid.step", "flat_solid.step: solid 1 has zero volume"}};
+  for (const auto& [file, message] : cases) {
+    SCOPED_TRACE(file);
+    try {
+      surface::import_cad(d / file);
+      ADD_FAILURE() << "accepted";
+    } catch (const geometry::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+    const fs::path out = d / (file + ".stl");
+    const test::CommandResult r =
+        test::run_command(std::string(CRACKMESH_BIN) + " surface " + (d / file).string() + " -o " + out.string());
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
   }
 }
 
