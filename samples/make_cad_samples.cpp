@@ -31,6 +31,9 @@
 #include <TopoDS_Compound.hxx>
 #include <GeomAbs_CurveType.hxx>
 #include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_SequenceOfPrinters.hxx>
 #include <STEPControl_Writer.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -200,6 +203,10 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path dir = argv[argc - 1];
   std::filesystem::create_directories(dir);
+  // Without OpenCASCADE's transfer banners.
+  const Handle(Message_Messenger)& messenger = Message::DefaultMessenger();
+  Message_SequenceOfPrinters printers = messenger->Printers();
+  for (Message_SequenceOfPrinters::Iterator it(printers); it.More(); it.Next()) messenger->RemovePrinter(it.Value());
   try {
     if (bad) {
       if (!write(overlapping_boxes(), dir / "overlapping_boxes.step") || !write(wire_only(), dir / "wire_only.step") ||
