@@ -37,10 +37,11 @@ void print_quality_row(const char* label, const geometry::QualityStats& q) {
 void print_improve_stats(const char* prefix, const volume::ImproveStats& s) {
   std::printf(
       "  %s%.3f s: %lld smoothing moves, %lld optimised points, %lld edge removals, %lld face flips, "
-      "%lld multi-face removals, %lld cavities refilled (%lld of %lld by the front)\n",
+      "%lld multi-face removals, %lld points removed, %lld cavities refilled (%lld of %lld by the front)\n",
       prefix, s.seconds, static_cast<long long>(s.smoothing_moves), static_cast<long long>(s.optimisation_moves),
       static_cast<long long>(s.edge_removals), static_cast<long long>(s.face_flips),
-      static_cast<long long>(s.face_removals), static_cast<long long>(s.cavity_refills),
+      static_cast<long long>(s.face_removals), static_cast<long long>(s.point_removals),
+      static_cast<long long>(s.cavity_refills),
       static_cast<long long>(s.front_refills), static_cast<long long>(s.front_refill_attempts));
 }
 

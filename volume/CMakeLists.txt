@@ -12,5 +12,6 @@ crackmesh_library(volume
   src/bad_tets.cpp
   src/edge_removal.cpp
   src/cavity_refill.cpp
+  src/point_removal.cpp
 )
 target_link_libraries(volume PUBLIC geometry)

@@ -549,10 +549,9 @@ TEST(Pipeline, ThroughCrackInACompactTensionSpecimen) {
   EXPECT_FALSE(c.closed);
   EXPECT_GE(c.front_points, 43);  // 12.5 thick at 0.3
   EXPECT_GT(c.twins, 100);
-  // 0.19 measured: an inner point wedged 0.25 under the top face at the hole's rim, whose
-  // ball no move raises (the improvement removes no point). It was 0.33-0.38 with other
-  // triangulations of the same part.
-  EXPECT_GT(sum.improved.alpha_min, 0.15);
+  // 0.375 measured (0.19 without point removal: an inner point wedged 0.25 under the top
+  // face at the hole's rim, whose ball no move raises).
+  EXPECT_GT(sum.improved.alpha_min, 0.3);
   const geometry::TetMesh mesh = geometry::read_volume(dir / "out/ct.msh");
   ASSERT_EQ(mesh.lines.size(), 1u);
   // The front: straight through the thickness at x = 22.5 + 5, from one side face to the other.

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/validate.h"
@@ -217,4 +218,45 @@ TEST(Improve, BadTetsNameTheBoundaryTriangleThatLimitsThem) {
   mesh.points[3] = {0.5, std::sqrt(3.0) / 6, std::sqrt(2.0 / 3)};
   EXPECT_TRUE(volume::bad_tets(mesh, 0.1, 10, &count).empty());
   EXPECT_EQ(count, 0u);
+}
+
+// A flat tet split into four by an inner point: no place of the point makes its four tets
+// as good as the one tet without it, so the point goes (edge contraction onto a corner).
+// Without point removal, the four stay.
+TEST(Improve, PointRemovalContractsAPointNoMoveCanPlace) {
+  geometry::TetMesh mesh;
+  mesh.points = {{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0}, {0.5, std::sqrt(3.0) / 6, 0.25},
+                 {0.5, 0.3, 0.08}};
+  const geometry::Index p = 4;
+  // The tet (0, 1, 2, 3) is positive, and so is each of the four with p in place of a
+  // corner (p is inside).
+  for (int corner = 0; corner < 4; ++corner) {
+    geometry::Tet k{0, 1, 2, 3};
+    k[corner] = p;
+    mesh.tets.push_back(k);
+  }
+  mesh.region.assign(4, 0);
+  // The boundary: the four faces of (0, 1, 2, 3), wound outward.
+  mesh.boundary = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  mesh.boundary_patch = {0, 1, 2, 3};
+  const double whole = geometry::radius_ratio(mesh.points[0], mesh.points[1], mesh.points[2], mesh.points[3]);
+
+  geometry::TetMesh kept = mesh;
+  volume::ImproveParams no_removal;
+  no_removal.point_removal = false;
+  volume::ImproveStats kept_stats;
+  volume::improve(kept, no_removal, &kept_stats);
+  EXPECT_EQ(kept_stats.point_removals, 0);
+  EXPECT_EQ(kept.nb_tets(), 4);
+
+  volume::ImproveStats stats;
+  volume::improve(mesh, {}, &stats);
+  EXPECT_EQ(stats.point_removals, 1);
+  ASSERT_EQ(mesh.nb_tets(), 1);
+  EXPECT_EQ(mesh.nb_points(), 4);
+  const auto& k = mesh.tets[0];
+  EXPECT_NEAR(geometry::radius_ratio(mesh.points[k[0]], mesh.points[k[1]], mesh.points[k[2]], mesh.points[k[3]]), whole,
+              1e-12);
+  EXPECT_GT(geometry::orient3d(mesh.points[k[0]], mesh.points[k[1]], mesh.points[k[2]], mesh.points[k[3]]), 0);
+  EXPECT_EQ(mesh.boundary.size(), 4u);
 }

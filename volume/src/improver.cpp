@@ -30,7 +30,10 @@ Improver::Improver(geometry::TetMesh& mesh, const ImproveParams& params, Improve
   fixed_.assign(mesh.points.size(), 0);
   settled_.assign(mesh.points.size(), 0);
   for (const Triangle& f : mesh.boundary) {
-    for (Index v : f) fixed_[v] = 1;
+    for (Index v : f) {
+      fixed_[v] = 1;
+      last_fixed_ = std::max(last_fixed_, v);
+    }
     boundary_faces_.insert(sorted3(f[0], f[1], f[2]));
   }
 }
@@ -138,6 +141,7 @@ void Improver::run() {
       for (int f = 0; f < 4 && params_.face_removal && !done && alive_[t]; ++f) done = remove_faces(t, f);
       for (int i = 0; i < 4 && !done && alive_[t]; ++i)
         if (!fixed_[k[i]]) done = smooth_optimise(k[i]) && !is_bad(t);
+      for (int i = 0; i < 4 && params_.point_removal && !done && alive_[t]; ++i) done = remove_point(k[i]);
       if (!done && alive_[t]) refill_cavity(t);
     }
   }
@@ -156,7 +160,7 @@ void Improver::run() {
   std::vector<Index> new_id(mesh_.points.size(), geometry::NO_INDEX);
   std::vector<Vec3> points;
   for (Index v = 0; v < mesh_.nb_points(); ++v)
-    if (used[v] || v < nb_original_points_) {
+    if (used[v] || (v < nb_original_points_ && v <= last_fixed_)) {  // (removed points go)
       new_id[v] = static_cast<Index>(points.size());
       points.push_back(mesh_.points[v]);
     }

@@ -45,6 +45,9 @@ class Improver {
   bool remove_edge(Index a, Index b);     // edge_removal.cpp
   bool flip_face(Index t, int local);     // edge_removal.cpp
   bool remove_faces(Index t, int local);  // edge_removal.cpp: multi-face removal
+  bool remove_point(Index v);             // point_removal.cpp: edge contraction
+  struct Link;
+  Link link_of(Index v, Index skip) const;  // leaving out the tets that hold `skip`
   bool refill_cavity(Index t);            // cavity_refill.cpp
   void grow_cavity(std::vector<Index>& cavity, Index region) const;
   bool refill(const std::vector<Index>& cavity, Index region);
@@ -60,6 +63,7 @@ class Improver {
   const ImproveParams& params_;
   ImproveStats& stats_;
   Index nb_original_points_;  // points kept whatever happens (inserted ones may go)
+  Index last_fixed_ = -1;     // the largest id of a boundary point: points after it may go
   std::vector<char> alive_;
   std::vector<float> tet_quality_;                  // radius ratio of each tet, kept current
   mutable std::vector<float> ball_quality_;         // ball_min_quality(): the last complete evaluation,

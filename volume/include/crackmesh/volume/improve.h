@@ -10,6 +10,10 @@
 //     of up to 7 tets, best triangulation by dynamic programming), 2-3 face flips and
 //     multi-face removal (the faces between two apexes, up to 8, replaced by the tets
 //     around the new edge joining the apexes);
+//   * point removal: an inner point of a bad tet is contracted onto the neighbour that
+//     leaves the best tets, when that beats its ball's worst and the mesh stays a manifold
+//     (the link condition); only points numbered after every boundary point go, so the
+//     boundary's ids never change;
 //   * quality-driven local back-tracking (paper 2.3.2): a bad tet and its neighbours are
 //     deleted and the cavity refilled from a point of its kernel, or else by the advancing
 //     front (with its face deletion), when that is better;
@@ -35,6 +39,7 @@ struct ImproveParams {
   double gamma_high = 8.48528137423857 * 30.0;
   bool edge_removal = true;   // edge removal (3-2 flips and rings up to 7)
   bool face_removal = true;   // 2-3 face flips and multi-face removal
+  bool point_removal = true;  // edge contraction of an inner point of a bad tet
   double alpha_target = 0.5;  // tets below this radius ratio are bad too (beyond the paper)
   // Cracks (CrackedSurface::point_side, by point id; empty without cracks): no operation
   // makes a tet with points of both sides of a crack.
@@ -47,6 +52,7 @@ struct ImproveStats {
   std::int64_t edge_removals = 0;
   std::int64_t face_flips = 0;
   std::int64_t face_removals = 0;          // multi-face removals (more than the 2-3 flip's one face)
+  std::int64_t point_removals = 0;         // edge contractions
   std::int64_t cavity_refills = 0;         // from a kernel point or by the advancing front
   std::int64_t front_refill_attempts = 0;  // cavities without a good kernel refill given to the front
   std::int64_t front_refills = 0;          // ... and kept
