@@ -12,5 +12,5 @@ target_link_libraries(make_surface PRIVATE crackmesh_samples)
 # CAD sample parts (STEP), made with OpenCASCADE primitives and booleans.
 add_executable(make_cad_samples make_cad_samples.cpp)
 target_include_directories(make_cad_samples SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-target_link_libraries(make_cad_samples PRIVATE TKSTEP TKXSBase TKFillet TKBO TKPrim TKTopAlgo TKBRep TKGeomAlgo
+target_link_libraries(make_cad_samples PRIVATE TKSTEP TKIGES TKXSBase TKFillet TKBO TKPrim TKTopAlgo TKBRep TKGeomAlgo
   TKGeomBase TKG3d TKG2d TKMath TKernel)

@@ -18,6 +18,9 @@
 //   wire_only.step          a closed polygon wire, no face
 //   open_box.step           five faces of a box (an open shell no healing closes)
 //   flat_solid.step         a box whose void is the box itself (zero volume)
+// With --units OUTDIR it writes a box 10 x 20 x 30 in other length units:
+//   box_m.step   the numbers 10, 20, 30 in metres
+//   box_in.igs   the box of 10 x 20 x 30 mm, written in inches
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
@@ -30,6 +33,8 @@
 #include <BRep_Builder.hxx>
 #include <TopoDS_Compound.hxx>
 #include <GeomAbs_CurveType.hxx>
+#include <IGESControl_Controller.hxx>
+#include <IGESControl_Writer.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
@@ -186,9 +191,9 @@ TopoDS_Shape overlapping_boxes() {
       {BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), 10, 10, 10).Shape(), BRepPrimAPI_MakeBox(gp_Pnt(5, 5, 5), 10, 10, 10).Shape()});
 }
 
-bool write(const TopoDS_Shape& shape, const std::filesystem::path& path) {
+bool write(const TopoDS_Shape& shape, const std::filesystem::path& path, const char* unit = "MM") {
   STEPControl_Writer writer;
-  Interface_Static::SetCVal("write.step.unit", "MM");
+  Interface_Static::SetCVal("write.step.unit", unit);
   if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone) return false;
   return writer.Write(path.string().c_str()) == IFSelect_RetDone;
 }
@@ -197,8 +202,9 @@ bool write(const TopoDS_Shape& shape, const std::filesystem::path& path) {
 
 int main(int argc, char** argv) {
   const bool bad = argc == 3 && std::string(argv[1]) == "--bad";
-  if (argc != 2 && !bad) {
-    std::cerr << "usage: make_cad_samples [--bad] OUTDIR\n";
+  const bool units = argc == 3 && std::string(argv[1]) == "--units";
+  if (argc != 2 && !bad && !units) {
+    std::cerr << "usage: make_cad_samples [--bad | --units] OUTDIR\n";
     return 2;
   }
   const std::filesystem::path dir = argv[argc - 1];
@@ -208,6 +214,19 @@ int main(int argc, char** argv) {
   Message_SequenceOfPrinters printers = messenger->Printers();
   for (Message_SequenceOfPrinters::Iterator it(printers); it.More(); it.Next()) messenger->RemovePrinter(it.Value());
   try {
+    if (units) {
+      const TopoDS_Shape box = BRepPrimAPI_MakeBox(10, 20, 30).Shape();
+      IGESControl_Controller::Init();
+      IGESControl_Writer iges("IN", 1);
+      iges.AddShape(box);
+      iges.ComputeModel();
+      if (!write(box, dir / "box_m.step", "M") || !iges.Write((dir / "box_in.igs").string().c_str())) {
+        std::cerr << "make_cad_samples: writing failed\n";
+        return 1;
+      }
+      std::cout << "wrote box_m.step and box_in.igs in " << dir.string() << '\n';
+      return 0;
+    }
     if (bad) {
       if (!write(overlapping_boxes(), dir / "overlapping_boxes.step") || !write(wire_only(), dir / "wire_only.step") ||
           !write(open_box(), dir / "open_box.step") || !write(flat_solid(), dir / "flat_solid.step")) {

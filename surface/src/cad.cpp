@@ -19,6 +19,8 @@
 #include <Geom_Curve.hxx>
 #include <Geom_Surface.hxx>
 #include <IGESControl_Reader.hxx>
+#include <IGESData_GlobalSection.hxx>
+#include <IGESData_IGESModel.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Poly_PolygonOnTriangulation.hxx>
@@ -75,6 +77,33 @@ void silence_occt() {
     return true;
   }();
   (void)once;
+}
+
+// A length unit's short name and size in mm, by its STEP name (lower case) or IGES unit flag.
+std::optional<std::pair<std::string, double>> step_length_unit(const std::string& name) {
+  static const std::map<std::string, std::pair<std::string, double>> units = {
+      {"millimetre", {"mm", 1.0}},   {"centimetre", {"cm", 10.0}},  {"metre", {"m", 1000.0}},
+      {"kilometre", {"km", 1e6}},    {"micrometre", {"um", 1e-3}},  {"inch", {"in", 25.4}},
+      {"foot", {"ft", 304.8}},       {"mile", {"mi", 1609344.0}},   {"mil", {"mil", 0.0254}},
+      {"microinch", {"uin", 2.54e-5}}};
+  const auto it = units.find(name);
+  if (it == units.end()) return std::nullopt;
+  return it->second;
+}
+std::optional<std::pair<std::string, double>> iges_length_unit(int flag) {
+  switch (flag) {
+    case 1: return std::pair<std::string, double>{"in", 25.4};
+    case 2: return std::pair<std::string, double>{"mm", 1.0};
+    case 4: return std::pair<std::string, double>{"ft", 304.8};
+    case 5: return std::pair<std::string, double>{"mi", 1609344.0};
+    case 6: return std::pair<std::string, double>{"m", 1000.0};
+    case 7: return std::pair<std::string, double>{"km", 1e6};
+    case 8: return std::pair<std::string, double>{"mil", 0.0254};
+    case 9: return std::pair<std::string, double>{"um", 1e-3};
+    case 10: return std::pair<std::string, double>{"cm", 10.0};
+    case 11: return std::pair<std::string, double>{"uin", 2.54e-5};
+    default: return std::nullopt;  // 3: named in the file; mm then
+  }
 }
 
 std::string lower_extension(const std::filesystem::path& p) {
@@ -218,12 +247,20 @@ CadModel import_cad(const std::filesystem::path& path) {
       STEPControl_Reader reader;
       if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
         throw Error(ErrorCode::FileFormat, p + ": not a readable STEP file");
+      // The model stays in the file's length unit (OpenCASCADE would convert it to mm):
+      // a scenario's lengths are in the model's units.
       TColStd_SequenceOfAsciiString length, angle, solid;
       reader.FileUnits(length, angle, solid);
       if (length.Length() > 0) {
         std::string u = length.Value(1).ToCString();
         std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::tolower(c); });
-        info.units = u == "millimetre" ? "mm" : (u == "metre" ? "m" : (u == "inch" ? "in" : u));
+        const auto known = step_length_unit(u);
+        if (known) {
+          info.units = known->first;
+          reader.SetSystemLengthUnit(known->second);
+        } else {
+          info.units = "mm (converted from " + u + ")";
+        }
       }
       reader.TransferRoots();
       shape = reader.OneShape();
@@ -231,6 +268,13 @@ CadModel import_cad(const std::filesystem::path& path) {
       IGESControl_Reader reader;
       if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
         throw Error(ErrorCode::FileFormat, p + ": not a readable IGES file");
+      // In the file's length unit, as for STEP.
+      IGESData_GlobalSection global = reader.IGESModel()->GlobalSection();
+      if (const auto known = iges_length_unit(global.UnitFlag())) {
+        info.units = known->first;
+        global.SetCascadeUnit(known->second);
+        reader.IGESModel()->SetGlobalSection(global);
+      }
       reader.TransferRoots();
       shape = reader.OneShape();
     } else if (ext == ".brep") {

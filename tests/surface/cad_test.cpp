@@ -276,6 +276,26 @@ TEST(Cad, BadModelsAreRefused) {
   }
 }
 
+// The model keeps the file's length unit, which info reports: a STEP file in metres and an
+// IGES file in inches (make_cad_samples --units) are not converted to mm.
+TEST(Cad, KeepsTheFileUnits) {
+  test::TempDir d;
+  ASSERT_EQ(std::system((std::string(CRACKMESH_MAKE_CAD_SAMPLES) + " --units " + d.path().string() + " > /dev/null").c_str()), 0);
+  const surface::CadModel metres = surface::import_cad(d / "box_m.step");
+  EXPECT_EQ(metres.info().units, "m");
+  EXPECT_NEAR(metres.info().volume, 6000.0, 1e-6);
+  EXPECT_NEAR(metres.info().box.max.z, 30.0, 1e-5);
+  const surface::CadModel inches = surface::import_cad(d / "box_in.igs");
+  EXPECT_EQ(inches.info().units, "in");
+  EXPECT_NEAR(inches.info().volume, 6000.0 / (25.4 * 25.4 * 25.4), 1e-6);
+  EXPECT_NEAR(inches.info().box.max.z, 30.0 / 25.4, 1e-5);
+  // The triangulation is in those units too.
+  const geometry::SurfaceMesh mesh = surface::triangulate(metres, {});
+  double top = 0.0;
+  for (const auto& p : mesh.points) top = std::max(top, p.z);
+  EXPECT_NEAR(top, 30.0, 1e-9);
+}
+
 // Remeshing grades each face from its borders and cleans up small angles: on the housing
 // and the hub no angle is below 25 degrees (30.3 and 27.8 measured); on the gear at most
 // 0.3% of the triangles are below 25 where the CAD does not force them (0.15% measured);

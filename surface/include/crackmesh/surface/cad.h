@@ -21,7 +21,7 @@ namespace crackmesh::surface {
 
 struct CadInfo {
   std::string path;
-  std::string units;  // the file's length unit as it declares it ("mm" when unknown)
+  std::string units;  // the file's length unit, in which the model stays ("mm" when unknown or BREP)
   int solids = 0, shells = 0, faces = 0, edges = 0;
   geometry::Box3 box;   // model units
   double volume = 0.0;  // sum of the solids' volumes (BRepGProp), model units^3
