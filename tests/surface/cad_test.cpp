@@ -181,9 +181,9 @@ double free_small_angles(const geometry::SurfaceMesh& mesh, double limit) {
 // Every corpus part, remeshed as the pipeline does, is a sound boundary (closed, outward,
 // no self-intersection) within 0.5% of the CAD volume, fills with validated tets, and has
 // at most 0.15% of its triangles below 25 degrees where the CAD does not force them (measured:
-// 0 to 0.09%, gmsh_part the most, at a CAD edge 0.22 long among triangles of 2; 12 of 16
-// parts have none. The M6 screw's thread has 0.4% more, in the strips between its close
-// CAD edges).
+// 0 to 0.09%, gmsh_part the most, at a CAD edge a tenth as long as the triangles beside it;
+// 13 of 16 parts have none. The M6 screw's thread has 0.4% more, in the strips between its
+// close CAD edges).
 TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
   const auto parts = corpus_parts();
   if (parts.empty()) GTEST_SKIP() << "no ../shared/corpus";
