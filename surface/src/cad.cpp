@@ -683,12 +683,14 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         [&](geometry::SurfaceMesh& shell, const std::set<geometry::Index>& frozen) {
           CleanupOptions options;
           options.frozen = frozen;
+          options.size_at = params.size_function;
           options.keep_unused_points = true;  // remesh_assembly follows the points by their ids
           // (No caps snapped onto borders: another solid may have the same border.)
           project_and_clean(shell, options);
         });
   geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
   CleanupOptions options;
+  options.size_at = params.size_function;
   options.onto_border = [&](geometry::Index a, geometry::Index b, const geometry::Vec3& p) {
     return edges.onto({static_cast<int>(a), static_cast<int>(b)}, p);
   };

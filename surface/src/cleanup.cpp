@@ -36,8 +36,8 @@ double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) {  // at p
 class Cleaner {
  public:
   Cleaner(geometry::SurfaceMesh& mesh, const PatchProjection& onto_patch, const std::set<Index>& frozen,
-          const BorderProjection& onto_border)
-      : m_(mesh), onto_patch_(onto_patch), frozen_(frozen), onto_border_(onto_border) {
+          const BorderProjection& onto_border, const SizeFunction& size_at)
+      : m_(mesh), onto_patch_(onto_patch), frozen_(frozen), onto_border_(onto_border), size_at_(size_at) {
     rebuild();
   }
 
@@ -130,6 +130,9 @@ class Cleaner {
       const double target = it != patch_target.end() ? it->second : default_target;
       for (Index v : m_.triangles[t]) cap[v] = std::min(cap[v], target);
     }
+    if (size_at_)
+      for (Index v = 0; v < n; ++v)
+        if (!vertex_tris_[v].empty()) cap[v] = std::min(cap[v], size_at_(m_.points[v]));
     on_border_.assign(n, 0);
     for (Index v = 0; v < n; ++v) on_border_[v] = border_count[v] > 0;
     using Item = std::pair<double, Index>;
@@ -157,10 +160,20 @@ class Cleaner {
     }
   }
 
-  // Splits edges inside a patch that are longer than 4/3 of the size at their ends.
+  // The size wanted along edge (a, b): the mean of its ends', and with a size function no
+  // more than it asks at the edge's middle.
+  double wanted(Index a, Index b) const {
+    const double h = 0.5 * (size_[a] + size_[b]);
+    return size_at_ ? std::min(h, size_at_(0.5 * (m_.points[a] + m_.points[b]))) : h;
+  }
+
+  // Splits edges inside a patch that are longer than 4/3 of the size wanted along them;
+  // with a size function and `onto_border`, border edges too (their new point on the CAD
+  // edge).
   std::int64_t refine_pass() {
     std::int64_t splits = 0;
     const Index n = static_cast<Index>(m_.triangles.size());
+    const bool borders = size_at_ && onto_border_;
     for (Index t = 0; t < n; ++t) {
       const Triangle f = m_.triangles[t];
       int longest = -1;
@@ -168,15 +181,14 @@ class Cleaner {
       for (int k = 0; k < 3; ++k) {
         const Index a = f[k], b = f[(k + 1) % 3];
         const double l = geometry::distance(m_.points[a], m_.points[b]);
+        if (!(l > best && l > (4.0 / 3.0) * wanted(a, b))) continue;
         // Not a chord between two points of one patch border: its midpoint would lie on
         // their CAD edge (flat triangles once projected onto a straight one).
-        if (l > best && l > (4.0 / 3.0) * 0.5 * (size_[a] + size_[b]) && !is_border(a, b) &&
-            !(on_border_[a] && on_border_[b] && share_border(a, b))) {
-          best = l;
-          longest = k;
-        }
+        if (is_border(a, b) ? !borders : (on_border_[a] && on_border_[b] && share_border(a, b))) continue;
+        best = l;
+        longest = k;
       }
-      if (longest >= 0 && !is_frozen(t) && split_interior_edge(t, longest)) ++splits;
+      if (longest >= 0 && !is_frozen(t) && split_edge(t, longest)) ++splits;
     }
     return splits;
   }
@@ -235,6 +247,7 @@ class Cleaner {
   const PatchProjection& onto_patch_;
   const std::set<Index>& frozen_;
   const BorderProjection& onto_border_;
+  const SizeFunction& size_at_;
   bool is_frozen(Index t) const { return !frozen_.empty() && frozen_.count(m_.patch[t]) > 0; }
   std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris_;
   std::vector<double> size_;     // compute_sizes(), by point
@@ -378,15 +391,26 @@ class Cleaner {
     return common >= 2;
   }
 
-  // Splits edge k of t (inside one patch) at its midpoint, in both triangles along it.
-  bool split_interior_edge(Index t, int k) {
+  // Splits edge k of t at its midpoint, in both triangles along it: on their patch's
+  // surface inside a patch, on the CAD edge between the two patches on a border.
+  bool split_edge(Index t, int k) {
     const Triangle f = m_.triangles[t];
     const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
     const auto other = across(t, a, b);
     if (!other) return false;
     const auto [u, d] = *other;
+    if (is_frozen(u)) return false;
     const Index m = static_cast<Index>(m_.points.size());
-    const Vec3 at = onto_patch_(m_.patch[t], 0.5 * (m_.points[a] + m_.points[b]));
+    const Vec3 middle = 0.5 * (m_.points[a] + m_.points[b]);
+    const bool border = m_.patch[t] != m_.patch[u];
+    Vec3 at = middle;
+    if (border) {
+      const auto on_edge = onto_border_(m_.patch[t], m_.patch[u], middle);
+      if (!on_edge) return false;
+      at = *on_edge;
+    } else {
+      at = onto_patch_(m_.patch[t], middle);
+    }
     // On its surface, the midpoint must leave four proper triangles facing as before:
     // t = (a, b, c) becomes (a, m, c) and (m, b, c), u = (b, a, d) becomes (b, m, d), (m, a, d).
     constexpr double MIN_SPLIT_ANGLE = 1.0 * M_PI / 180.0;
@@ -400,9 +424,9 @@ class Cleaner {
       if (smallest < MIN_SPLIT_ANGLE || !facing(geometry::cross(p1 - p0, p2 - p0), n, 0.0)) return false;
     }
     m_.points.push_back(at);
-    size_.push_back(0.5 * (size_[a] + size_[b]));
-    on_border_.push_back(0);
-    cap_.push_back(cap_[a]);
+    size_.push_back(size_at_ ? std::min(0.5 * (size_[a] + size_[b]), size_at_(at)) : 0.5 * (size_[a] + size_[b]));
+    on_border_.push_back(border ? 1 : 0);
+    cap_.push_back(border ? std::min(cap_[a], cap_[b]) : cap_[a]);
     settled_.push_back(0);
     vertex_tris_.resize(m_.points.size());
     // t = (a, b, c); u holds b -> a, so u = (b, a, d) up to rotation.
@@ -519,9 +543,14 @@ class Cleaner {
       bool pinch = false;
       for (Index x : ring) pinch = pinch || (x != w && !thirds.count(x) && around_w.count(x));
       if (pinch) continue;
-      double after = M_PI;
+      // With a size function, no edge the refinement would split again.
       bool ok = true;
+      if (size_at_)
+        for (Index x : ring)
+          ok = ok && (x == w || !(geometry::distance(m_.points[w], m_.points[x]) > (4.0 / 3.0) * wanted(w, x)));
+      double after = M_PI;
       for (Index t : tris) {
+        if (!ok) break;
         if (t == gone[0] || t == gone[1]) continue;
         Triangle f = m_.triangles[t];
         for (Index& x : f)
@@ -730,14 +759,16 @@ CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<Inde
                                 double default_target, const PatchProjection& onto_patch,
                                 const CleanupOptions& options) {
   CleanupStats stats;
-  Cleaner cleaner(mesh, onto_patch, options.frozen, options.onto_border);
+  Cleaner cleaner(mesh, onto_patch, options.frozen, options.onto_border, options.size_at);
   for (int pass = 0; pass < 8; ++pass) {
     const std::int64_t flips = cleaner.chord_pass();
     stats.flips += flips;
     if (flips == 0) break;
   }
   cleaner.compute_sizes(patch_target, default_target, options.grading);
-  for (int pass = 0; pass < options.passes; ++pass) {
+  // (A size function may ask for several halvings first: more rounds.)
+  const int passes = options.size_at ? 2 * options.passes : options.passes;
+  for (int pass = 0; pass < passes; ++pass) {
     const std::int64_t refined = cleaner.refine_pass();
     stats.refinements += refined;
     const std::int64_t flips = cleaner.flip_pass();

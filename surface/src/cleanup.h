@@ -35,6 +35,7 @@ struct CleanupStats {
 using PatchProjection = std::function<geometry::Vec3(geometry::Index, const geometry::Vec3&)>;
 using BorderProjection =
     std::function<std::optional<geometry::Vec3>(geometry::Index, geometry::Index, const geometry::Vec3&)>;
+using SizeFunction = std::function<double(const geometry::Vec3&)>;
 struct CleanupOptions {
   double grading = 0.3;
   int passes = 8;
@@ -43,6 +44,10 @@ struct CleanupOptions {
   // meaning; by default they go and the others are renumbered in order.
   bool keep_unused_points = false;
   BorderProjection onto_border;
+  // A size function (optional): no edge longer than 4/3 of what it asks at the edge's
+  // middle or ends; border edges are split too when `onto_border` is given. Collapses then
+  // make no edge the refinement would split again.
+  SizeFunction size_at;
 };
 CleanupStats clean_up_triangles(geometry::SurfaceMesh& mesh, const std::map<geometry::Index, double>& patch_target,
                                 double default_target, const PatchProjection& onto_patch,

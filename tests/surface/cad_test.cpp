@@ -346,6 +346,48 @@ TEST(Cad, RemeshingIsDeterministic) {
   }
 }
 
+// A size function refines the remeshed surface locally, borders included: near a point on
+// the edge where the cylinder's side meets its top, the edges follow the size it asks,
+// and the surface stays closed, outward and well shaped.
+TEST(Cad, SizeFunctionRefinesLocally) {
+  surface::Primitive cylinder;
+  cylinder.kind = surface::Primitive::Kind::Cylinder;
+  cylinder.radius = 10.0;
+  cylinder.height = 20.0;
+  const surface::CadModel model = surface::make_primitive(cylinder);
+  const geometry::Vec3 focus{10.0, 0.0, 20.0};
+  const auto wanted = [&](const geometry::Vec3& p) { return std::min(3.0, 0.3 + 0.25 * geometry::distance(p, focus)); };
+  surface::TriangulationParams params;
+  params.remesh = true;
+  params.size = 3.0;
+  const geometry::SurfaceMesh plain = surface::triangulate(model, params);
+  params.size_function = wanted;
+  const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
+  const geometry::SurfaceCheck check = surface::check(mesh);
+  ASSERT_TRUE(check.ok()) << check.describe();
+  EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.005 * model.info().volume);
+  // Edges near the focus: no longer than 4/3 of the size asked (at their middle), up to
+  // the few a split would have spoilt; and many more of them than without the function.
+  std::size_t near = 0, near_plain = 0, long_edges = 0;
+  for (const auto* m : {&plain, &mesh})
+    for (const auto& f : m->triangles)
+      for (int k = 0; k < 3; ++k) {
+        const geometry::Vec3 a = m->points[f[k]], b = m->points[f[(k + 1) % 3]];
+        const geometry::Vec3 middle = 0.5 * (a + b);
+        if (geometry::distance(middle, focus) > 4.0) continue;
+        if (m == &plain) {
+          ++near_plain;
+          continue;
+        }
+        ++near;
+        long_edges += geometry::distance(a, b) > (4.0 / 3.0) * wanted(middle) * 1.05;
+      }
+  EXPECT_GT(near, 3 * near_plain);  // 616 and 140 measured
+  EXPECT_LE(long_edges, near / 100);  // none measured
+  const std::vector<double> angles = min_angles(mesh);
+  EXPECT_GE(*std::min_element(angles.begin(), angles.end()), 25.0);  // 31.3 measured
+}
+
 TEST(Cad, PrimitivesAreBuiltWithNamedFaces) {
   surface::Primitive box;
   box.size = {4, 2, 1};

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -93,6 +94,10 @@ struct TriangulationParams {
   // With remesh: target edge lengths for single CAD faces (by id), instead of `size`; the
   // curvature limit still applies. Ids that the model does not have are an error.
   std::map<int, double> face_sizes;
+  // With remesh: a size function, the edge length wanted at a point (model units), for
+  // local refinement (crack fronts); where it asks less than the rest, edges are split to
+  // it, CAD borders included (in an assembly, borders keep their points). Empty: none.
+  std::function<double(const geometry::Vec3&)> size_function;
 };
 
 // A closed, outward triangulation of all solids of `model`, patch = CAD face id, patch
