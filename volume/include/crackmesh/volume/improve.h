@@ -63,7 +63,8 @@ struct ImproveStats {
 // Improves `mesh` in place; its boundary triangles (mesh.boundary) and their points stay
 // exactly as they are, and every tet stays positively oriented. Regions are kept (an
 // operation never mixes tets of two regions). Points that end up unused are removed
-// (inserted points only; ids of points used by the boundary never change).
+// (inserted ones, and removed inner points numbered after every boundary point; ids of
+// points used by the boundary never change).
 void improve(geometry::TetMesh& mesh, const ImproveParams& params = {}, ImproveStats* stats = nullptr);
 
 // A tet left below a radius-ratio threshold, with the boundary triangle that limits it.
