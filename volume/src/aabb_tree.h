@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "crackmesh/geometry/vec3.h"
+#include "huge_pages.h"
 
 namespace crackmesh::volume::detail {
 
@@ -172,15 +173,15 @@ class AabbTree {
   void rebuild();
   std::int32_t build(std::int32_t* objects, std::int32_t count, std::int32_t parent);
 
-  std::vector<Node> nodes_;
+  BigVector<Node> nodes_;
   std::vector<std::int32_t> free_;
-  std::vector<std::int32_t> object_parent_;  // object id -> parent node (NONE at the root)
-  std::vector<char> present_;                // object id -> IN_TREE, RECENT_OBJECT or 0
-  std::vector<std::int32_t> recent_slot_;    // object id -> its slot in recent_ (while recent)
+  BigVector<std::int32_t> object_parent_;  // object id -> parent node (NONE at the root)
+  BigVector<char> present_;                // object id -> IN_TREE, RECENT_OBJECT or 0
+  BigVector<std::int32_t> recent_slot_;    // object id -> its slot in recent_ (while recent)
   std::vector<Recent> recent_;               // a ring: recent_next_ is the oldest slot
   std::size_t recent_next_ = 0;
   static constexpr char IN_TREE = 1, RECENT_OBJECT = 2;
-  std::vector<Aabb> object_box_;  // object id -> exact box (valid while present)
+  BigVector<Aabb> object_box_;  // object id -> exact box (valid while present)
   std::int32_t root_ = EMPTY;
   std::size_t objects_ = 0;
   std::size_t inserts_since_rebuild_ = 0;

@@ -15,7 +15,7 @@ namespace crackmesh::volume::detail {
 FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::CrackedSurface* cracks,
                          const SizeField& size, const MesherParams& params, MesherStats& stats)
     : size_(size), params_(params), stats_(stats), nb_input_points_(boundary.nb_points()) {
-  points_ = boundary.points;
+  points_.assign(boundary.points.begin(), boundary.points.end());
   if (cracks && cracks->has_cracks()) {
     has_cracks_ = true;
     const Index n = boundary.nb_points();
@@ -39,7 +39,7 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
         for (Index v : boundary.triangles[t])
           if (point_side_[v] == cracks->side[t]) crack_adjacency_[count[v]++] = boundary.triangles[t];
   }
-  const geometry::Box3 box = geometry::bounding_box(points_);
+  const geometry::Box3 box = geometry::bounding_box(boundary.points);
   const Vec3 e = box.extent();
   morton_origin_ = box.min;
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});

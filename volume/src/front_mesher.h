@@ -30,6 +30,7 @@
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/size_field.h"
 #include "face_table.h"
+#include "huge_pages.h"
 
 namespace crackmesh::volume::detail {
 
@@ -135,7 +136,7 @@ class FrontMesher {
   MesherStats& stats_;
   Index nb_input_points_;
 
-  std::vector<Vec3> points_;
+  BigVector<Vec3> points_;
 
   // Cracks (empty without): canonical ids and sides of the input points, and for each
   // crack point the input crack triangles on its side around it (CSR).
@@ -146,18 +147,18 @@ class FrontMesher {
   std::vector<Index> crack_adjacency_start_;
   std::vector<Triangle> crack_adjacency_;
 
-  std::vector<FrontFace> faces_;
+  BigVector<FrontFace> faces_;
   std::vector<Index> free_faces_;
   std::priority_queue<HeapEntry> heap_;
   Index nb_alive_faces_ = 0;
   Index nb_waiting_ = 0;  // live faces with the waiting flag
 
-  std::vector<Tet> tets_;
-  std::vector<std::array<Index, 4>> neighbours_;
-  std::vector<char> tet_alive_;
+  BigVector<Tet> tets_;
+  BigVector<std::array<Index, 4>> neighbours_;
+  BigVector<char> tet_alive_;
 
   AabbTree face_tree_;
-  std::vector<std::uint32_t> point_mark_;  // gather(): stamp of the last gather that saw the point
+  BigVector<std::uint32_t> point_mark_;  // gather(): stamp of the last gather that saw the point
   std::uint32_t gather_stamp_ = 0;
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
   Vec3 morton_origin_;

@@ -13,7 +13,7 @@ using geometry::Index;
 using geometry::Triangle;
 using geometry::Vec3;
 
-std::optional<Vec3> find_kernel_point(const std::vector<Vec3>& points, const std::vector<Triangle>& faces) {
+std::optional<Vec3> find_kernel_point(std::span<const Vec3> points, const std::vector<Triangle>& faces) {
   struct Plane {
     Vec3 n;
     double d;

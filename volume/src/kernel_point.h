@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "crackmesh/geometry/mesh.h"
@@ -12,7 +13,7 @@ namespace crackmesh::volume::detail {
 // `faces` (wound toward the inside), or nothing. Searched from the vertex centroid by
 // steps toward the currently worst face (maximising the smallest distance to the faces'
 // planes); the answer is then checked exactly.
-std::optional<geometry::Vec3> find_kernel_point(const std::vector<geometry::Vec3>& points,
+std::optional<geometry::Vec3> find_kernel_point(std::span<const geometry::Vec3> points,
                                                 const std::vector<geometry::Triangle>& faces);
 
 }  // namespace crackmesh::volume::detail

@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "crackmesh/geometry/error.h"
+#include "huge_pages.h"
 
 namespace crackmesh::volume {
 
 using geometry::Vec3;
+using detail::BigVector;
 
 namespace {
 constexpr int DEPTH = 30;
@@ -32,12 +34,12 @@ struct Located {
 }  // namespace
 
 struct SizeField::Impl {
-  std::vector<Cell> cells;
-  std::vector<std::int32_t> parent;  // per cell; -1 for the root
+  BigVector<Cell> cells;
+  BigVector<std::int32_t> parent;  // per cell; -1 for the root
   Vec3 origin;
   double root_edge = 1.0;
   double scale = 1.0;            // target size = scale x leaf edge, for leaves no triangle refined
-  std::vector<float> leaf_size;  // per cell: the target size of a leaf (model units)
+  BigVector<float> leaf_size;  // per cell: the target size of a leaf (model units)
   SizeFieldParams params;
   std::size_t leaves = 1;
   int max_level = 0;
@@ -92,7 +94,7 @@ struct SizeField::Impl {
   }
 
   // Children of a split cell with their corners.
-  static void push_children(const std::vector<Cell>& cells, const Located& at, std::vector<Located>& out) {
+  static void push_children(const BigVector<Cell>& cells, const Located& at, BigVector<Located>& out) {
     const std::int64_t half = std::int64_t{1} << (DEPTH - cells[at.cell].level - 1);
     for (int k = 0; k < 8; ++k)
       out.push_back({cells[at.cell].child + k, at.ix + ((k & 1) ? half : 0), at.iy + ((k & 2) ? half : 0),
@@ -100,8 +102,8 @@ struct SizeField::Impl {
   }
 
   // All leaves with their corners.
-  std::vector<Located> all_leaves() const {
-    std::vector<Located> out, stack{{0, 0, 0, 0}};
+  BigVector<Located> all_leaves() const {
+    BigVector<Located> out, stack{{0, 0, 0, 0}};
     while (!stack.empty()) {
       const Located at = stack.back();
       stack.pop_back();
@@ -118,7 +120,7 @@ struct SizeField::Impl {
   // (descend_near), not from the root; when it is split, its leaves that touch the shared
   // face are the neighbours.
   template <class Visit>
-  void for_each_face_neighbour(const Located& at, std::vector<Located>& finer, Visit&& visit) const {
+  void for_each_face_neighbour(const Located& at, BigVector<Located>& finer, Visit&& visit) const {
     const int level = cells[at.cell].level;
     const std::int64_t s = std::int64_t{1} << (DEPTH - level);
     const std::int64_t corner[3] = {at.ix, at.iy, at.iz};
@@ -153,10 +155,10 @@ struct SizeField::Impl {
   // so each parent of a level-L leaf splits the cells across its six faces down to L - 1.
   // The cells this creates are coarser than L, so the sweep reaches them.
   void balance() {
-    std::vector<std::vector<Located>> by_level(DEPTH + 1);
+    std::vector<BigVector<Located>> by_level(DEPTH + 1);
     for (const Located& at : all_leaves()) by_level[cells[at.cell].level].push_back(at);
-    std::vector<Located> children;
-    std::vector<char> done(cells.size(), 0);  // parents already treated
+    BigVector<Located> children;
+    BigVector<char> done(cells.size(), 0);  // parents already treated
     for (int level = max_level; level >= 2; --level) {
       const std::int64_t s = std::int64_t{1} << (DEPTH - level + 1);  // the parents' edge
       const std::int64_t h = s / 2;
@@ -186,36 +188,36 @@ struct SizeField::Impl {
   }
   // Sizes per leaf from the (leaf, mean edge) of every boundary triangle: see the constructor.
   void grade(const std::vector<std::pair<std::int32_t, double>>& leaf_of_face) {
-    const std::vector<Located> leaves = all_leaves();
+    const BigVector<Located> leaves = all_leaves();
     double cap = 0.0;
     for (const auto& entry : leaf_of_face) cap = std::max(cap, entry.second);
-    std::vector<double> size(cells.size(), HUGE_VAL);
+    BigVector<double> size(cells.size(), HUGE_VAL);
     struct Mean {
       double sum = 0.0;
       int count = 0;
     };
-    std::vector<Mean> mean(cells.size());
+    BigVector<Mean> mean(cells.size());
     for (const auto& [cell, edge] : leaf_of_face) {
       mean[cell].sum += edge;
       mean[cell].count += 1;
     }
     // The search enumerates a leaf's face neighbours when it settles it (each once).
-    std::vector<Located> located(cells.size());
+    BigVector<Located> located(cells.size());
     for (const Located& at : leaves) located[at.cell] = at;
     using Entry = std::pair<double, std::int32_t>;  // (size, cell)
-    std::vector<Entry> seeds;
+    BigVector<Entry> seeds;
     for (const Located& at : leaves)
       if (mean[at.cell].count > 0) {
         size[at.cell] = std::min(cap, mean[at.cell].sum / mean[at.cell].count);
         seeds.push_back({size[at.cell], at.cell});
       }
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue(std::greater<Entry>(), std::move(seeds));
+    std::priority_queue<Entry, BigVector<Entry>, std::greater<Entry>> queue(std::greater<Entry>(), std::move(seeds));
     const double unit = root_edge / static_cast<double>(SPAN);
     auto cell_centre = [&](const Located& at) {
       const double half = 0.5 * edge(cells[at.cell].level);
       return origin + unit * Vec3{double(at.ix), double(at.iy), double(at.iz)} + Vec3{half, half, half};
     };
-    std::vector<Located> finer;
+    BigVector<Located> finer;
     while (!queue.empty()) {
       const auto [h, c] = queue.top();
       queue.pop();
@@ -293,10 +295,10 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   // as they are: those reached from the root's faces without crossing a leaf that meets a
   // boundary triangle's box (such leaves wall the surface in: every leaf the surface passes
   // through meets the box of a triangle through it).
-  std::vector<char> outside(m.cells.size(), 0);
+  BigVector<char> outside(m.cells.size(), 0);
   {
-    std::vector<char> wall(m.cells.size(), 0);
-    std::vector<Located> stack;
+    BigVector<char> wall(m.cells.size(), 0);
+    BigVector<Located> stack;
     for (const auto& t : boundary.triangles) {
       geometry::Box3 tb;
       for (auto v : t) tb.extend(P[v]);
@@ -319,7 +321,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
       }
     }
     // A flood from the root's faces through the face neighbours of the leaves it reaches.
-    std::vector<Located> front, finer;
+    BigVector<Located> front, finer;
     for (const Located& at : m.all_leaves()) {
       const std::int64_t size = std::int64_t{1} << (DEPTH - m.cells[at.cell].level);
       const bool on_root = at.ix == 0 || at.iy == 0 || at.iz == 0 || at.ix + size == SPAN || at.iy + size == SPAN ||
@@ -346,7 +348,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
     return lo.x <= box.max.x && lo.y <= box.max.y && lo.z <= box.max.z && lo.x + s >= box.min.x &&
            lo.y + s >= box.min.y && lo.z + s >= box.min.z;
   };
-  for (std::vector<Located> work = m.all_leaves(); !work.empty();) {
+  for (BigVector<Located> work = m.all_leaves(); !work.empty();) {
     const Located at = work.back();
     work.pop_back();
     if (m.edge(m.cells[at.cell].level) > largest_boundary_edge * (1 + 1e-12) &&
