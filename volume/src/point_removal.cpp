@@ -76,17 +76,18 @@ bool Improver::remove_point(Index v) {
   double best = old_worst + 1e-9;
   for (Index w : ring) {
     double worst = HUGE_VAL;
-    bool ok = true;
+    bool ok = true, any = false;
     for (Index t : ball) {
       Tet k = mesh_.tets[t];
       if (std::find(k.begin(), k.end(), w) != k.end()) continue;  // goes
       std::replace(k.begin(), k.end(), v, w);
+      any = true;
       if (!positive(k) || !((worst = std::min(worst, quality(k))) > best)) {
         ok = false;
         break;
       }
     }
-    if (!ok || !(worst > best)) continue;
+    if (!ok || !any || !(worst > best)) continue;
     // The link condition (the mesh stays a manifold): what the links of v and w share is
     // the link of the edge (v, w). Points: each point next to both forms a triangle with
     // them, so it is in a tet of the edge; edges: each edge opposite both is opposite the
