@@ -348,7 +348,7 @@ TEST(Cad, RemeshingIsDeterministic) {
 
 // A size function refines the remeshed surface locally, borders included: near a point on
 // the edge where the cylinder's side meets its top, the edges follow the size it asks,
-// and the surface stays closed, outward and well shaped.
+// and the surface stays closed, outward and well shaped, and fills with valid tets.
 TEST(Cad, SizeFunctionRefinesLocally) {
   surface::Primitive cylinder;
   cylinder.kind = surface::Primitive::Kind::Cylinder;
@@ -386,6 +386,10 @@ TEST(Cad, SizeFunctionRefinesLocally) {
   EXPECT_LE(long_edges, near / 100);  // none measured
   const std::vector<double> angles = min_angles(mesh);
   EXPECT_GE(*std::min_element(angles.begin(), angles.end()), 25.0);  // 31.3 measured
+  // And it fills: the volume mesh keeps the refined boundary.
+  const geometry::TetMesh tets = volume::generate(mesh);
+  const auto report = volume::validate(tets, mesh);
+  EXPECT_TRUE(report.ok()) << report.describe();
 }
 
 TEST(Cad, PrimitivesAreBuiltWithNamedFaces) {
