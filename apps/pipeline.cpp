@@ -242,6 +242,16 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     }
     const surface::CadInfo& info = cad->info();
     sum.cad_faces = info.faces;
+    // Lengths are in the model's units: a scenario that names others would be off by their
+    // ratio. Without `units`, the model's are reported.
+    if (!s.model.primitive && info.units.find(' ') == std::string::npos) {
+      if (!s.units_where)
+        sum.units = info.units;
+      else if (s.units != info.units)
+        throw Error(ErrorCode::InvalidArgument, s.units_where->at() + ": " + s.units + ", but " + sum.model +
+                                                    " is in " + info.units +
+                                                    " (the scenario's lengths are in the model's units)");
+    }
     return fmt("%s: %d solids, %d faces, %d edges, volume %.6g", sum.model.c_str(), info.solids, info.faces, info.edges,
                info.volume);
   });

@@ -592,7 +592,10 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   Checker c(label, file.parent_path(), overridden);
   c.keys(root, "", {"model", "units", "mesh", "cracks", "analysis", "outputs", "report"}, {"model", "mesh", "outputs"});
   if (root["model"]) read_model(c, root["model"], s.model);
-  if (root["units"]) s.units = c.text(root["units"], "units");
+  if (root["units"]) {
+    s.units = c.text(root["units"], "units");
+    s.units_where = c.where(root["units"], "units");
+  }
   if (root["mesh"]) read_mesh(c, root["mesh"], s.mesh);
   if (const YAML::Node k = root["cracks"]; k && !k.IsNull()) read_cracks(c, k, s);
   if (const YAML::Node a = root["analysis"]; a && !a.IsNull()) {

@@ -69,6 +69,7 @@ struct Scenario {
   std::filesystem::path file;
   ModelSpec model;
   std::string units = "mm";
+  std::optional<Where> units_where;  // where `units` was given (else the model's, or mm)
   MeshSpec mesh;
   std::vector<cracks::CrackSpec> cracks;
   std::vector<Where> crack_where;  // one per crack

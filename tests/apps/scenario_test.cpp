@@ -402,6 +402,23 @@ app::RunSummary run_yaml(const test::TempDir& dir, const std::string& yaml) {
   return app::run_scenario(load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
 }
 
+// Lengths are in the model's units: without `units` the run reports the model's (a STEP
+// file in metres), and a scenario that names other units is refused at that field.
+TEST(Pipeline, ScenarioUnitsFollowTheModel) {
+  test::TempDir dir;
+  ASSERT_EQ(std::system((std::string(CRACKMESH_MAKE_CAD_SAMPLES) + " --units " + dir.path().string() + " > /dev/null").c_str()), 0);
+  const std::string body = "model: box_m.step\nmesh: {size: 5}\noutputs: [out/b.msh]\n";
+  EXPECT_EQ(run_yaml(dir, body).units, "m");
+  EXPECT_EQ(run_yaml(dir, "units: m\n" + body).units, "m");
+  try {
+    run_yaml(dir, "units: mm\n" + body);
+    ADD_FAILURE() << "units: mm accepted for a model in metres";
+  } catch (const geometry::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml:1:8: units: mm, but "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("box_m.step is in m"), std::string::npos) << e.what();
+  }
+}
+
 // An assembly (samples/scenarios/joint_penny.yaml: four solids in contact, a penny crack
 // in the plate): one region per solid in the file, the solids joined node for node where
 // they touch. A surface-breaking crack whose plane meets an edge that two solids share is
