@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdlib>
+#include <memory>
 #include <new>
 #include <vector>
 
@@ -26,7 +27,7 @@ struct HugePageAllocator {
 
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
-    if (bytes < LARGE) return static_cast<T*>(::operator new(bytes));
+    if (bytes < LARGE) return std::allocator<T>().allocate(n);  // (over-aligned types too)
     const std::size_t rounded = (bytes + PAGE - 1) / PAGE * PAGE;
     void* p = std::aligned_alloc(PAGE, rounded);
     if (!p) throw std::bad_alloc();
@@ -37,7 +38,7 @@ struct HugePageAllocator {
   }
   void deallocate(T* p, std::size_t n) {
     if (n * sizeof(T) < LARGE)
-      ::operator delete(p);
+      std::allocator<T>().deallocate(p, n);
     else
       std::free(p);
   }
