@@ -377,6 +377,15 @@ class Cleaner {
     return true;
   }
 
+  // The points joined to v by an edge.
+  std::set<Index> ring_of(Index v) const {
+    std::set<Index> ring;
+    for (Index t : vertex_tris_[v])
+      for (Index w : m_.triangles[t])
+        if (w != v) ring.insert(w);
+    return ring;
+  }
+
   std::set<Index> patches_of(Index v) const {
     std::set<Index> p;
     for (Index t : vertex_tris_[v]) p.insert(m_.patch[t]);
@@ -502,10 +511,7 @@ class Cleaner {
       before = std::min(before, min_angle(m_.triangles[t]));
     }
     if (is_frozen(tris[0]) || !(before < BAD)) return false;
-    std::set<Index> ring;
-    for (Index t : tris)
-      for (Index w : m_.triangles[t])
-        if (w != v) ring.insert(w);
+    const std::set<Index> ring = ring_of(v);
     const Index w = best_collapse(v, std::vector<Index>(ring.begin(), ring.end()), before);
     if (w == NO_INDEX) return false;
     collapse(v, w, dead);
@@ -519,10 +525,7 @@ class Cleaner {
   // triangle left stays flat with its old self.
   Index best_collapse(Index v, const std::vector<Index>& targets, double before) const {
     const std::vector<Index>& tris = vertex_tris_[v];
-    std::set<Index> ring;
-    for (Index t : tris)
-      for (Index w : m_.triangles[t])
-        if (w != v) ring.insert(w);
+    const std::set<Index> ring = ring_of(v);
     Index best_w = NO_INDEX;
     double best = before + 1e-3;
     for (Index w : targets) {
