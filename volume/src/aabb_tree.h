@@ -2,10 +2,15 @@
 //
 // Objects (front faces or front points, by dense id) are inserted and removed as the
 // front moves; a box query reports every object whose box touches the query box
-// (inclusive bounds, so touching counts). Insertion picks the sibling that least
-// increases the surface area, and the tree is kept balanced with AVL rotations, so each
-// operation costs O(log n) whatever the size distribution of the objects (a uniform grid
-// would not cope with the 100:1 gradings of crack meshes).
+// (inclusive bounds, so touching counts). The hierarchy is an R-tree of fan-out four: a
+// node keeps its four entries' boxes side by side, coordinate by coordinate, so that a
+// query tests all four against its box in one vector compare and follows only the hits.
+// (A binary tree reports the same objects through about two and a half times as many
+// nodes, with a hard-to-predict branch at each child.) Insertion descends toward the
+// entry whose box grows least, and a node that overflows splits in two, up to the root,
+// so every leaf stays at the same depth: each operation costs O(log n) whatever the size
+// distribution of the objects (a uniform grid would not cope with the 100:1 gradings of
+// crack meshes).
 //
 // Most front faces live briefly: a tet's new faces are often closed by the next few tets.
 // So a new object first waits in a small ring of recent objects, scanned linearly by
@@ -13,9 +18,10 @@
 // an object removed while recent never touches the tree.
 //
 // Incremental insertion slowly degrades the hierarchy while the front sweeps through
-// space, and scatters nodes in memory; so once twice as many objects have been inserted as the
-// tree holds, it is rebuilt top-down (median splits) with its nodes laid out in
-// depth-first order, which keeps a query's nodes close together in memory.
+// space (removals leave nodes part-empty, and boxes that only grew), and scatters nodes in
+// memory; so once twice as many objects have been inserted as the tree holds, it is
+// rebuilt top-down (median splits into full nodes) with its nodes laid out in depth-first
+// order, which keeps a query's nodes close together in memory.
 #pragma once
 
 #include <algorithm>
@@ -25,6 +31,10 @@
 #include <span>
 #include <type_traits>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "crackmesh/geometry/vec3.h"
 #include "huge_pages.h"
@@ -89,6 +99,7 @@ struct BoxF {
 
 class AabbTree {
  public:
+  AabbTree() { clear_recent(); }
   // Inserts object `id` (>= 0, not in the tree) with box `box`.
   void insert(std::int32_t id, const Aabb& box);
   // Removes object `id` (in the tree).
@@ -99,39 +110,35 @@ class AabbTree {
   std::size_t size() const { return objects_; }
 
   // Calls visit(id) or visit(id, box) for every object whose box overlaps `box`, until
-  // visit returns false; the box passed is the object's, rounded outward to single precision. `visit` may not modify
-  // the tree. Returns false when stopped. (Pruning is conservative in single precision: an object whose box only nearly
-  // touches may be reported too.)
+  // visit returns false; the box passed is the object's, rounded outward to single
+  // precision. `visit` may not modify the tree. Returns false when stopped. (Pruning is
+  // conservative in single precision: an object whose box only nearly touches may be
+  // reported too.)
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
     const BoxF q = BoxF::outward(box);
-    auto report = [&](std::int32_t ref, const BoxF& fbox) {
-      const std::int32_t id = ~ref;
+    auto report = [&](std::int32_t id, const BoxF& fbox) {
       if constexpr (std::is_invocable_v<Visit, std::int32_t, const BoxF&>)
         return visit(id, fbox);
       else
         return visit(id);
     };
-    for (const Recent& r : recent_)
-      if (r.id >= 0 && r.box.overlaps(q) && !report(~r.id, r.box)) return false;
-    if (root_ == EMPTY) return true;
-    if (root_ < 0) {
-      const BoxF b = BoxF::outward(object_box_[~root_]);
-      return !b.overlaps(q) || report(root_, b);
-    }
-    std::int32_t stack[128];
+    if (!query_recent(q, report)) return false;
+    if (root_ == NONE) return true;
+    std::int32_t stack[STACK];
     int top = 0;
     stack[top++] = root_;
     while (top > 0) {
       const Node& node = nodes_[stack[--top]];
-      for (int k = 1; k >= 0; --k) {
-        if (!node.box[k].overlaps(q)) continue;
+      for (unsigned m = hits(node, q); m != 0; m &= m - 1) {
+        const int k = __builtin_ctz(m);
         const std::int32_t c = node.child[k];
-        if (c >= 0) {
+        if (node.leaf) {
+          if (!report(c, node.box(k))) return false;
+        } else {
           __builtin_prefetch(&nodes_[c]);
+          __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[c]) + 64);
           stack[top++] = c;
-        } else if (!report(c, node.box[k])) {
-          return false;
         }
       }
     }
@@ -139,51 +146,129 @@ class AabbTree {
   }
 
  private:
-  // A reference to a subtree: a node index (>= 0), an object ~id (< 0), or EMPTY.
-  static constexpr std::int32_t EMPTY = INT32_MIN;
-  static constexpr std::int32_t NONE = -1;  // no parent node
+  static constexpr int WIDTH = 4;
+  static constexpr std::int32_t NONE = -1;  // no node (no parent, no root)
+  // A query stacks at most WIDTH - 1 entries a level. A rebuilt tree of int32 ids has
+  // at most 16 levels, and the inserts before the next rebuild (at most 2^32) add at most
+  // 32 more: a level is added only when the root splits, and a split leaves two entries
+  // or more in each half.
+  static constexpr int STACK = 48 * (WIDTH - 1) + 2;
 
-  // An internal node holds its children's boxes, so a query decides which children to
-  // enter without reading them, and objects are reported from their parent: one cache
-  // line a node.
+  // Entries 0..count-1 are used: node ids for an inner node, object ids for a leaf. An
+  // unused entry has an empty box (lo +inf, hi -inf), which overlaps nothing.
   struct alignas(64) Node {
-    BoxF box[2];
-    std::int32_t child[2] = {EMPTY, EMPTY};
-    std::int32_t parent = NONE;
-    std::int32_t height = 1;  // objects have height 0
+    float lo[3][WIDTH];
+    float hi[3][WIDTH];
+    std::int32_t child[WIDTH];
+    std::int32_t parent;
+    std::int8_t slot;   // this node's entry in its parent
+    std::int8_t count;
+    bool leaf;
+
+    BoxF box(int k) const { return {{lo[0][k], lo[1][k], lo[2][k]}, {hi[0][k], hi[1][k], hi[2][k]}}; }
+    void set_box(int k, const BoxF& b) {
+      for (int a = 0; a < 3; ++a) {
+        lo[a][k] = b.lo[a];
+        hi[a][k] = b.hi[a];
+      }
+    }
+    BoxF bounds() const {
+      BoxF b = box(0);
+      for (int k = 1; k < count; ++k) b = BoxF::merge(b, box(k));
+      return b;
+    }
   };
+
+  // Bit k set when entry k's box overlaps q.
+  static unsigned hits(const Node& n, const BoxF& q) {
+#if defined(__SSE2__)
+    __m128 in = _mm_and_ps(_mm_cmple_ps(_mm_load_ps(n.lo[0]), _mm_set1_ps(q.hi[0])),
+                           _mm_cmpge_ps(_mm_load_ps(n.hi[0]), _mm_set1_ps(q.lo[0])));
+    for (int a = 1; a < 3; ++a)
+      in = _mm_and_ps(in, _mm_and_ps(_mm_cmple_ps(_mm_load_ps(n.lo[a]), _mm_set1_ps(q.hi[a])),
+                                     _mm_cmpge_ps(_mm_load_ps(n.hi[a]), _mm_set1_ps(q.lo[a]))));
+    return static_cast<unsigned>(_mm_movemask_ps(in));
+#else
+    unsigned m = 0;
+    for (int k = 0; k < WIDTH; ++k) m |= unsigned(n.box(k).overlaps(q)) << k;
+    return m;
+#endif
+  }
 
   static constexpr std::size_t RECENT = 64;
-  struct Recent {
-    std::int32_t id;  // -1: removed
-    BoxF box;
+  // The ring of recent objects, by coordinate (four boxes to a vector compare). A free
+  // slot holds id -1 and an empty box.
+  struct alignas(64) Ring {
+    float lo[3][RECENT];
+    float hi[3][RECENT];
+    std::int32_t id[RECENT];
+    BoxF box(std::size_t k) const { return {{lo[0][k], lo[1][k], lo[2][k]}, {hi[0][k], hi[1][k], hi[2][k]}}; }
+    void set(std::size_t k, std::int32_t object, const BoxF& b) {
+      id[k] = object;
+      for (int a = 0; a < 3; ++a) {
+        lo[a][k] = b.lo[a];
+        hi[a][k] = b.hi[a];
+      }
+    }
   };
+  template <class Report>
+  bool query_recent(const BoxF& q, Report& report) const {
+#if defined(__SSE2__)
+    const __m128 qlo[3] = {_mm_set1_ps(q.lo[0]), _mm_set1_ps(q.lo[1]), _mm_set1_ps(q.lo[2])};
+    const __m128 qhi[3] = {_mm_set1_ps(q.hi[0]), _mm_set1_ps(q.hi[1]), _mm_set1_ps(q.hi[2])};
+    for (std::size_t i = 0; i < RECENT; i += 4) {
+      __m128 in = _mm_and_ps(_mm_cmple_ps(_mm_load_ps(&ring_.lo[0][i]), qhi[0]),
+                             _mm_cmpge_ps(_mm_load_ps(&ring_.hi[0][i]), qlo[0]));
+      for (int a = 1; a < 3; ++a)
+        in = _mm_and_ps(in, _mm_and_ps(_mm_cmple_ps(_mm_load_ps(&ring_.lo[a][i]), qhi[a]),
+                                       _mm_cmpge_ps(_mm_load_ps(&ring_.hi[a][i]), qlo[a])));
+      for (unsigned m = static_cast<unsigned>(_mm_movemask_ps(in)); m != 0; m &= m - 1) {
+        const std::size_t k = i + static_cast<std::size_t>(__builtin_ctz(m));
+        if (!report(ring_.id[k], ring_.box(k))) return false;
+      }
+    }
+#else
+    for (std::size_t k = 0; k < RECENT; ++k) {
+      const BoxF b = ring_.box(k);
+      if (b.overlaps(q) && !report(ring_.id[k], b)) return false;
+    }
+#endif
+    return true;
+  }
 
+  void clear_recent();
   void insert_in_tree(std::int32_t id);
   void remove_from_tree(std::int32_t id);
-  std::int32_t allocate();
-  BoxF box_of(std::int32_t ref) const;
-  std::int32_t height_of(std::int32_t ref) const { return ref < 0 ? 0 : nodes_[ref].height; }
-  std::int32_t parent_of(std::int32_t ref) const { return ref < 0 ? object_parent_[~ref] : nodes_[ref].parent; }
-  void set_parent(std::int32_t ref, std::int32_t parent);
-  // In `parent` (or at the root when NONE), the child `old_ref` becomes `ref` with box `box`.
-  void replace_child(std::int32_t parent, std::int32_t old_ref, std::int32_t ref, const BoxF& box);
-  std::int32_t balance(std::int32_t a);
+  std::int32_t allocate(bool leaf);
+  // Puts entry `ref` (a node, or an object in a leaf) with box `box` into node n, which
+  // has room, and records where it went.
+  void put(std::int32_t n, std::int32_t ref, const BoxF& box);
+  // Adds an entry to node n, splitting n (and its ancestors) when it is full; the boxes
+  // above are refreshed.
+  void add_entry(std::int32_t n, std::int32_t ref, BoxF box);
+  // Takes entry k out of node n (the last entry moves into its place).
+  void take(std::int32_t n, int k);
+  // From node n up: the box each parent keeps for its child, while it changes.
   void refit_upward(std::int32_t n);
   void rebuild();
-  std::int32_t build(std::int32_t* objects, std::int32_t count, std::int32_t parent);
+  // Builds a subtree of `count` objects with leaves `height` levels down (1: a leaf),
+  // its nodes appended in depth-first order; returns its root.
+  std::int32_t build(std::int32_t* objects, std::int32_t count, int height, std::int32_t parent, int slot);
 
   BigVector<Node> nodes_;
   std::vector<std::int32_t> free_;
-  BigVector<std::int32_t> object_parent_;  // object id -> parent node (NONE at the root)
-  BigVector<char> present_;                // object id -> IN_TREE, RECENT_OBJECT or 0
-  BigVector<std::int32_t> recent_slot_;    // object id -> its slot in recent_ (while recent)
-  std::vector<Recent> recent_;               // a ring: recent_next_ is the oldest slot
+  BigVector<std::int32_t> object_node_;  // object id -> its leaf (while in the tree)
+  BigVector<std::int8_t> object_slot_;   // object id -> its entry there
+  BigVector<char> present_;              // object id -> IN_TREE, RECENT_OBJECT or 0
+  BigVector<std::int32_t> recent_slot_;  // object id -> its slot in ring_ (while recent)
+  Ring ring_;                            // recent_next_ is the oldest slot once all are used
+  std::size_t recent_used_ = 0;          // slots used so far (they fill in order)
   std::size_t recent_next_ = 0;
   static constexpr char IN_TREE = 1, RECENT_OBJECT = 2;
   BigVector<Aabb> object_box_;  // object id -> exact box (valid while present)
-  std::int32_t root_ = EMPTY;
+  std::int32_t root_ = NONE;
   std::size_t objects_ = 0;
+  std::size_t in_tree_ = 0;
   std::size_t inserts_since_rebuild_ = 0;
 };
 
