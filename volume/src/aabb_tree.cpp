@@ -16,6 +16,47 @@ bool same(const BoxF& a, const BoxF& b) {
 
 }  // namespace
 
+std::size_t AabbTree::collect(const Aabb& box, std::vector<std::int32_t>& ids, std::vector<Boxes4>& boxes) const {
+  const BoxF q = BoxF::outward(box);
+  std::size_t n = 0;
+  // Writes the four lanes of `from` at n, n + 1, ...; only the overlapping ones advance n.
+  auto emit = [&](const Boxes4& from, const std::int32_t* id, unsigned m) {
+    if (n + 4 > ids.size()) {
+      ids.resize(2 * n + 64);
+      boxes.resize(ids.size() / 4 + 1);
+    }
+    for (int j = 0; j < 4; ++j) {
+      ids[n] = id[j];
+      boxes[n / 4].copy(static_cast<int>(n % 4), from, j);
+      n += (m >> j) & 1;
+    }
+  };
+  for (std::size_t i = 0; i < RECENT / 4; ++i) {
+    const unsigned m = ring_.boxes[i].overlapping(q);
+    if (m != 0) emit(ring_.boxes[i], &ring_.id[4 * i], m);
+  }
+  if (root_ != NONE) {
+    std::int32_t stack[STACK + WIDTH];
+    int top = 0;
+    stack[top++] = root_;
+    while (top > 0) {
+      const Node& node = nodes_[stack[--top]];
+      const unsigned m = node.boxes.overlapping(q);
+      if (node.leaf) {
+        if (m != 0) emit(node.boxes, node.child, m);
+        continue;
+      }
+      for (int j = 0; j < WIDTH; ++j) {
+        stack[top] = node.child[j];
+        top += (m >> j) & 1;
+      }
+    }
+  }
+  if (n % 4 != 0)
+    for (std::size_t k = n; k % 4 != 0; ++k) boxes[k / 4].clear(static_cast<int>(k % 4));
+  return n;
+}
+
 void AabbTree::clear_recent() {
   for (std::size_t k = 0; k < RECENT; ++k) ring_.set(k, -1, EMPTY_BOX);
   recent_used_ = 0;

@@ -25,9 +25,11 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -73,11 +75,17 @@ struct BoxF {
     BoxF f;
     for (int k = 0; k < 3; ++k) {
       f.lo[k] = static_cast<float>(b.lo[k]);
-      if (static_cast<double>(f.lo[k]) > b.lo[k]) f.lo[k] = std::nextafter(f.lo[k], -HUGE_VALF);
+      if (static_cast<double>(f.lo[k]) > b.lo[k]) f.lo[k] = next_down(f.lo[k]);
       f.hi[k] = static_cast<float>(b.hi[k]);
-      if (static_cast<double>(f.hi[k]) < b.hi[k]) f.hi[k] = std::nextafter(f.hi[k], HUGE_VALF);
+      if (static_cast<double>(f.hi[k]) < b.hi[k]) f.hi[k] = -next_down(-f.hi[k]);
     }
     return f;
+  }
+  // std::nextafter(x, -inf) for a finite x, inline: the float just below x.
+  static float next_down(float x) {
+    if (x == 0.0f) return -std::numeric_limits<float>::denorm_min();
+    const auto u = std::bit_cast<std::uint32_t>(x);
+    return std::bit_cast<float>(x > 0.0f ? u - 1 : u + 1);
   }
   static BoxF merge(const BoxF& a, const BoxF& b) {
     BoxF f;
@@ -97,6 +105,45 @@ struct BoxF {
   }
 };
 
+// Four boxes side by side, coordinate by coordinate, so that one vector compare tests
+// them all against a query box. An unused lane holds the empty box (lo +inf, hi -inf),
+// which overlaps nothing.
+struct alignas(16) Boxes4 {
+  float lo[3][4];
+  float hi[3][4];
+
+  BoxF get(int k) const { return {{lo[0][k], lo[1][k], lo[2][k]}, {hi[0][k], hi[1][k], hi[2][k]}}; }
+  void set(int k, const BoxF& b) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a][k] = b.lo[a];
+      hi[a][k] = b.hi[a];
+    }
+  }
+  void clear(int k) { set(k, {{HUGE_VALF, HUGE_VALF, HUGE_VALF}, {-HUGE_VALF, -HUGE_VALF, -HUGE_VALF}}); }
+  // Lane k takes lane j of `from`.
+  void copy(int k, const Boxes4& from, int j) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a][k] = from.lo[a][j];
+      hi[a][k] = from.hi[a][j];
+    }
+  }
+  // Bit k set when box k overlaps q (inclusive bounds).
+  unsigned overlapping(const BoxF& q) const {
+#if defined(__SSE2__)
+    __m128 in = _mm_and_ps(_mm_cmple_ps(_mm_load_ps(lo[0]), _mm_set1_ps(q.hi[0])),
+                           _mm_cmpge_ps(_mm_load_ps(hi[0]), _mm_set1_ps(q.lo[0])));
+    for (int a = 1; a < 3; ++a)
+      in = _mm_and_ps(in, _mm_and_ps(_mm_cmple_ps(_mm_load_ps(lo[a]), _mm_set1_ps(q.hi[a])),
+                                     _mm_cmpge_ps(_mm_load_ps(hi[a]), _mm_set1_ps(q.lo[a]))));
+    return static_cast<unsigned>(_mm_movemask_ps(in));
+#else
+    unsigned m = 0;
+    for (int k = 0; k < 4; ++k) m |= unsigned(get(k).overlaps(q)) << k;
+    return m;
+#endif
+  }
+};
+
 class AabbTree {
  public:
   AabbTree() { clear_recent(); }
@@ -109,17 +156,23 @@ class AabbTree {
   void assign(std::span<const Aabb> boxes);
   std::size_t size() const { return objects_; }
 
-  // Calls visit(id) or visit(id, box) for every object whose box overlaps `box`, until
-  // visit returns false; the box passed is the object's, rounded outward to single
+  // The objects whose boxes overlap `box`, as query() finds them, written out without a
+  // branch per object: object k is ids[k], its box lane k % 4 of boxes[k / 4], and the
+  // lanes after the last object in its block are empty. The vectors only grow (their
+  // sizes are capacity, not the count). Returns the count.
+  std::size_t collect(const Aabb& box, std::vector<std::int32_t>& ids, std::vector<Boxes4>& boxes) const;
+
+  // Calls visit(id) or visit(id, boxes, k) for every object whose box overlaps `box`,
+  // until visit returns false; boxes.get(k) is the object's box, rounded outward to single
   // precision. `visit` may not modify the tree. Returns false when stopped. (Pruning is
   // conservative in single precision: an object whose box only nearly touches may be
   // reported too.)
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
     const BoxF q = BoxF::outward(box);
-    auto report = [&](std::int32_t id, const BoxF& fbox) {
-      if constexpr (std::is_invocable_v<Visit, std::int32_t, const BoxF&>)
-        return visit(id, fbox);
+    auto report = [&](std::int32_t id, const Boxes4& boxes, int k) {
+      if constexpr (std::is_invocable_v<Visit, std::int32_t, const Boxes4&, int>)
+        return visit(id, boxes, k);
       else
         return visit(id);
     };
@@ -130,16 +183,19 @@ class AabbTree {
     stack[top++] = root_;
     while (top > 0) {
       const Node& node = nodes_[stack[--top]];
-      for (unsigned m = hits(node, q); m != 0; m &= m - 1) {
-        const int k = __builtin_ctz(m);
-        const std::int32_t c = node.child[k];
-        if (node.leaf) {
-          if (!report(c, node.box(k))) return false;
-        } else {
-          __builtin_prefetch(&nodes_[c]);
-          __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[c]) + 64);
-          stack[top++] = c;
+      unsigned m = node.boxes.overlapping(q);
+      if (node.leaf) {
+        for (; m != 0; m &= m - 1) {
+          const int k = __builtin_ctz(m);
+          if (!report(node.child[k], node.boxes, k)) return false;
         }
+        continue;
+      }
+      for (; m != 0; m &= m - 1) {
+        const std::int32_t c = node.child[__builtin_ctz(m)];
+        __builtin_prefetch(&nodes_[c]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[c]) + 64);
+        stack[top++] = c;
       }
     }
     return true;
@@ -154,24 +210,18 @@ class AabbTree {
   // or more in each half.
   static constexpr int STACK = 48 * (WIDTH - 1) + 2;
 
-  // Entries 0..count-1 are used: node ids for an inner node, object ids for a leaf. An
-  // unused entry has an empty box (lo +inf, hi -inf), which overlaps nothing.
+  // Entries 0..count-1 are used: node ids for an inner node, object ids for a leaf; the
+  // unused lanes of `boxes` are empty.
   struct alignas(64) Node {
-    float lo[3][WIDTH];
-    float hi[3][WIDTH];
+    Boxes4 boxes;
     std::int32_t child[WIDTH];
     std::int32_t parent;
-    std::int8_t slot;   // this node's entry in its parent
+    std::int8_t slot;  // this node's entry in its parent
     std::int8_t count;
     bool leaf;
 
-    BoxF box(int k) const { return {{lo[0][k], lo[1][k], lo[2][k]}, {hi[0][k], hi[1][k], hi[2][k]}}; }
-    void set_box(int k, const BoxF& b) {
-      for (int a = 0; a < 3; ++a) {
-        lo[a][k] = b.lo[a];
-        hi[a][k] = b.hi[a];
-      }
-    }
+    BoxF box(int k) const { return boxes.get(k); }
+    void set_box(int k, const BoxF& b) { boxes.set(k, b); }
     BoxF bounds() const {
       BoxF b = box(0);
       for (int k = 1; k < count; ++k) b = BoxF::merge(b, box(k));
@@ -179,60 +229,24 @@ class AabbTree {
     }
   };
 
-  // Bit k set when entry k's box overlaps q.
-  static unsigned hits(const Node& n, const BoxF& q) {
-#if defined(__SSE2__)
-    __m128 in = _mm_and_ps(_mm_cmple_ps(_mm_load_ps(n.lo[0]), _mm_set1_ps(q.hi[0])),
-                           _mm_cmpge_ps(_mm_load_ps(n.hi[0]), _mm_set1_ps(q.lo[0])));
-    for (int a = 1; a < 3; ++a)
-      in = _mm_and_ps(in, _mm_and_ps(_mm_cmple_ps(_mm_load_ps(n.lo[a]), _mm_set1_ps(q.hi[a])),
-                                     _mm_cmpge_ps(_mm_load_ps(n.hi[a]), _mm_set1_ps(q.lo[a]))));
-    return static_cast<unsigned>(_mm_movemask_ps(in));
-#else
-    unsigned m = 0;
-    for (int k = 0; k < WIDTH; ++k) m |= unsigned(n.box(k).overlaps(q)) << k;
-    return m;
-#endif
-  }
-
   static constexpr std::size_t RECENT = 64;
-  // The ring of recent objects, by coordinate (four boxes to a vector compare). A free
-  // slot holds id -1 and an empty box.
-  struct alignas(64) Ring {
-    float lo[3][RECENT];
-    float hi[3][RECENT];
+  // The ring of recent objects, four to a block. A free slot holds id -1 and an empty box.
+  struct Ring {
+    Boxes4 boxes[RECENT / 4];
     std::int32_t id[RECENT];
-    BoxF box(std::size_t k) const { return {{lo[0][k], lo[1][k], lo[2][k]}, {hi[0][k], hi[1][k], hi[2][k]}}; }
+    BoxF box(std::size_t k) const { return boxes[k / 4].get(static_cast<int>(k % 4)); }
     void set(std::size_t k, std::int32_t object, const BoxF& b) {
       id[k] = object;
-      for (int a = 0; a < 3; ++a) {
-        lo[a][k] = b.lo[a];
-        hi[a][k] = b.hi[a];
-      }
+      boxes[k / 4].set(static_cast<int>(k % 4), b);
     }
   };
   template <class Report>
   bool query_recent(const BoxF& q, Report& report) const {
-#if defined(__SSE2__)
-    const __m128 qlo[3] = {_mm_set1_ps(q.lo[0]), _mm_set1_ps(q.lo[1]), _mm_set1_ps(q.lo[2])};
-    const __m128 qhi[3] = {_mm_set1_ps(q.hi[0]), _mm_set1_ps(q.hi[1]), _mm_set1_ps(q.hi[2])};
-    for (std::size_t i = 0; i < RECENT; i += 4) {
-      __m128 in = _mm_and_ps(_mm_cmple_ps(_mm_load_ps(&ring_.lo[0][i]), qhi[0]),
-                             _mm_cmpge_ps(_mm_load_ps(&ring_.hi[0][i]), qlo[0]));
-      for (int a = 1; a < 3; ++a)
-        in = _mm_and_ps(in, _mm_and_ps(_mm_cmple_ps(_mm_load_ps(&ring_.lo[a][i]), qhi[a]),
-                                       _mm_cmpge_ps(_mm_load_ps(&ring_.hi[a][i]), qlo[a])));
-      for (unsigned m = static_cast<unsigned>(_mm_movemask_ps(in)); m != 0; m &= m - 1) {
-        const std::size_t k = i + static_cast<std::size_t>(__builtin_ctz(m));
-        if (!report(ring_.id[k], ring_.box(k))) return false;
+    for (std::size_t i = 0; i < RECENT / 4; ++i)
+      for (unsigned m = ring_.boxes[i].overlapping(q); m != 0; m &= m - 1) {
+        const int k = __builtin_ctz(m);
+        if (!report(ring_.id[4 * i + static_cast<std::size_t>(k)], ring_.boxes[i], k)) return false;
       }
-    }
-#else
-    for (std::size_t k = 0; k < RECENT; ++k) {
-      const BoxF b = ring_.box(k);
-      if (b.overlaps(q) && !report(ring_.id[k], b)) return false;
-    }
-#endif
     return true;
   }
 

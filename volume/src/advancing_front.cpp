@@ -93,8 +93,9 @@ bool FrontMesher::try_geometry(Index f) {
   if (may_insert) {
     const double clear2 = 0.25 * height * height;
     const BoxF clear_box = BoxF::outward(box_around(ideal, 0.5 * height));
-    for (const NearFace& o : near_faces_) {
-      if (o.id == f || !o.box.overlaps(clear_box)) continue;
+    for (std::size_t k = 0; k < near_faces_.size(); ++k) {
+      const NearFace& o = near_faces_[k];
+      if (o.id == f || !near_box(k).overlaps(clear_box)) continue;
       if (geometry::squared_distance_to_triangle(ideal, points_[o.v[0]], points_[o.v[1]], points_[o.v[2]]) < clear2) {
         may_insert = false;
         break;

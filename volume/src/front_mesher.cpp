@@ -131,14 +131,16 @@ void FrontMesher::wake_gathered() {
   box.lo -= margin;
   box.hi += margin;
   const BoxF fbox = BoxF::outward(box);
-  for (const NearFace& n : near_faces_) {
-    FrontFace& g = faces_[n.id];
-    if (g.alive && g.waiting && n.box.overlaps(fbox)) {
-      g.waiting = false;
-      --nb_waiting_;
-      push(n.id);
+  for (std::size_t block = 0; block < near_blocks(); ++block)
+    for (unsigned m = near_boxes_[block].overlapping(fbox); m != 0; m &= m - 1) {
+      const Index id = near_faces_[4 * block + static_cast<std::size_t>(__builtin_ctz(m))].id;
+      FrontFace& g = faces_[id];
+      if (g.alive && g.waiting) {
+        g.waiting = false;
+        --nb_waiting_;
+        push(id);
+      }
     }
-  }
 }
 
 Index FrontMesher::find_face(Index a, Index b, Index c) const {
@@ -231,13 +233,14 @@ void FrontMesher::delete_tet(Index t) {
 // ---- Validity -------------------------------------------------------------------------
 
 void FrontMesher::gather(const Aabb& box) {
-  near_faces_.clear();
   near_points_.clear();
-  face_tree_.query(box, [&](std::int32_t g, const BoxF& b) {
+  const std::size_t n = face_tree_.collect(box, near_ids_, near_boxes_);
+  near_faces_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Index g = near_ids_[k];
     const FrontFace& f = faces_[g];
-    near_faces_.push_back({g, {f.v[0], f.v[1], f.v[2]}, b});
-    return true;
-  });
+    near_faces_[k] = {g, {f.v[0], f.v[1], f.v[2]}};
+  }
   // Every front point is a vertex of a front face, and a face holding a point in `box`
   // overlaps `box`: the points in `box` are among the gathered faces' vertices.
   if (point_mark_.size() < points_.size()) point_mark_.resize(points_.size() + points_.size() / 2 + 16, 0);
@@ -397,23 +400,25 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   std::int32_t deferred[128];
   std::size_t nb_deferred = 0;
   bool overflow = false;
-  for (std::size_t k = 0; k < near_faces_.size(); ++k) {
-    const NearFace& f = near_faces_[k];
-    if (f.id == base || !f.box.overlaps(fbox)) continue;
-    if (touches(f)) {
-      if (!clears(f)) return false;
-    } else if (nb_deferred < std::size(deferred)) {
-      deferred[nb_deferred++] = static_cast<std::int32_t>(k);
-    } else {
-      overflow = true;
+  for (std::size_t block = 0; block < near_blocks(); ++block)
+    for (unsigned m = near_boxes_[block].overlapping(fbox); m != 0; m &= m - 1) {
+      const std::size_t k = 4 * block + static_cast<std::size_t>(__builtin_ctz(m));
+      const NearFace& f = near_faces_[k];
+      if (f.id == base) continue;
+      if (touches(f)) {
+        if (!clears(f)) return false;
+      } else if (nb_deferred < std::size(deferred)) {
+        deferred[nb_deferred++] = static_cast<std::int32_t>(k);
+      } else {
+        overflow = true;
+      }
     }
-  }
   for (std::size_t k = 0; k < nb_deferred; ++k)
     if (!clears(near_faces_[deferred[k]])) return false;
   if (overflow)  // more than the list holds: the rest in a second pass
     for (std::size_t k = 0; k < near_faces_.size(); ++k) {
       const NearFace& f = near_faces_[k];
-      if (f.id == base || !f.box.overlaps(fbox)) continue;
+      if (f.id == base || !near_box(k).overlaps(fbox)) continue;
       if (!touches(f) && !clears(f)) return false;
     }
   if (must_close != 0) return false;

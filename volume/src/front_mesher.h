@@ -163,14 +163,17 @@ class FrontMesher {
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
   Vec3 morton_origin_;
   double morton_scale_ = 1.0;
-  // A front face near the base face, with what the tests read of it (its box rounded
-  // outward to single precision, as the tree keeps it).
+  // A front face near the base face, with its points; its box (rounded outward to single
+  // precision, as the tree keeps it) is lane k % 4 of near_boxes_[k / 4] for near_faces_[k].
   struct NearFace {
     Index id;
     Index v[3];
-    BoxF box;
   };
   std::vector<NearFace> near_faces_;
+  std::vector<Boxes4> near_boxes_;  // (room for more: the blocks used are near_blocks())
+  std::vector<std::int32_t> near_ids_;
+  std::size_t near_blocks() const { return (near_faces_.size() + 3) / 4; }
+  BoxF near_box(std::size_t k) const { return near_boxes_[k / 4].get(static_cast<int>(k % 4)); }
   // What the last is_valid_tet that passed found: the front faces its tet closes (by its
   // new faces 0..2, NO_INDEX for none), for make_tet, which follows it.
   mutable Index closed_base_ = NO_INDEX, closed_apex_ = NO_INDEX;
