@@ -1,6 +1,6 @@
 // The front's box tree (private to volume/) against a brute-force list: random inserts,
-// removals and queries, with objects both in the ring of recent ones and in the tree,
-// through several rebuilds, and after a bulk assign().
+// removals and queries (query() and collect()), with objects both in the ring of recent
+// ones and in the tree, through node splits and several rebuilds, and after a bulk assign().
 #include "../../volume/src/aabb_tree.h"
 
 #include <gtest/gtest.h>
@@ -35,6 +35,24 @@ std::vector<std::int32_t> query(const AabbTree& tree, const Aabb& box) {
 void expect_same(const AabbTree& tree, const std::vector<Aabb>& boxes, const std::vector<char>& present,
                  const Aabb& q) {
   const std::vector<std::int32_t> found = query(tree, q);
+  // collect() reports the same objects, with their boxes, and empty lanes after them.
+  {
+    std::vector<std::int32_t> ids;
+    std::vector<crackmesh::volume::detail::Boxes4> blocks;
+    const std::size_t n = tree.collect(q, ids, blocks);
+    std::vector<std::int32_t> collected(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto b = blocks[k / 4].get(static_cast<int>(k % 4));
+      const auto want = crackmesh::volume::detail::BoxF::outward(boxes[ids[k]]);
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_EQ(b.lo[a], want.lo[a]);
+        EXPECT_EQ(b.hi[a], want.hi[a]);
+      }
+    }
+    for (std::size_t k = n; k % 4 != 0; ++k) EXPECT_GT(blocks[k / 4].get(static_cast<int>(k % 4)).lo[0], 1e30f);
+    std::sort(collected.begin(), collected.end());
+    EXPECT_EQ(collected, found);
+  }
   EXPECT_TRUE(std::adjacent_find(found.begin(), found.end()) == found.end()) << "an object reported twice";
   for (std::int32_t id : found) {
     ASSERT_TRUE(present[id]) << "removed object " << id << " reported";
