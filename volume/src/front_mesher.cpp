@@ -233,7 +233,6 @@ void FrontMesher::delete_tet(Index t) {
 // ---- Validity -------------------------------------------------------------------------
 
 void FrontMesher::gather(const Aabb& box) {
-  near_points_.clear();
   const std::size_t n = face_tree_.collect(box, near_ids_, near_boxes_);
   near_faces_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -248,15 +247,21 @@ void FrontMesher::gather(const Aabb& box) {
     std::fill(point_mark_.begin(), point_mark_.end(), 0);
     gather_stamp_ = 1;
   }
-  for (const NearFace& n : near_faces_)
-    for (Index v : n.v) {
-      if (point_mark_[v] == gather_stamp_) continue;
+  // (Written without a branch per point: each is stored, and the count moves past it
+  // when it is new and inside.)
+  if (point_buffer_.size() < 3 * n) point_buffer_.resize(6 * n);
+  std::size_t count = 0;
+  for (const NearFace& f : near_faces_)
+    for (Index v : f.v) {
+      const bool fresh = point_mark_[v] != gather_stamp_;
       point_mark_[v] = gather_stamp_;
       const Vec3& p = points_[v];
-      if (box.lo.x <= p.x && p.x <= box.hi.x && box.lo.y <= p.y && p.y <= box.hi.y && box.lo.z <= p.z &&
-          p.z <= box.hi.z)
-        near_points_.push_back(v);
+      const bool inside = (box.lo.x <= p.x) & (p.x <= box.hi.x) & (box.lo.y <= p.y) & (p.y <= box.hi.y) &
+                          (box.lo.z <= p.z) & (p.z <= box.hi.z);
+      point_buffer_[count] = v;
+      count += fresh & inside;
     }
+  near_points_.assign(point_buffer_.begin(), point_buffer_.begin() + static_cast<std::ptrdiff_t>(count));
 }
 
 void FrontMesher::find_edge_guards(Index base) {

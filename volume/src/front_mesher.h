@@ -180,6 +180,7 @@ class FrontMesher {
   mutable Index closed_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   Index edge_guard_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   std::vector<Index> near_points_;
+  std::vector<Index> point_buffer_;  // gather()'s scratch (only grows)
   std::vector<std::pair<double, Index>> ranked_;
 };
 
