@@ -232,6 +232,39 @@ void FrontMesher::delete_tet(Index t) {
 
 // ---- Validity -------------------------------------------------------------------------
 
+namespace {
+
+// orient3d(q0, q1, q2, x) for many points x against one plane, with the plane's part of
+// the work done once: its cross product, and the absolute values of the cross product's
+// terms. The determinant (x - q0) . ((q1 - q0) x (q2 - q0)), expanded along x - q0, has
+// the shape of orient3d's own expression (three coordinates of one difference vector
+// times 2x2 minors of the other two, every entry a rounded difference), so the same
+// forward error bound holds; when the sign is not certain, orient3d decides.
+struct TetPlane {
+  const Vec3* q[3];
+  Vec3 n, m;  // (q1 - q0) x (q2 - q0); for each coordinate, the sum of its two products' absolute values
+  TetPlane() = default;
+  TetPlane(const Vec3& q0, const Vec3& q1, const Vec3& q2) : q{&q0, &q1, &q2} {
+    const Vec3 a = q1 - q0, b = q2 - q0;
+    n = {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+    m = {std::fabs(a.y * b.z) + std::fabs(a.z * b.y), std::fabs(a.z * b.x) + std::fabs(a.x * b.z),
+         std::fabs(a.x * b.y) + std::fabs(a.y * b.x)};
+  }
+  int side(const Vec3& x) const {
+    const double dx = x.x - q[0]->x, dy = x.y - q[0]->y, dz = x.z - q[0]->z;
+    const double det = dx * n.x + dy * n.y + dz * n.z;
+    const double permanent = std::fabs(dx) * m.x + std::fabs(dy) * m.y + std::fabs(dz) * m.z;
+    constexpr double eps = 0x1p-53;
+    constexpr double bound = (7.0 + 56.0 * eps) * eps;
+    const double err = bound * permanent;
+    if (det > err) return 1;
+    if (-det > err) return -1;
+    return geometry::orient3d(*q[0], *q[1], *q[2], x);
+  }
+};
+
+}  // namespace
+
 void FrontMesher::gather(const Aabb& box) {
   const std::size_t n = face_tree_.collect(box, near_ids_, near_boxes_);
   near_faces_.resize(n);
@@ -336,6 +369,12 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   if (has_cracks_ && on_crack(p))
     for (int i = 0; i < 3; ++i)
       if (on_crack(fresh[i][0]) && on_crack(fresh[i][1]) && on_crack(fresh[i][2])) must_close |= 1 << i;
+  // The tet's face planes, for the quick accept below (most of the orient3d tests).
+  TetPlane planes[4];
+  for (int i = 0; i < 4; ++i) {
+    const auto& lf = geometry::TET_FACES[i];
+    planes[i] = TetPlane(P[tv[lf[0]]], P[tv[lf[1]]], P[tv[lf[2]]]);
+  }
   // Whether front face f leaves the tet valid (updating must_close).
   auto clears = [&](const NearFace& f) {
     // Only a face through p can be one the tet closes (all three new faces hold p).
@@ -358,7 +397,6 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     bool separated = false;
     for (int i = 0; i < 4 && !separated; ++i) {
       const auto& lf = geometry::TET_FACES[i];
-      const Vec3 &q0 = P[tv[lf[0]]], &q1 = P[tv[lf[1]]], &q2 = P[tv[lf[2]]];
       separated = true;
       for (Index fv : f.v) {
         const Index v = canon(fv);
@@ -367,7 +405,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
           break;
         }
         if (v == ctv[lf[0]] || v == ctv[lf[1]] || v == ctv[lf[2]]) continue;
-        if (geometry::orient3d(q0, q1, q2, P[fv]) <= 0) {
+        if (planes[i].side(P[fv]) <= 0) {
           separated = false;
           break;
         }
