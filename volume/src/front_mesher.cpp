@@ -394,24 +394,23 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     // Quick accept: a plane of the tet with every vertex of f that is not a tet vertex
     // strictly outside, and no vertex of f at the tet vertex opposite the plane; then f
     // meets the tet only in the vertices it shares with it.
-    bool separated = false;
-    for (int i = 0; i < 4 && !separated; ++i) {
-      const auto& lf = geometry::TET_FACES[i];
-      separated = true;
-      for (Index fv : f.v) {
-        const Index v = canon(fv);
-        if (v == ctv[i]) {
-          separated = false;
-          break;
-        }
-        if (v == ctv[lf[0]] || v == ctv[lf[1]] || v == ctv[lf[2]]) continue;
-        if (planes[i].side(P[fv]) <= 0) {
-          separated = false;
-          break;
-        }
-      }
+    // Plane i (opposite tet vertex i) holds every tet vertex but i: so the planes to try
+    // are those whose opposite vertex f does not hold, and the points of f to test are
+    // those that are no tet vertex (by canonical id).
+    unsigned is_tet_vertex[3], holds = 0;
+    for (int j = 0; j < 3; ++j) {
+      const Index v = canon(f.v[j]);
+      is_tet_vertex[j] = unsigned(v == ctv[0]) | unsigned(v == ctv[1]) << 1 | unsigned(v == ctv[2]) << 2 |
+                         unsigned(v == ctv[3]) << 3;
+      holds |= is_tet_vertex[j];
     }
-    if (separated) return true;
+    for (unsigned tried = ~holds & 0xFu; tried != 0; tried &= tried - 1) {
+      const int i = __builtin_ctz(tried);
+      bool separated = true;
+      for (int j = 0; j < 3 && separated; ++j)
+        separated = is_tet_vertex[j] != 0 || planes[i].side(P[f.v[j]]) > 0;
+      if (separated) return true;
+    }
     if (!has_cracks_) {
       const Triangle other{f.v[0], f.v[1], f.v[2]};
       for (const Triangle& t : fresh)
@@ -436,9 +435,9 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   // cross it (the base face's neighbours across its edges above all), and one crossing
   // face decides. The order changes nothing but the time.
   auto touches = [&](const NearFace& f) {
-    for (Index v : f.v)
-      if (v == a || v == b || v == c || v == p) return true;
-    return false;
+    unsigned any = 0;
+    for (Index v : f.v) any |= unsigned(v == a) | unsigned(v == b) | unsigned(v == c) | unsigned(v == p);
+    return any != 0;
   };
   std::int32_t deferred[128];
   std::size_t nb_deferred = 0;
