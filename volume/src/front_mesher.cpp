@@ -391,14 +391,6 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       closed[closing] = f.id;
       return true;
     }
-    // A face on three points of the tet that the tet does not close is wound like the
-    // tet's own face there, or is the base face's twin: either way the tet lies behind it.
-    // (Other faces always refused such tets in the corpus too; this says so directly.)
-    if (unsigned(f.v[0] == a || f.v[0] == b || f.v[0] == c || f.v[0] == p) +
-            unsigned(f.v[1] == a || f.v[1] == b || f.v[1] == c || f.v[1] == p) +
-            unsigned(f.v[2] == a || f.v[2] == b || f.v[2] == c || f.v[2] == p) ==
-        3)
-      return false;
     // Quick accept: a plane of the tet with every vertex of f that is not a tet vertex
     // strictly outside, and no vertex of f at the tet vertex opposite the plane; then f
     // meets the tet only in the vertices it shares with it.
