@@ -19,13 +19,13 @@
 #pragma once
 
 #include <cstdint>
-#include <queue>
 #include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "aabb_tree.h"
+#include "dary_heap.h"
 #include "crackmesh/geometry/mesh.h"
 #include "crackmesh/volume/mesher.h"
 #include "crackmesh/volume/size_field.h"
@@ -62,7 +62,7 @@ struct HeapEntry {
   std::uint64_t morton;
   Index face;
   std::uint32_t stamp;
-  // std::priority_queue is a max-heap: "less" means "later".
+  // The heap is a max-heap: "less" means "later".
   bool operator<(const HeapEntry& o) const {
     if (phase != o.phase) return phase > o.phase;
     if (area_class != o.area_class) return area_class > o.area_class;
@@ -149,7 +149,7 @@ class FrontMesher {
 
   BigVector<FrontFace> faces_;
   std::vector<Index> free_faces_;
-  std::priority_queue<HeapEntry> heap_;
+  DaryHeap<HeapEntry> heap_;
   Index nb_alive_faces_ = 0;
   Index nb_waiting_ = 0;  // live faces with the waiting flag
 
