@@ -303,18 +303,11 @@ void AabbTree::insert_in_tree(std::int32_t id) {
   std::int32_t n = root_;
   while (!nodes_[n].leaf) {
     const Node& node = nodes_[n];
+    float area[4], growth[4];
+    node.boxes.growth(fbox, area, growth);
     int best = 0;
-    double best_growth = HUGE_VAL, best_area = HUGE_VAL;
-    for (int k = 0; k < node.count; ++k) {
-      const BoxF b = node.box(k);
-      const double area = b.half_area();
-      const double growth = BoxF::merge(b, fbox).half_area() - area;
-      if (growth < best_growth || (growth == best_growth && area < best_area)) {
-        best = k;
-        best_growth = growth;
-        best_area = area;
-      }
-    }
+    for (int k = 1; k < node.count; ++k)
+      if (growth[k] < growth[best] || (growth[k] == growth[best] && area[k] < area[best])) best = k;
     n = node.child[best];
   }
   add_entry(n, id, fbox);

@@ -127,6 +127,30 @@ struct alignas(16) Boxes4 {
       hi[a][k] = from.hi[a][j];
     }
   }
+  // For each lane: half its box's surface area, and how much that grows when the box
+  // takes in b (single precision: for choosing where to insert).
+  void growth(const BoxF& b, float (&area)[4], float (&grown)[4]) const {
+#if defined(__SSE2__)
+    __m128 e[3], g[3];
+    for (int a = 0; a < 3; ++a) {
+      const __m128 l = _mm_load_ps(lo[a]), h = _mm_load_ps(hi[a]);
+      e[a] = _mm_sub_ps(h, l);
+      g[a] = _mm_sub_ps(_mm_max_ps(h, _mm_set1_ps(b.hi[a])), _mm_min_ps(l, _mm_set1_ps(b.lo[a])));
+    }
+    auto half_area = [](const __m128 (&x)[3]) {
+      return _mm_add_ps(_mm_add_ps(_mm_mul_ps(x[0], x[1]), _mm_mul_ps(x[1], x[2])), _mm_mul_ps(x[2], x[0]));
+    };
+    const __m128 before = half_area(e);
+    _mm_storeu_ps(area, before);
+    _mm_storeu_ps(grown, _mm_sub_ps(half_area(g), before));
+#else
+    for (int k = 0; k < 4; ++k) {
+      const BoxF box = get(k);
+      area[k] = static_cast<float>(box.half_area());
+      grown[k] = static_cast<float>(BoxF::merge(box, b).half_area()) - area[k];
+    }
+#endif
+  }
   // Bit k set when box k overlaps q (inclusive bounds).
   unsigned overlapping(const BoxF& q) const {
 #if defined(__SSE2__)
