@@ -229,10 +229,11 @@ class AabbTree {
   static constexpr int WIDTH = 4;
   static constexpr std::int32_t NONE = -1;  // no node (no parent, no root)
   // A query stacks at most WIDTH - 1 entries a level. A rebuilt tree of int32 ids has
-  // at most 16 levels, and the inserts before the next rebuild (at most 2^32) add at most
-  // 32 more: a level is added only when the root splits, and a split leaves two entries
-  // or more in each half.
-  static constexpr int STACK = 48 * (WIDTH - 1) + 2;
+  // at most 16 levels, and a level is added only when the root splits, which takes three
+  // times as many inserts as a split one level lower (a half holds two entries or more,
+  // and a node splits at five): the inserts before the next rebuild (fewer than 2^33) add
+  // at most 21 levels. 64 levels leave room to spare.
+  static constexpr int STACK = 64 * (WIDTH - 1) + 2;
 
   // Entries 0..count-1 are used: node ids for an inner node, object ids for a leaf; the
   // unused lanes of `boxes` are empty.
