@@ -185,9 +185,10 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
 }
 
 // Builds the subtree of `objects` with its nodes in depth-first order (appended to
-// nodes_), `height` levels down to its leaves: a node splits its objects, by median
-// splits along the longest extent of their centres, into as few groups as fit in
-// subtrees one level lower (WIDTH^(height - 1) objects each).
+// nodes_), `height` levels down to its leaves: a node splits its objects, by splits along
+// the longest extent of their centres, into as few groups as fit in subtrees one level
+// lower (WIDTH^(height - 1) objects each), every group full but the last, so that the
+// leaves are full (queries visit fewer nodes than with groups of equal size).
 std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, int height, std::int32_t parent, int slot) {
   const std::int32_t n = allocate(height == 1);
   nodes_[n].parent = parent;
@@ -199,7 +200,7 @@ std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, int heig
   std::int64_t per_child = 1;  // what a subtree one level down holds at most
   for (int h = 1; h < height; ++h) per_child *= WIDTH;
   const int groups = static_cast<int>((count + per_child - 1) / per_child);
-  // Split [objects, objects + count) into `groups` runs of nearly equal size.
+  // Split [objects, objects + count) into `groups` runs, full ones first.
   std::int32_t cut[WIDTH + 1];
   cut[0] = 0;
   cut[groups] = count;
@@ -208,7 +209,7 @@ std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, int heig
     const int gm = (g0 + g1) / 2;
     std::int32_t* first = objects + cut[g0];
     const std::int32_t size = cut[g1] - cut[g0];
-    const std::int32_t half = static_cast<std::int32_t>(static_cast<std::int64_t>(size) * (gm - g0) / (g1 - g0));
+    const std::int32_t half = static_cast<std::int32_t>(std::min<std::int64_t>(size, (gm - g0) * per_child));
     Aabb centres{{HUGE_VAL, HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
     for (std::int32_t k = 0; k < size; ++k) centres.extend((object_box_[first[k]].lo + object_box_[first[k]].hi) * 0.5);
     const Vec3 e = centres.hi - centres.lo;
