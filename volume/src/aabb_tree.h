@@ -31,7 +31,6 @@
 #include <cstdint>
 #include <limits>
 #include <span>
-#include <type_traits>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -186,21 +185,14 @@ class AabbTree {
   // sizes are capacity, not the count). Returns the count.
   std::size_t collect(const Aabb& box, std::vector<std::int32_t>& ids, std::vector<Boxes4>& boxes) const;
 
-  // Calls visit(id) or visit(id, boxes, k) for every object whose box overlaps `box`,
-  // until visit returns false; boxes.get(k) is the object's box, rounded outward to single
-  // precision. `visit` may not modify the tree. Returns false when stopped. (Pruning is
-  // conservative in single precision: an object whose box only nearly touches may be
-  // reported too.)
+  // Calls visit(id) for every object whose box overlaps `box`, until visit returns false.
+  // `visit` may not modify the tree. Returns false when stopped. (Pruning is conservative
+  // in single precision, boxes rounded outward: an object whose box only nearly touches
+  // may be reported too.)
   template <class Visit>
   bool query(const Aabb& box, Visit&& visit) const {
     const BoxF q = BoxF::outward(box);
-    auto report = [&](std::int32_t id, const Boxes4& boxes, int k) {
-      if constexpr (std::is_invocable_v<Visit, std::int32_t, const Boxes4&, int>)
-        return visit(id, boxes, k);
-      else
-        return visit(id);
-    };
-    if (!query_recent(q, report)) return false;
+    if (!query_recent(q, visit)) return false;
     if (root_ == NONE) return true;
     std::int32_t stack[STACK];
     int top = 0;
@@ -209,10 +201,8 @@ class AabbTree {
       const Node& node = nodes_[stack[--top]];
       unsigned m = node.boxes.overlapping(q);
       if (node.leaf) {
-        for (; m != 0; m &= m - 1) {
-          const int k = __builtin_ctz(m);
-          if (!report(node.child[k], node.boxes, k)) return false;
-        }
+        for (; m != 0; m &= m - 1)
+          if (!visit(node.child[__builtin_ctz(m)])) return false;
         continue;
       }
       for (; m != 0; m &= m - 1) {
@@ -259,18 +249,17 @@ class AabbTree {
   struct Ring {
     Boxes4 boxes[RECENT / 4];
     std::int32_t id[RECENT];
-    BoxF box(std::size_t k) const { return boxes[k / 4].get(static_cast<int>(k % 4)); }
     void set(std::size_t k, std::int32_t object, const BoxF& b) {
       id[k] = object;
       boxes[k / 4].set(static_cast<int>(k % 4), b);
     }
   };
-  template <class Report>
-  bool query_recent(const BoxF& q, Report& report) const {
+  template <class Visit>
+  bool query_recent(const BoxF& q, Visit& visit) const {
     for (std::size_t i = 0; i < RECENT / 4; ++i)
       for (unsigned m = ring_.boxes[i].overlapping(q); m != 0; m &= m - 1) {
         const int k = __builtin_ctz(m);
-        if (!report(ring_.id[4 * i + static_cast<std::size_t>(k)], ring_.boxes[i], k)) return false;
+        if (!visit(ring_.id[4 * i + static_cast<std::size_t>(k)])) return false;
       }
     return true;
   }
