@@ -180,7 +180,25 @@ bool triangles_cross(std::span<const Vec3> points, const Triangle& t1, const Tri
     if (i == t2[0] || i == t2[1] || i == t2[2]) s = i;
   const Triangle r1 = rotate_to(t1, s), r2 = rotate_to(t2, s);
   const Vec3 &S = P[s], &b = P[r1[1]], &c = P[r1[2]], &e = P[r2[1]], &f = P[r2[2]];
-  if (orient3d(S, b, c, e) * orient3d(S, b, c, f) > 0) return false;
+  const int side_e = orient3d(S, b, c, e), side_f = orient3d(S, b, c, f);
+  if (side_e * side_f > 0) return false;
+  if (side_e == 0 && side_f == 0) {
+    // In one plane (neighbours on a flat face, the common case): they meet only in S when
+    // the line of one of the four edges through S has the other point of that edge's
+    // triangle strictly on one side and both other points of the other triangle strictly
+    // on the other side.
+    const int drop = projection_axis(S, b, c);
+    if (drop >= 0) {
+      const Point2 s2 = project(S, drop), b2 = project(b, drop), c2 = project(c, drop), e2 = project(e, drop),
+                   f2 = project(f, drop);
+      auto apart = [&](const Point2& ray, const Point2& own, const Point2& x, const Point2& y) {
+        const int o = orient(s2, ray, own);
+        return o != 0 && orient(s2, ray, x) == -o && orient(s2, ray, y) == -o;
+      };
+      if (apart(b2, c2, e2, f2) || apart(c2, b2, e2, f2) || apart(e2, f2, b2, c2) || apart(f2, e2, b2, c2))
+        return false;
+    }
+  }
   if (orient3d(S, e, f, b) * orient3d(S, e, f, c) > 0) return false;
   return segment_triangle_intersect(b, c, S, e, f) || segment_triangle_intersect(e, f, S, b, c) ||
          segment_from_shared_vertex_enters(S, b, e, f) || segment_from_shared_vertex_enters(S, c, e, f) ||

@@ -68,6 +68,20 @@ TEST_F(SharedIds, SharedVertex) {
   EXPECT_TRUE(triangles_cross(P, {0, 1, 2}, {0, 3, 4}));
 }
 
+// Coplanar pairs around a shared vertex, as on a flat face: apart when one of the four edge
+// lines through the vertex separates them (here only the other triangle's edge does),
+// crossing when an edge of each runs along one ray.
+TEST_F(SharedIds, SharedVertexCoplanarSectors) {
+  P.push_back({-0.2, 1, 0});  // 9: at about 100 degrees
+  P.push_back({0, -1, 0});    // 10: at 270 degrees
+  P.push_back({2, 0, 0});     // 11: on the ray from 0 through 1, beyond 1
+  P.push_back({1, -1, 0});    // 12
+  EXPECT_FALSE(triangles_cross(P, {0, 1, 2}, {0, 9, 10}));   // the sectors 0-90 and 100-270 degrees
+  EXPECT_FALSE(triangles_cross(P, {0, 9, 10}, {0, 1, 2}));
+  EXPECT_TRUE(triangles_cross(P, {0, 1, 2}, {0, 11, 12}));   // edges (0, 1) and (0, 11) overlap
+  EXPECT_TRUE(triangles_cross(P, {0, 11, 12}, {0, 1, 2}));
+}
+
 TEST_F(SharedIds, IdenticalTrianglesCross) { EXPECT_TRUE(triangles_cross(P, {0, 1, 2}, {2, 0, 1})); }
 
 TEST_F(SharedIds, DisjointIdsUseTheClosedTest) {
