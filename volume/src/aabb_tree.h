@@ -20,8 +20,8 @@
 // Incremental insertion slowly degrades the hierarchy while the front sweeps through
 // space (removals leave nodes part-empty, and boxes that only grew), and scatters nodes in
 // memory; so once twice as many objects have been inserted as the tree holds, it is
-// rebuilt top-down (median splits into full nodes) with its nodes laid out in depth-first
-// order, which keeps a query's nodes close together in memory.
+// rebuilt top-down (splits along the longest extent, into full nodes) with its nodes laid
+// out in depth-first order, which keeps a query's nodes close together in memory.
 #pragma once
 
 #include <algorithm>
