@@ -376,7 +376,19 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     planes[i] = TetPlane(P[tv[lf[0]]], P[tv[lf[1]]], P[tv[lf[2]]]);
   }
   // Whether front face f leaves the tet valid (updating must_close).
-  auto clears = [&](const NearFace& f) {
+  // Which tet vertex each point of face f is, as bits (bit i: tet vertex i, by canonical
+  // id; 0: none); returns their union.
+  auto tet_vertices = [&](const NearFace& f, unsigned (&is_tet_vertex)[3]) {
+    unsigned holds = 0;
+    for (int j = 0; j < 3; ++j) {
+      const Index v = canon(f.v[j]);
+      is_tet_vertex[j] = unsigned(v == ctv[0]) | unsigned(v == ctv[1]) << 1 | unsigned(v == ctv[2]) << 2 |
+                         unsigned(v == ctv[3]) << 3;
+      holds |= is_tet_vertex[j];
+    }
+    return holds;
+  };
+  auto clears = [&](const NearFace& f, const unsigned (&is_tet_vertex)[3], unsigned holds) {
     // Only a face through p can be one the tet closes (all three new faces hold p).
     int closing = -1;
     if (f.v[0] == p || f.v[1] == p || f.v[2] == p) {
@@ -391,19 +403,11 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       closed[closing] = f.id;
       return true;
     }
-    // Quick accept: a plane of the tet with every vertex of f that is not a tet vertex
-    // strictly outside, and no vertex of f at the tet vertex opposite the plane; then f
-    // meets the tet only in the vertices it shares with it.
-    // Plane i (opposite tet vertex i) holds every tet vertex but i: so the planes to try
-    // are those whose opposite vertex f does not hold, and the points of f to test are
-    // those that are no tet vertex (by canonical id).
-    unsigned is_tet_vertex[3], holds = 0;
-    for (int j = 0; j < 3; ++j) {
-      const Index v = canon(f.v[j]);
-      is_tet_vertex[j] = unsigned(v == ctv[0]) | unsigned(v == ctv[1]) << 1 | unsigned(v == ctv[2]) << 2 |
-                         unsigned(v == ctv[3]) << 3;
-      holds |= is_tet_vertex[j];
-    }
+    // Quick accept: a plane of the tet with every point of f that is not a tet vertex
+    // strictly outside, and no point of f at the tet vertex opposite the plane; then f
+    // meets the tet only in the vertices it shares with it. Plane i (opposite tet vertex
+    // i) holds every tet vertex but i: so the planes to try are those whose opposite
+    // vertex f does not hold.
     for (unsigned tried = ~holds & 0xFu; tried != 0; tried &= tried - 1) {
       const int i = __builtin_ctz(tried);
       bool separated = true;
@@ -433,12 +437,8 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   };
   // The faces that share a point with the tet first: they are the ones that most often
   // cross it (the base face's neighbours across its edges above all), and one crossing
-  // face decides. The order changes nothing but the time.
-  auto touches = [&](const NearFace& f) {
-    unsigned any = 0;
-    for (Index v : f.v) any |= unsigned(v == a) | unsigned(v == b) | unsigned(v == c) | unsigned(v == p);
-    return any != 0;
-  };
+  // face decides. The order changes nothing but the time. The others share none.
+  constexpr unsigned NONE_SHARED[3] = {0, 0, 0};
   std::int32_t deferred[128];
   std::size_t nb_deferred = 0;
   bool overflow = false;
@@ -447,8 +447,9 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       const std::size_t k = 4 * block + static_cast<std::size_t>(__builtin_ctz(m));
       const NearFace& f = near_faces_[k];
       if (f.id == base) continue;
-      if (touches(f)) {
-        if (!clears(f)) return false;
+      unsigned is_tet_vertex[3];
+      if (const unsigned holds = tet_vertices(f, is_tet_vertex); holds != 0) {
+        if (!clears(f, is_tet_vertex, holds)) return false;
       } else if (nb_deferred < std::size(deferred)) {
         deferred[nb_deferred++] = static_cast<std::int32_t>(k);
       } else {
@@ -456,12 +457,13 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       }
     }
   for (std::size_t k = 0; k < nb_deferred; ++k)
-    if (!clears(near_faces_[deferred[k]])) return false;
+    if (!clears(near_faces_[deferred[k]], NONE_SHARED, 0)) return false;
   if (overflow)  // more than the list holds: the rest in a second pass
     for (std::size_t k = 0; k < near_faces_.size(); ++k) {
       const NearFace& f = near_faces_[k];
       if (f.id == base || !near_box(k).overlaps(fbox)) continue;
-      if (!touches(f) && !clears(f)) return false;
+      unsigned is_tet_vertex[3];
+      if (tet_vertices(f, is_tet_vertex) == 0 && !clears(f, NONE_SHARED, 0)) return false;
     }
   if (must_close != 0) return false;
   for (const Index q : near_points_) {
