@@ -10,9 +10,11 @@ tets, meshing seconds as each tool reports them, tets/s, peak resident memory of
 process (bytes per tet) and quality from shared/tools/meshcheck.py (alpha mean / min,
 % alpha < 0.1, min dihedral), plus whether the boundary was kept exactly. Then, per tool
 and case over the resolutions, the exponent p of time = C N^p log N (least squares), as
-section 4 of the paper does. For crackmesh, "seconds" and tets/s are generation alone
-(octree + front) and "+improve" adds the improvement stage; the peers' times include their
-own optimisation. Run by hand; the figures go in the closing notes.
+section 4 of the paper does. For crackmesh, "seconds" is generation alone (octree + front,
+the input check included) and tets/s is the tets generation made over it ("gen tets": the
+improvement stage then removes 2-3% of them); "+improve" is the final mesh's tets over
+generation plus improvement, and the p fit is over generation. The peers' times include
+their own optimisation. Run by hand; the figures go in the closing notes.
 """
 import argparse
 import json
@@ -63,6 +65,8 @@ def run_tool(tool, case, res, corpus, work, build, info):
         m3 = re.search(r"improvement ([\d.]+) s", out)
         seconds = float(m1.group(1)) + float(m2.group(1)) if m1 and m2 else float("nan")
         improve_seconds = float(m3.group(1)) if m3 else 0.0
+        m4 = re.search(r"^\s*(\d+) tets, ", out, re.M)
+        generated = int(m4.group(1)) if m4 else None
     elif tool == "tetgen":
         src = os.path.join(work, "%s_%s.smesh" % (case, res))
         subprocess.run(["cp", base + ".smesh", src], check=True)
@@ -86,6 +90,7 @@ def run_tool(tool, case, res, corpus, work, build, info):
         raise SystemExit("unknown tool " + tool)
     if tool != "crackmesh":
         improve_seconds = 0.0  # the peers' times include their own optimisation
+        generated = None  # (their reported mesh is the one they made)
     row = {"tool": tool, "case": case, "res": res, "ok": rc == 0, "seconds": seconds, "wall": wall, "peak_kb": kb,
            "improve_seconds": improve_seconds}
     if rc != 0:
@@ -97,7 +102,8 @@ def run_tool(tool, case, res, corpus, work, build, info):
         d = json.loads(q.stdout)
         row.update(tets=d["tets"], alpha_mean=d["alpha_mean"], alpha_min=d["alpha_min"],
                    below01=d["alpha_lt_0.1"], dihedral_min=d["dihedral_min_deg"], conforming=d.get("conforming"))
-        row["tets_per_s"] = d["tets"] / seconds if seconds > 0 else float("nan")
+        row["generated"] = generated or d["tets"]
+        row["tets_per_s"] = row["generated"] / seconds if seconds > 0 else float("nan")
         total = seconds + improve_seconds
         row["tets_per_s_with_improvement"] = d["tets"] / total if total > 0 else float("nan")
         row["bytes_per_tet"] = kb * 1024.0 / d["tets"]
@@ -106,7 +112,7 @@ def run_tool(tool, case, res, corpus, work, build, info):
 
 def fit_p(rows):
     """Least squares of log(t / log N) = log C + p log N."""
-    pts = [(r["tets"], r["seconds"]) for r in rows if r.get("tets") and r["seconds"] > 0]
+    pts = [(r["generated"], r["seconds"]) for r in rows if r.get("generated") and r["seconds"] > 0]
     if len(pts) < 2:
         return None
     xs = [math.log(n) for n, _ in pts]
@@ -136,8 +142,8 @@ def main():
     work = os.path.join(a.corpus, "out")
     os.makedirs(work, exist_ok=True)
     rows = []
-    hdr = "%-9s %-9s %-3s %9s %8s %9s %9s %8s %7s %7s %7s %6s %6s" % (
-        "case", "tool", "res", "tets", "seconds", "tets/s", "+improve", "B/tet", "a_mean", "a_min", "%a<.1", "dmin",
+    hdr = "%-9s %-9s %-3s %9s %9s %8s %9s %9s %8s %7s %7s %7s %6s %6s" % (
+        "case", "tool", "res", "tets", "gen tets", "seconds", "tets/s", "+improve", "B/tet", "a_mean", "a_min", "%a<.1", "dmin",
         "conf")
     print(hdr)
     for case in cases:
@@ -148,8 +154,8 @@ def main():
                 if not row["ok"] or "tets" not in row:
                     print("%-9s %-9s %-3s FAILED %s" % (case, tool, r, row.get("error", "")))
                     continue
-                print("%-9s %-9s %-3s %9d %8.3f %9.0f %9.0f %8.0f %7.3f %7.3f %7.3f %6.1f %6s" % (
-                    case, tool, r, row["tets"], row["seconds"], row["tets_per_s"], row["tets_per_s_with_improvement"],
+                print("%-9s %-9s %-3s %9d %9d %8.3f %9.0f %9.0f %8.0f %7.3f %7.3f %7.3f %6.1f %6s" % (
+                    case, tool, r, row["tets"], row["generated"], row["seconds"], row["tets_per_s"], row["tets_per_s_with_improvement"],
                     row["bytes_per_tet"],
                     row["alpha_mean"], row["alpha_min"], 100 * row["below01"], row["dihedral_min"],
                     "yes" if row["conforming"] else "NO"))

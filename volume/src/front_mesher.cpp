@@ -558,13 +558,20 @@ geometry::TetMesh FrontMesher::result(const geometry::SurfaceMesh& boundary) con
     const Triangle& f = boundary.triangles[b];
     input.insert(key_of(f[0], f[1], f[2]), static_cast<Index>(b));
   }
+  // (A tet face on an input triangle has no neighbour across it: the tet that closed the
+  // boundary face was linked to nothing there, an interface's other side included.)
   std::vector<Index> first_triangle(region, std::numeric_limits<Index>::max());
-  for (Index t = 0; t < mesh.nb_tets(); ++t)
-    for (const auto& lf : geometry::TET_FACES) {
-      const Tet& k = mesh.tets[t];
+  for (std::size_t t = 0; t < tets_.size(); ++t) {
+    if (!tet_alive_[t]) continue;
+    const Index r = mesh.region[alive_index[t]];
+    const Tet& k = tets_[t];
+    for (int i = 0; i < 4; ++i) {
+      if (neighbours_[t][i] != NO_INDEX) continue;
+      const auto& lf = geometry::TET_FACES[i];
       const Index b = input.find(key_of(k[lf[0]], k[lf[1]], k[lf[2]]));
-      if (b != NO_INDEX) first_triangle[mesh.region[t]] = std::min(first_triangle[mesh.region[t]], b);
+      if (b != NO_INDEX) first_triangle[r] = std::min(first_triangle[r], b);
     }
+  }
   std::vector<Index> order(region);
   for (Index r = 0; r < region; ++r) order[r] = r;
   std::sort(order.begin(), order.end(), [&](Index x, Index y) {
