@@ -6,6 +6,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/intersect.h"
 #include "crackmesh/geometry/predicates.h"
@@ -241,17 +245,18 @@ namespace {
 // times 2x2 minors of the other two, every entry a rounded difference), so the same
 // forward error bound holds; when the sign is not certain, orient3d decides.
 struct TetPlane {
-  const Vec3* q[3];
+  Vec3 o;  // q0, by value: every test reads it
   Vec3 n, m;  // (q1 - q0) x (q2 - q0); for each coordinate, the sum of its two products' absolute values
+  const Vec3* q[3];
   TetPlane() = default;
-  TetPlane(const Vec3& q0, const Vec3& q1, const Vec3& q2) : q{&q0, &q1, &q2} {
+  TetPlane(const Vec3& q0, const Vec3& q1, const Vec3& q2) : o(q0), q{&q0, &q1, &q2} {
     const Vec3 a = q1 - q0, b = q2 - q0;
     n = {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
     m = {std::fabs(a.y * b.z) + std::fabs(a.z * b.y), std::fabs(a.z * b.x) + std::fabs(a.x * b.z),
          std::fabs(a.x * b.y) + std::fabs(a.y * b.x)};
   }
   int side(const Vec3& x) const {
-    const double dx = x.x - q[0]->x, dy = x.y - q[0]->y, dz = x.z - q[0]->z;
+    const double dx = x.x - o.x, dy = x.y - o.y, dz = x.z - o.z;
     const double det = dx * n.x + dy * n.y + dz * n.z;
     const double permanent = std::fabs(dx) * m.x + std::fabs(dy) * m.y + std::fabs(dz) * m.z;
     constexpr double eps = 0x1p-53;
@@ -272,6 +277,13 @@ void FrontMesher::gather(const Aabb& box) {
     const Index g = near_ids_[k];
     const FrontFace& f = faces_[g];
     near_faces_[k] = {g, {f.v[0], f.v[1], f.v[2]}};
+  }
+  if (has_cracks_) {
+    near_canon_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const NearFace& f = near_faces_[k];
+      near_canon_[k] = {f.id, {canon(f.v[0]), canon(f.v[1]), canon(f.v[2])}};
+    }
   }
   // Every front point is a vertex of a front face, and a face holding a point in `box`
   // overlaps `box`: the points in `box` are among the gathered faces' vertices.
@@ -375,23 +387,80 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     const auto& lf = geometry::TET_FACES[i];
     planes[i] = TetPlane(P[tv[lf[0]]], P[tv[lf[1]]], P[tv[lf[2]]]);
   }
-  // Whether front face f leaves the tet valid (updating must_close).
-  // Which tet vertex each point of face f is, as bits (bit i: tet vertex i, by canonical
-  // id; 0: none); returns their union.
-  auto tet_vertices = [&](const NearFace& f, unsigned (&is_tet_vertex)[3]) {
-    unsigned holds = 0;
-    for (int j = 0; j < 3; ++j) {
-      const Index v = canon(f.v[j]);
-      is_tet_vertex[j] = unsigned(v == ctv[0]) | unsigned(v == ctv[1]) << 1 | unsigned(v == ctv[2]) << 2 |
-                         unsigned(v == ctv[3]) << 3;
-      holds |= is_tet_vertex[j];
+#if defined(__SSE2__)
+  // For guessing which plane separates a face: the planes' unit normals (lane i: plane
+  // i) and the tet's centroid, in single precision (a guess only orders the tries).
+  __m128 unit[3];
+  {
+    float u[3][4];
+    for (int i = 0; i < 4; ++i) {
+      const Vec3& n = planes[i].n;
+      const double len = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+      const double inv = len > 0.0 ? 1.0 / len : 0.0;
+      u[0][i] = static_cast<float>(n.x * inv);
+      u[1][i] = static_cast<float>(n.y * inv);
+      u[2][i] = static_cast<float>(n.z * inv);
     }
-    return holds;
+    for (int k = 0; k < 3; ++k) unit[k] = _mm_loadu_ps(u[k]);
+  }
+  const Vec3 tet_centre = 0.25 * (P[a] + P[b] + P[c] + P[p]);
+  // Of the planes in `allowed`, the one the centroid of face f lies farthest out of.
+  auto likely_plane = [&](const NearFace& f, unsigned allowed) {
+    const Vec3 d = (P[f.v[0]] + P[f.v[1]] + P[f.v[2]]) * (1.0 / 3.0) - tet_centre;
+    const __m128 dist = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(static_cast<float>(d.x)), unit[0]),
+                                              _mm_mul_ps(_mm_set1_ps(static_cast<float>(d.y)), unit[1])),
+                                   _mm_mul_ps(_mm_set1_ps(static_cast<float>(d.z)), unit[2]));
+    alignas(16) float v[4];
+    _mm_store_ps(v, dist);
+    int best = __builtin_ctz(allowed);
+    for (unsigned rest = allowed & (allowed - 1); rest != 0; rest &= rest - 1) {
+      const int i = __builtin_ctz(rest);
+      best = v[i] > v[best] ? i : best;
+    }
+    return best;
   };
-  auto clears = [&](const NearFace& f, const unsigned (&is_tet_vertex)[3], unsigned holds) {
-    // Only a face through p can be one the tet closes (all three new faces hold p).
+#else
+  auto likely_plane = [](const NearFace&, unsigned allowed) { return __builtin_ctz(allowed); };
+#endif
+  // Which points of front face f are tet vertices (by canonical id): `shared` has bit j
+  // for point j, `holds` bit i for tet vertex i.
+  struct Match {
+    unsigned holds, shared;
+  };
+#if defined(__SSE2__)
+  const __m128i tet_id[4] = {_mm_set1_epi32(ctv[0]), _mm_set1_epi32(ctv[1]), _mm_set1_epi32(ctv[2]),
+                             _mm_set1_epi32(ctv[3])};
+#endif
+  auto tet_vertices = [&](std::size_t k) -> Match {
+    const NearFace& f = has_cracks_ ? near_canon_[k] : near_faces_[k];
+#if defined(__SSE2__)
+    // Lanes (id, v0, v1, v2) against each tet vertex; byte 4 i + l of the packed result is
+    // lane l's match with tet vertex i (lane 0, the face's id, masked out).
+    static_assert(sizeof(NearFace) == 16);
+    const __m128i lanes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&f));
+    const __m128i e01 = _mm_packs_epi32(_mm_cmpeq_epi32(lanes, tet_id[0]), _mm_cmpeq_epi32(lanes, tet_id[1]));
+    const __m128i e23 = _mm_packs_epi32(_mm_cmpeq_epi32(lanes, tet_id[2]), _mm_cmpeq_epi32(lanes, tet_id[3]));
+    const unsigned bits = static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(e01, e23))) & 0xEEEEu;
+    const unsigned holds = unsigned((bits & 0xEu) != 0) | unsigned((bits & 0xE0u) != 0) << 1 |
+                           unsigned((bits & 0xE00u) != 0) << 2 | unsigned((bits & 0xE000u) != 0) << 3;
+    return {holds, ((bits | bits >> 4 | bits >> 8 | bits >> 12) >> 1) & 7u};
+#else
+    Match m{0, 0};
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 4; ++i)
+        if (f.v[j] == ctv[i]) {
+          m.holds |= 1u << i;
+          m.shared |= 1u << j;
+        }
+    return m;
+#endif
+  };
+  // Whether front face f leaves the tet valid (updating must_close).
+  auto clears = [&](const NearFace& f, Match match) {
+    // Only a face through p can be one the tet closes (all three new faces hold p; a
+    // face through p's crack twin holds p by canonical id, and fails the key test).
     int closing = -1;
-    if (f.v[0] == p || f.v[1] == p || f.v[2] == p) {
+    if (match.holds & 8u) {
       const FaceKey k = key_of(f.v[0], f.v[1], f.v[2]);
       for (int i = 0; i < 3; ++i)
         if (k == closed_key[i]) closing = i;
@@ -408,12 +477,18 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     // meets the tet only in the vertices it shares with it. Plane i (opposite tet vertex
     // i) holds every tet vertex but i: so the planes to try are those whose opposite
     // vertex f does not hold.
-    for (unsigned tried = ~holds & 0xFu; tried != 0; tried &= tried - 1) {
-      const int i = __builtin_ctz(tried);
-      bool separated = true;
-      for (int j = 0; j < 3 && separated; ++j)
-        separated = is_tet_vertex[j] != 0 || planes[i].side(P[f.v[j]]) > 0;
-      if (separated) return true;
+    // The plane the face lies farthest out of first: most often the one that separates.
+    auto separates = [&](int i) {
+      for (int j = 0; j < 3; ++j)
+        if (((match.shared >> j) & 1u) == 0 && planes[i].side(P[f.v[j]]) <= 0) return false;
+      return true;
+    };
+    const unsigned allowed = ~match.holds & 0xFu;
+    if (allowed != 0) {
+      const int first = likely_plane(f, allowed);
+      if (separates(first)) return true;
+      for (unsigned tried = allowed & ~(1u << first); tried != 0; tried &= tried - 1)
+        if (separates(__builtin_ctz(tried))) return true;
     }
     if (!has_cracks_) {
       const Triangle other{f.v[0], f.v[1], f.v[2]};
@@ -438,7 +513,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   // The faces that share a point with the tet first: they are the ones that most often
   // cross it (the base face's neighbours across its edges above all), and one crossing
   // face decides. The order changes nothing but the time. The others share none.
-  constexpr unsigned NONE_SHARED[3] = {0, 0, 0};
+  constexpr Match NONE_SHARED{0, 0};
   std::int32_t deferred[128];
   std::size_t nb_deferred = 0;
   bool overflow = false;
@@ -447,9 +522,8 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       const std::size_t k = 4 * block + static_cast<std::size_t>(__builtin_ctz(m));
       const NearFace& f = near_faces_[k];
       if (f.id == base) continue;
-      unsigned is_tet_vertex[3];
-      if (const unsigned holds = tet_vertices(f, is_tet_vertex); holds != 0) {
-        if (!clears(f, is_tet_vertex, holds)) return false;
+      if (const Match match = tet_vertices(k); match.holds != 0) {
+        if (!clears(f, match)) return false;
       } else if (nb_deferred < std::size(deferred)) {
         deferred[nb_deferred++] = static_cast<std::int32_t>(k);
       } else {
@@ -457,13 +531,12 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       }
     }
   for (std::size_t k = 0; k < nb_deferred; ++k)
-    if (!clears(near_faces_[deferred[k]], NONE_SHARED, 0)) return false;
+    if (!clears(near_faces_[deferred[k]], NONE_SHARED)) return false;
   if (overflow)  // more than the list holds: the rest in a second pass
     for (std::size_t k = 0; k < near_faces_.size(); ++k) {
       const NearFace& f = near_faces_[k];
       if (f.id == base || !near_box(k).overlaps(fbox)) continue;
-      unsigned is_tet_vertex[3];
-      if (tet_vertices(f, is_tet_vertex) == 0 && !clears(f, NONE_SHARED, 0)) return false;
+      if (tet_vertices(k).holds == 0 && !clears(f, NONE_SHARED)) return false;
     }
   if (must_close != 0) return false;
   for (const Index q : near_points_) {

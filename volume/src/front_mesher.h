@@ -170,6 +170,7 @@ class FrontMesher {
     Index v[3];
   };
   std::vector<NearFace> near_faces_;
+  std::vector<NearFace> near_canon_;  // with cracks: near_faces_ by canonical ids
   std::vector<Boxes4> near_boxes_;  // (room for more: the blocks used are near_blocks())
   std::vector<std::int32_t> near_ids_;
   std::size_t near_blocks() const { return (near_faces_.size() + 3) / 4; }
