@@ -271,6 +271,7 @@ struct TetPlane {
 }  // namespace
 
 void FrontMesher::gather(const Aabb& box) {
+  blocker_ = SIZE_MAX;
   const std::size_t n = face_tree_.collect(box, near_ids_, near_boxes_);
   near_faces_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -514,6 +515,11 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   // cross it (the base face's neighbours across its edges above all), and one crossing
   // face decides. The order changes nothing but the time. The others share none.
   constexpr Match NONE_SHARED{0, 0};
+  // The face that refused the last candidate on this neighbourhood first: it refuses the
+  // next one, too, more often than not.
+  if (blocker_ < near_faces_.size() && near_faces_[blocker_].id != base && near_box(blocker_).overlaps(fbox) &&
+      !clears(near_faces_[blocker_], tet_vertices(blocker_)))
+    return false;
   std::int32_t deferred[128];
   std::size_t nb_deferred = 0;
   bool overflow = false;
@@ -523,7 +529,10 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       const NearFace& f = near_faces_[k];
       if (f.id == base) continue;
       if (const Match match = tet_vertices(k); match.holds != 0) {
-        if (!clears(f, match)) return false;
+        if (!clears(f, match)) {
+          blocker_ = k;
+          return false;
+        }
       } else if (nb_deferred < std::size(deferred)) {
         deferred[nb_deferred++] = static_cast<std::int32_t>(k);
       } else {
@@ -531,7 +540,10 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       }
     }
   for (std::size_t k = 0; k < nb_deferred; ++k)
-    if (!clears(near_faces_[deferred[k]], NONE_SHARED)) return false;
+    if (!clears(near_faces_[deferred[k]], NONE_SHARED)) {
+      blocker_ = static_cast<std::size_t>(deferred[k]);
+      return false;
+    }
   if (overflow)  // more than the list holds: the rest in a second pass
     for (std::size_t k = 0; k < near_faces_.size(); ++k) {
       const NearFace& f = near_faces_[k];

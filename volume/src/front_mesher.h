@@ -178,6 +178,9 @@ class FrontMesher {
   // What the last is_valid_tet that passed found: the front faces its tet closes (by its
   // new faces 0..2, NO_INDEX for none), for make_tet, which follows it.
   mutable Index closed_base_ = NO_INDEX, closed_apex_ = NO_INDEX;
+  // The near face (index into near_faces_) that refused the last candidate since the last
+  // gather(), or SIZE_MAX: is_valid_tet tests it first.
+  mutable std::size_t blocker_ = SIZE_MAX;
   mutable Index closed_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   Index edge_guard_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   std::vector<Index> near_points_;
