@@ -297,13 +297,26 @@ void FrontMesher::gather(const Aabb& box) {
   // when it is new and inside.)
   if (point_buffer_.size() < 3 * n) point_buffer_.resize(6 * n);
   std::size_t count = 0;
+#if defined(__SSE2__)
+  // (x, y) in one compare, and z in another whose second lane always passes.
+  const __m128d lo_xy = _mm_set_pd(box.lo.y, box.lo.x), hi_xy = _mm_set_pd(box.hi.y, box.hi.x);
+  const __m128d lo_z = _mm_set_pd(-HUGE_VAL, box.lo.z), hi_z = _mm_set_pd(HUGE_VAL, box.hi.z);
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+#endif
   for (const NearFace& f : near_faces_)
     for (Index v : f.v) {
       const bool fresh = point_mark_[v] != gather_stamp_;
       point_mark_[v] = gather_stamp_;
       const Vec3& p = points_[v];
+#if defined(__SSE2__)
+      const __m128d xy = _mm_loadu_pd(&p.x), z = _mm_load_sd(&p.z);
+      const __m128d in = _mm_and_pd(_mm_and_pd(_mm_cmple_pd(lo_xy, xy), _mm_cmple_pd(xy, hi_xy)),
+                                    _mm_and_pd(_mm_cmple_pd(lo_z, z), _mm_cmple_pd(z, hi_z)));
+      const bool inside = _mm_movemask_pd(in) == 3;
+#else
       const bool inside = (box.lo.x <= p.x) & (p.x <= box.hi.x) & (box.lo.y <= p.y) & (p.y <= box.hi.y) &
                           (box.lo.z <= p.z) & (p.z <= box.hi.z);
+#endif
       point_buffer_[count] = v;
       count += fresh & inside;
     }
