@@ -162,11 +162,11 @@ void FrontMesher::run() {
     while (!heap_.empty()) {
       const HeapEntry e = heap_.top();
       heap_.pop();
-      const FrontFace& face = faces_[e.face];
+      const FrontFace& face = faces_[e.face()];
       if (!face.alive || face.stamp != e.stamp || face.waiting) continue;
       // (No reference into faces_ survives the attempt: making a tet may grow it.)
       const bool geometry_phase = face.phase == GEOMETRY;
-      const bool made = geometry_phase ? try_geometry(e.face) : try_topology(e.face);
+      const bool made = geometry_phase ? try_geometry(e.face()) : try_topology(e.face());
       ++(geometry_phase ? stats_.geometry_attempts : stats_.topology_attempts);
       if (made) {
         if (params_.progress && stats_.tets - last_report >= 20000) {
@@ -175,16 +175,16 @@ void FrontMesher::run() {
         }
         continue;
       }
-      FrontFace& failed = faces_[e.face];
+      FrontFace& failed = faces_[e.face()];
       if (failed.phase == GEOMETRY) {
         failed.phase = TOPOLOGY;
         failed.stamp += 1;
-        push(e.face);
+        push(e.face());
         continue;
       }
       failed.waiting = true;
       ++nb_waiting_;
-      waiting.push_back(e.face);
+      waiting.push_back(e.face());
     }
     if (nb_alive_faces_ == 0) break;
     // The heap is empty: every live face failed in the topology phase and waits, and

@@ -84,8 +84,8 @@ void FrontMesher::push(Index f) { push(f, faces_[f].phase); }
 void FrontMesher::push(Index f, std::int8_t priority) {
   const FrontFace& face = faces_[f];
   const Vec3 c = (points_[face.v[0]] + points_[face.v[1]] + points_[face.v[2]]) / 3.0;
-  const std::int16_t area_class = face.area > 0.0 ? static_cast<std::int16_t>(std::ilogb(face.area)) : INT16_MIN;
-  heap_.push({priority, area_class, morton_of(c), f, face.stamp});
+  const int area_class = face.area > 0.0 ? std::ilogb(face.area) : INT_MIN / 2;
+  heap_.push(HeapEntry::make(priority, area_class, morton_of(c), f, face.stamp));
 }
 
 Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int behind_local) {

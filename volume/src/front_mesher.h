@@ -18,6 +18,7 @@
 // faces a new tet closes are among those its validity test looked at, which records them.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -55,20 +56,24 @@ struct FrontFace {
 
 // Heap order: phase, then area (smallest first, paper 2.2.1) by factors of two, then a
 // Morton code of the centroid, so that faces of one size class are taken in a spatially
-// coherent sweep (what the front touches next is what it touched last: warm caches).
+// coherent sweep (what the front touches next is what it touched last: warm caches), then
+// the face id. The four are packed into two words compared in turn: `key` holds the phase
+// (4 bits, biased), the binary exponent of the area (12 bits, biased; a zero area below
+// all) and the top 48 bits of the 63-bit Morton code, `tail` its low 15 bits and the face.
+// (The first word nearly always decides, so the heap's choices compile to few branches.)
 struct HeapEntry {
-  std::int8_t phase;
-  std::int16_t area_class;  // binary exponent of the area
-  std::uint64_t morton;
-  Index face;
+  std::uint64_t key;
+  std::uint64_t tail;
   std::uint32_t stamp;
-  // The heap is a max-heap: "less" means "later".
-  bool operator<(const HeapEntry& o) const {
-    if (phase != o.phase) return phase > o.phase;
-    if (area_class != o.area_class) return area_class > o.area_class;
-    if (morton != o.morton) return morton > o.morton;
-    return face > o.face;
+
+  static HeapEntry make(int phase, int area_class, std::uint64_t morton, Index face, std::uint32_t stamp) {
+    const auto p = static_cast<std::uint64_t>(std::clamp(phase + 8, 0, 15));
+    const auto a = static_cast<std::uint64_t>(std::clamp(area_class + 2048, 0, 4095));
+    return {p << 60 | a << 48 | morton >> 15, (morton & 0x7FFFu) << 32 | static_cast<std::uint32_t>(face), stamp};
   }
+  Index face() const { return static_cast<Index>(tail & 0xFFFFFFFFu); }
+  // The heap is a max-heap: "less" means "later".
+  bool operator<(const HeapEntry& o) const { return key != o.key ? key > o.key : tail > o.tail; }
 };
 
 class FrontMesher {
