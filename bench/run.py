@@ -2,7 +2,7 @@
 """crackmesh's volume mesher side by side with TetGen, gmsh (Delaunay, HXT) and Netgen.
 
 usage: bench/run.py [--build BUILD] [--corpus DIR] [--res s,m,l] [--cases a,b]
-                    [--tools crackmesh,tetgen,gmsh1,gmsh10,netgen] [--json OUT]
+                    [--tools crackmesh,tetgen,gmsh1,gmsh10,netgen] [--json OUT] [--cpu N]
 
 The surfaces are those of shared/tools/make_corpus.py (generated into --corpus when
 missing). Every tool meshes the same boundary triangles on one thread; the table gives
@@ -30,9 +30,14 @@ SHARED = os.path.join(os.path.dirname(ROOT), "shared")
 PY = "/usr/bin/python3"
 
 
+CPU = None  # --cpu: the core every tool runs on (taskset), or None
+
+
 def sh(cmd, timeout=7200):
     """Runs cmd under /usr/bin/time; returns (stdout+stderr, exit code, peak KB, wall s)."""
     full = ["/usr/bin/time", "-f", "TIME %e %M"] + cmd
+    if CPU is not None:
+        full = ["taskset", "-c", str(CPU)] + full
     p = subprocess.run(full, capture_output=True, text=True, timeout=timeout)
     out = p.stdout + p.stderr
     m = re.findall(r"TIME ([\d.]+) (\d+)", out)
@@ -130,7 +135,11 @@ def main():
     ap.add_argument("--cases", default="sphere,torus,cube_void,bracket,plate,graded")
     ap.add_argument("--tools", default="crackmesh,tetgen,gmsh1,gmsh10,netgen")
     ap.add_argument("--json")
+    ap.add_argument("--cpu", type=int, help="run every tool on this core (taskset): on a machine whose cores "
+                    "differ in speed from one moment to the next, the tools' ratios then hold better")
     a = ap.parse_args()
+    global CPU
+    CPU = a.cpu
     res, cases, tools = a.res.split(","), a.cases.split(","), a.tools.split(",")
     index = os.path.join(a.corpus, "corpus.json")
     needed = [os.path.join(a.corpus, "%s_%s.off" % (c, r)) for c in cases for r in res]
