@@ -186,6 +186,35 @@ struct SizeField::Impl {
       }
     }
   }
+  // Renumbers the cells in depth-first order (every cell's eight children stay
+  // consecutive), so that cells near each other in space are mostly near each other in
+  // memory: refinement appended them in the order it split them. The searches that follow
+  // (the grade, every size query) walk between neighbouring cells.
+  void renumber_depth_first() {
+    const std::size_t n = cells.size();
+    BigVector<Cell> renumbered(n);
+    BigVector<std::int32_t> renumbered_parent(n);
+    renumbered_parent[0] = -1;
+    std::int32_t next = 1;
+    std::vector<std::pair<std::int32_t, std::int32_t>> stack{{0, 0}};  // (old id, new id)
+    while (!stack.empty()) {
+      const auto [old_id, new_id] = stack.back();
+      stack.pop_back();
+      const Cell& c = cells[old_id];
+      renumbered[new_id] = {-1, c.level};
+      if (c.child < 0) continue;
+      const std::int32_t first = next;
+      next += 8;
+      renumbered[new_id].child = first;
+      for (int k = 7; k >= 0; --k) {
+        renumbered_parent[first + k] = new_id;
+        stack.push_back({c.child + k, first + k});
+      }
+    }
+    cells.swap(renumbered);
+    parent.swap(renumbered_parent);
+  }
+
   // Sizes per leaf from the (leaf, mean edge) of every boundary triangle: see the constructor.
   void grade(const std::vector<std::pair<std::int32_t, double>>& leaf_of_face) {
     const BigVector<Located> leaves = all_leaves();
@@ -371,6 +400,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   // calibrated size of its (up to twice too large) cell.
   // Each triangle's size goes to the leaf that holds its centroid once the refinement is
   // done (steps b and c split some of the leaves that step a ended in).
+  m.renumber_depth_first();
   std::vector<std::pair<std::int32_t, double>> leaf_of_face(centroids.size());
   for (std::size_t k = 0; k < centroids.size(); ++k) leaf_of_face[k] = {m.locate(centroids[k]), mean_edges[k]};
   m.grade(leaf_of_face);
