@@ -188,8 +188,8 @@ struct SizeField::Impl {
   }
   // Renumbers the cells in depth-first order (every cell's eight children stay
   // consecutive), so that cells near each other in space are mostly near each other in
-  // memory: refinement appended them in the order it split them. The searches that follow
-  // (the grade, every size query) walk between neighbouring cells.
+  // memory: refinement appended them in the order it split them, and the grade's search
+  // walks from cells to their neighbours.
   void renumber_depth_first() {
     const std::size_t n = cells.size();
     BigVector<Cell> renumbered(n);
