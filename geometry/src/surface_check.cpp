@@ -1,7 +1,9 @@
 #include "crackmesh/geometry/surface_check.h"
 
 #include <algorithm>
-#include <unordered_map>
+#include <bit>
+#include <cstdint>
+#include <vector>
 
 #include "crackmesh/geometry/predicates.h"
 
@@ -18,6 +20,77 @@ struct EdgeUse {
   Index second_triangle = NO_INDEX;
   int forward = 0;   // uses as (min, max)
   int backward = 0;  // uses as (max, min)
+};
+
+// A hash table with open addressing and linear probing, for the check's edges and
+// triangles: keys are only added (none removed), so a slot holds a key or the empty one.
+template <class Key, class Value, class Hash>
+class FlatTable {
+ public:
+  FlatTable(std::size_t expected, Key empty) : empty_(empty) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * expected) capacity *= 2;
+    slots_.assign(capacity, {empty_, Value{}});
+  }
+  // The value of key k; a new key gets Value{} (and `added` is set).
+  Value& at(const Key& k, bool& added) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    for (std::size_t i = home(k);; i = (i + 1) & (slots_.size() - 1)) {
+      Slot& s = slots_[i];
+      if (s.key == k) {
+        added = false;
+        return s.value;
+      }
+      if (s.key == empty_) {
+        s.key = k;
+        ++size_;
+        added = true;
+        return s.value;
+      }
+    }
+  }
+  template <class Visit>
+  void for_each(Visit&& visit) const {
+    for (const Slot& s : slots_)
+      if (!(s.key == empty_)) visit(s.key, s.value);
+  }
+
+ private:
+  struct Slot {
+    Key key;
+    Value value;
+  };
+  void grow() {
+    std::vector<Slot> old(2 * slots_.size(), Slot{empty_, Value{}});
+    old.swap(slots_);
+    for (const Slot& s : old)
+      if (!(s.key == empty_))
+        for (std::size_t i = home(s.key);; i = (i + 1) & (slots_.size() - 1))
+          if (slots_[i].key == empty_) {
+            slots_[i] = s;
+            break;
+          }
+  }
+  // The top bits of the key's 64-bit mix (Fibonacci hashing): the low bits of a product
+  // depend on the low bits of the key alone.
+  std::size_t home(const Key& k) const {
+    return static_cast<std::size_t>(Hash{}(k) >> (64 - std::countr_zero(slots_.size())));
+  }
+  Key empty_;
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0;
+};
+
+struct EdgeHash {
+  std::uint64_t operator()(std::uint64_t k) const { return k * 0x9E3779B97F4A7C15ull; }
+};
+struct TriangleHash {
+  std::uint64_t operator()(const Triangle& s) const {
+    const std::uint64_t k = static_cast<std::uint64_t>(static_cast<std::uint32_t>(s[0])) * 0x9E3779B97F4A7C15ull ^
+                            static_cast<std::uint64_t>(static_cast<std::uint32_t>(s[1])) * 0xC2B2AE3D27D4EB4Full ^
+                            static_cast<std::uint64_t>(static_cast<std::uint32_t>(s[2])) * 0x165667B19E3779F9ull;
+    return (k ^ (k >> 29)) * 0xBF58476D1CE4E5B9ull;
+  }
 };
 
 }  // namespace
@@ -90,10 +163,9 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
     if (!is_finite(P[v])) add({SurfaceDefectKind::NonFinitePoint, NO_INDEX, NO_INDEX, v});
   if (!out.ok()) return out;
 
-  std::unordered_map<std::uint64_t, EdgeUse> edges;
-  edges.reserve(mesh.triangles.size() * 2);
-  std::unordered_map<std::uint64_t, Index> seen;  // hash of the sorted triple -> first triangle
-  seen.reserve(mesh.triangles.size());
+  FlatTable<std::uint64_t, EdgeUse, EdgeHash> edges(mesh.triangles.size() * 3 / 2, ~std::uint64_t{0});
+  // The sorted triple -> the first triangle with it.
+  FlatTable<Triangle, Index, TriangleHash> seen(mesh.triangles.size(), Triangle{NO_INDEX, NO_INDEX, NO_INDEX});
   std::vector<char> paired(mesh.triangles.size(), 0);  // a first triangle that met its reverse
   bool indices_ok = true;
   for (Index t = 0; t < mesh.nb_triangles(); ++t) {
@@ -109,27 +181,23 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
     }
     Triangle s = f;
     std::sort(s.begin(), s.end());
-    const std::uint64_t key = (static_cast<std::uint64_t>(s[0]) * 0x9E3779B97F4A7C15ull) ^
-                              (static_cast<std::uint64_t>(s[1]) * 0xC2B2AE3D27D4EB4Full) ^
-                              (static_cast<std::uint64_t>(s[2]) * 0x165667B19E3779F9ull);
-    const auto [it, inserted] = seen.try_emplace(key, t);
-    if (!inserted) {
-      Triangle o = mesh.triangles[it->second];
-      std::sort(o.begin(), o.end());
-      if (o == s) {
-        const Triangle& first = mesh.triangles[it->second];
-        if (paired[it->second] ||
-            sort_ids(f[0], f[1], f[2]).odd == sort_ids(first[0], first[1], first[2]).odd) {
-          add({SurfaceDefectKind::DuplicateTriangle, t, it->second});
-          continue;
-        }
-        paired[it->second] = 1;  // an interface between two solids: the triangle and its reverse
-        ++out.interface_pairs;
+    bool added = false;
+    Index& seen_first = seen.at(s, added);
+    if (added) {
+      seen_first = t;
+    } else {
+      const Index first_id = seen_first;
+      const Triangle& first = mesh.triangles[first_id];
+      if (paired[first_id] || sort_ids(f[0], f[1], f[2]).odd == sort_ids(first[0], first[1], first[2]).odd) {
+        add({SurfaceDefectKind::DuplicateTriangle, t, first_id});
+        continue;
       }
+      paired[first_id] = 1;  // an interface between two solids: the triangle and its reverse
+      ++out.interface_pairs;
     }
     for (int k = 0; k < 3; ++k) {
       const Index a = f[k], b = f[(k + 1) % 3];
-      EdgeUse& e = edges[edge_key(a, b)];
+      EdgeUse& e = edges.at(edge_key(a, b), added);
       if (e.first_triangle == NO_INDEX)
         e.first_triangle = t;
       else if (e.second_triangle == NO_INDEX)
@@ -140,11 +208,12 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
   if (!indices_ok) return out;
   // Report edge defects in the order of their first triangle (deterministic).
   std::vector<std::pair<std::uint64_t, EdgeUse>> bad;
-  for (const auto& [key, e] : edges)
+  edges.for_each([&](std::uint64_t key, const EdgeUse& e) {
     if (e.forward != e.backward)
       bad.push_back({key, e});
     else if (e.forward > 1)
       ++out.shared_edges;
+  });
   std::sort(bad.begin(), bad.end(), [](const auto& x, const auto& y) {
     return x.second.first_triangle != y.second.first_triangle ? x.second.first_triangle < y.second.first_triangle
                                                               : x.first < y.first;
