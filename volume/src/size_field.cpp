@@ -335,7 +335,16 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
                                   m.to_int(tb.min.z, m.origin.z) - 1};
       const std::int64_t hi[3] = {m.to_int(tb.max.x, m.origin.x) + 1, m.to_int(tb.max.y, m.origin.y) + 1,
                                   m.to_int(tb.max.z, m.origin.z) + 1};
-      stack.assign(1, Located{0, 0, 0, 0});
+      // The cells met are those whose integer points reach [lo - 1, hi] on every axis: all
+      // inside the lowest cell holding both ends of that range, where the search starts.
+      std::int64_t first[3], last[3];
+      for (int k = 0; k < 3; ++k) {
+        first[k] = std::max<std::int64_t>(lo[k] - 1, 0);
+        last[k] = std::min<std::int64_t>(hi[k], SPAN - 1);
+      }
+      const auto diff = static_cast<std::uint64_t>((first[0] ^ last[0]) | (first[1] ^ last[1]) | (first[2] ^ last[2]));
+      const int common = diff == 0 ? DEPTH : DEPTH - 1 - (63 - __builtin_clzll(diff));
+      stack.assign(1, m.descend({0, 0, 0, 0}, first[0], first[1], first[2], common));
       while (!stack.empty()) {
         const Located at = stack.back();
         stack.pop_back();
