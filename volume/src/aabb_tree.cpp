@@ -41,9 +41,10 @@ std::size_t AabbTree::collect(const Aabb& box, std::vector<std::int32_t>& ids, s
     stack[top++] = root_;
     while (top > 0) {
       const Node& node = nodes_[stack[--top]];
-      const unsigned m = node.boxes.overlapping(q);
+      const unsigned m = node.overlapping(q);
       if (node.leaf) {
-        if (m != 0) emit(node.boxes, node.child, m);
+        for (int i = 0; i < BLOCKS; ++i)
+          if (const unsigned mi = (m >> (4 * i)) & 0xFu; mi != 0) emit(node.boxes[i], &node.child[4 * i], mi);
         continue;
       }
       for (int j = 0; j < WIDTH; ++j) {
@@ -134,8 +135,9 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
       refit_upward(n);
       return;
     }
-    // Split: of the five entries, the two that go to a new node are the pair whose boxes
-    // and the other three's make the least surface area together.
+    // Split: the WIDTH + 1 entries, ordered along an axis by their boxes' centres, are cut
+    // in two (at least MIN_FILL each); of every axis and cut, the one whose halves make
+    // the least surface area together.
     std::int32_t refs[WIDTH + 1];
     BoxF boxes[WIDTH + 1];
     for (int k = 0; k < WIDTH; ++k) {
@@ -144,21 +146,33 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
     }
     refs[WIDTH] = ref;
     boxes[WIDTH] = box;
-    int best_i = 0, best_j = 1;
+    constexpr int ALL = WIDTH + 1;
+    int best_order[ALL];
+    int best_cut = ALL / 2;
     double best = HUGE_VAL;
-    for (int i = 0; i <= WIDTH; ++i)
-      for (int j = i + 1; j <= WIDTH; ++j) {
-        BoxF pair = BoxF::merge(boxes[i], boxes[j]);
-        BoxF rest = EMPTY_BOX;
-        for (int k = 0; k <= WIDTH; ++k)
-          if (k != i && k != j) rest = BoxF::merge(rest, boxes[k]);
-        const double cost = pair.half_area() + rest.half_area();
+    for (int axis = 0; axis < 3; ++axis) {
+      int order[ALL];
+      for (int k = 0; k < ALL; ++k) order[k] = k;
+      std::sort(order, order + ALL, [&](int x, int y) {
+        const float cx = boxes[x].lo[axis] + boxes[x].hi[axis], cy = boxes[y].lo[axis] + boxes[y].hi[axis];
+        return cx != cy ? cx < cy : x < y;
+      });
+      BoxF prefix[ALL], suffix[ALL];
+      prefix[0] = boxes[order[0]];
+      for (int k = 1; k < ALL; ++k) prefix[k] = BoxF::merge(prefix[k - 1], boxes[order[k]]);
+      suffix[ALL - 1] = boxes[order[ALL - 1]];
+      for (int k = ALL - 2; k >= 0; --k) suffix[k] = BoxF::merge(suffix[k + 1], boxes[order[k]]);
+      for (int cut = MIN_FILL; cut <= ALL - MIN_FILL; ++cut) {
+        const double cost = prefix[cut - 1].half_area() + suffix[cut].half_area();
         if (cost < best) {
           best = cost;
-          best_i = i;
-          best_j = j;
+          best_cut = cut;
+          std::copy(order, order + ALL, best_order);
         }
       }
+    }
+    bool moves[ALL] = {};
+    for (int k = best_cut; k < ALL; ++k) moves[best_order[k]] = true;
     const bool leaf = nodes_[n].leaf;
     const std::int32_t m = allocate(leaf);
     Node& node = nodes_[n];
@@ -167,7 +181,7 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
       node.set_box(k, EMPTY_BOX);
     }
     node.count = 0;
-    for (int k = 0; k <= WIDTH; ++k) put(k == best_i || k == best_j ? m : n, refs[k], boxes[k]);
+    for (int k = 0; k <= WIDTH; ++k) put(moves[k] ? m : n, refs[k], boxes[k]);
     const std::int32_t p = nodes_[n].parent;
     if (p == NONE) {
       // The root split: a new root above the two halves.
@@ -304,8 +318,8 @@ void AabbTree::insert_in_tree(std::int32_t id) {
   std::int32_t n = root_;
   while (!nodes_[n].leaf) {
     const Node& node = nodes_[n];
-    float area[4], growth[4];
-    node.boxes.growth(fbox, area, growth);
+    float area[WIDTH], growth[WIDTH];
+    for (int i = 0; i < BLOCKS; ++i) node.boxes[i].growth(fbox, area + 4 * i, growth + 4 * i);
     int best = 0;
     for (int k = 1; k < node.count; ++k)
       if (growth[k] < growth[best] || (growth[k] == growth[best] && area[k] < area[best])) best = k;

@@ -2,12 +2,16 @@
 //
 // Objects (front faces or front points, by dense id) are inserted and removed as the
 // front moves; a box query reports every object whose box touches the query box
-// (inclusive bounds, so touching counts). The hierarchy is an R-tree of fan-out four: a
-// node keeps its four entries' boxes side by side, coordinate by coordinate, so that a
-// query tests all four against its box in one vector compare and follows only the hits.
-// (A binary tree reports the same objects through about two and a half times as many
-// nodes, with a hard-to-predict branch at each child.) Insertion descends toward the
-// entry whose box grows least, and a node that overflows splits in two, up to the root,
+// (inclusive bounds, so touching counts). The hierarchy is an R-tree of fan-out eight: a
+// node keeps its entries' boxes side by side, coordinate by coordinate, in blocks of four,
+// so that a query tests four against its box in one vector compare and follows only the
+// hits. (A binary tree reports the same objects through about two and a half times as
+// many nodes, with a hard-to-predict branch at each child. Fan-out four visits 70 nodes a
+// front query on cube_void_l, 47 of them inner ones, for 23 leaves: the front's upper
+// levels overlap much; eight made the front 5% faster, and sixteen no faster than eight.)
+// Insertion descends toward the entry whose box grows least, and a node that overflows
+// splits in two (along the axis and at the cut, of the entries ordered by their centres,
+// whose halves have the least surface area together), up to the root,
 // so every leaf stays at the same depth: each operation costs O(log n) whatever the size
 // distribution of the objects (a uniform grid would not cope with the 100:1 gradings of
 // crack meshes).
@@ -126,9 +130,9 @@ struct alignas(16) Boxes4 {
       hi[a][k] = from.hi[a][j];
     }
   }
-  // For each lane: half its box's surface area, and how much that grows when the box
-  // takes in b (single precision: for choosing where to insert).
-  void growth(const BoxF& b, float (&area)[4], float (&grown)[4]) const {
+  // For each lane k: half its box's surface area, area[k], and how much that grows when
+  // the box takes in b, grown[k] (single precision: for choosing where to insert).
+  void growth(const BoxF& b, float* area, float* grown) const {
 #if defined(__SSE2__)
     __m128 e[3], g[3];
     for (int a = 0; a < 3; ++a) {
@@ -199,7 +203,7 @@ class AabbTree {
     stack[top++] = root_;
     while (top > 0) {
       const Node& node = nodes_[stack[--top]];
-      unsigned m = node.boxes.overlapping(q);
+      unsigned m = node.overlapping(q);
       if (node.leaf) {
         for (; m != 0; m &= m - 1)
           if (!visit(node.child[__builtin_ctz(m)])) return false;
@@ -207,8 +211,8 @@ class AabbTree {
       }
       for (; m != 0; m &= m - 1) {
         const std::int32_t c = node.child[__builtin_ctz(m)];
-        __builtin_prefetch(&nodes_[c]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[c]) + 64);
+        for (std::size_t line = 0; line < sizeof(Node); line += 64)
+          __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[c]) + line);
         stack[top++] = c;
       }
     }
@@ -216,27 +220,35 @@ class AabbTree {
   }
 
  private:
-  static constexpr int WIDTH = 4;
+  static constexpr int WIDTH = 8;
+  static constexpr int BLOCKS = WIDTH / 4;
+  static constexpr int MIN_FILL = (WIDTH + 1) * 2 / 5;  // entries a split leaves in each half, at least
   static constexpr std::int32_t NONE = -1;  // no node (no parent, no root)
   // A query stacks at most WIDTH - 1 entries a level. A rebuilt tree of int32 ids has
-  // at most 16 levels, and a level is added only when the root splits, which takes three
-  // times as many inserts as a split one level lower (a half holds two entries or more,
-  // and a node splits at five): the inserts before the next rebuild (fewer than 2^33) add
-  // at most 21 levels. 64 levels leave room to spare.
+  // at most 11 levels, and a level is added only when the root splits, which takes more
+  // than three times as many inserts as a split one level lower (a half holds MIN_FILL
+  // entries or more, and a node splits at WIDTH + 1): the inserts before the next rebuild
+  // (fewer than 2^33) add at most 21 levels. 64 levels leave room to spare.
   static constexpr int STACK = 64 * (WIDTH - 1) + 2;
 
   // Entries 0..count-1 are used: node ids for an inner node, object ids for a leaf; the
   // unused lanes of `boxes` are empty.
   struct alignas(64) Node {
-    Boxes4 boxes;
+    Boxes4 boxes[BLOCKS];  // entry k: lane k % 4 of block k / 4
     std::int32_t child[WIDTH];
     std::int32_t parent;
     std::int8_t slot;  // this node's entry in its parent
     std::int8_t count;
     bool leaf;
 
-    BoxF box(int k) const { return boxes.get(k); }
-    void set_box(int k, const BoxF& b) { boxes.set(k, b); }
+    BoxF box(int k) const { return boxes[k / 4].get(k % 4); }
+    void set_box(int k, const BoxF& b) { boxes[k / 4].set(k % 4, b); }
+    // Bit k set when entry k's box overlaps q.
+    unsigned overlapping(const BoxF& q) const {
+      unsigned m = 0;
+      for (int i = 0; i < BLOCKS; ++i) m |= boxes[i].overlapping(q) << (4 * i);
+      return m;
+    }
     BoxF bounds() const {
       BoxF b = box(0);
       for (int k = 1; k < count; ++k) b = BoxF::merge(b, box(k));
