@@ -504,6 +504,18 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
       for (unsigned tried = allowed & ~(1u << first); tried != 0; tried &= tried - 1)
         if (separates(__builtin_ctz(tried))) return true;
     }
+    // Then f's own plane: with every tet vertex that f does not hold strictly on one side
+    // of it, the tet meets that plane only in the vertices f holds, so f meets the tet only
+    // there, which is no crossing. (Of the faces no tet plane separates, 44% on
+    // cube_void_l; it decides none of those the crossing tests refuse, by its nature.)
+    {
+      unsigned sides = 0;
+      for (unsigned rest = ~match.holds & 0xFu; rest != 0; rest &= rest - 1) {
+        const int o = geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[tv[__builtin_ctz(rest)]]);
+        sides |= o > 0 ? 1u : (o < 0 ? 2u : 3u);
+      }
+      if (sides == 1u || sides == 2u) return true;
+    }
     if (!has_cracks_) {
       const Triangle other{f.v[0], f.v[1], f.v[2]};
       for (const Triangle& t : fresh)
