@@ -47,6 +47,12 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   const Vec3 e = box.extent();
   morton_origin_ = box.min;
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
+  // (As validate() computes it: each triangle's signed volume with a point in the middle.)
+  Vec3 middle{};
+  for (const Vec3& q : boundary.points) middle += q;
+  if (boundary.nb_points() > 0) middle = middle / static_cast<double>(boundary.nb_points());
+  for (const Triangle& t : boundary.triangles)
+    enclosed_volume_ += dot(points_[t[0]] - middle, cross(points_[t[1]] - middle, points_[t[2]] - middle)) / 6.0;
   faces_.reserve(boundary.triangles.size() * 2);
   for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
 }
@@ -162,6 +168,11 @@ Index FrontMesher::find_face(Index a, Index b, Index c) const {
   return found;
 }
 
+double FrontMesher::tet_volume(const Tet& k) const {
+  const Vec3& a = points_[k[0]];
+  return dot(points_[k[3]] - a, cross(points_[k[1]] - a, points_[k[2]] - a)) / 6.0;
+}
+
 Index FrontMesher::add_point(const Vec3& p) {
   const Index v = static_cast<Index>(points_.size());
   points_.push_back(p);
@@ -183,6 +194,10 @@ Index FrontMesher::make_tet(Index base, Index p) {
   closed_base_ = NO_INDEX;
   const Index t = static_cast<Index>(tets_.size());
   const Tet tet{bf.v[0], bf.v[1], bf.v[2], p};
+  tet_volume_ += tet_volume(tet);
+  if (tet_volume_ > enclosed_volume_ * (1.0 + 1e-6))
+    fail(base, "the tets hold more volume than the boundary encloses (" + std::to_string(tet_volume_) + " > " +
+                   std::to_string(enclosed_volume_) + "): the front left the domain");
   tets_.push_back(tet);
   neighbours_.push_back({NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX});
   tet_alive_.push_back(1);
@@ -209,6 +224,7 @@ Index FrontMesher::make_tet(Index base, Index p) {
 
 void FrontMesher::delete_tet(Index t) {
   const Tet tet = tets_[t];
+  tet_volume_ -= tet_volume(tet);
   tet_alive_[t] = 0;
   for (int i = 0; i < 4; ++i) {
     const auto& lf = geometry::TET_FACES[i];

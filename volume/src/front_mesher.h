@@ -96,6 +96,7 @@ class FrontMesher {
   Index add_point(const Vec3& p);
   Index make_tet(Index base, Index p);
   void delete_tet(Index t);
+  double tet_volume(const Tet& k) const;
   Aabb face_box(Index f) const;
 
   // ---- Validity of a candidate tet on a base face (front_mesher.cpp) ----
@@ -157,6 +158,13 @@ class FrontMesher {
   DaryHeap<HeapEntry> heap_;
   Index nb_alive_faces_ = 0;
   Index nb_waiting_ = 0;  // live faces with the waiting flag
+
+  // The volume the boundary encloses, and that of the live tets: valid tets never
+  // overlap, so the second stays below the first (to rounding). A front that left the
+  // domain (only a wrong validity decision could let it) would fill the unbounded outside
+  // for ever; it ends the run once the tets hold more than the domain.
+  double enclosed_volume_ = 0.0;
+  double tet_volume_ = 0.0;
 
   BigVector<Tet> tets_;
   BigVector<std::array<Index, 4>> neighbours_;
