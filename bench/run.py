@@ -3,6 +3,7 @@
 
 usage: bench/run.py [--build BUILD] [--corpus DIR] [--res s,m,l] [--cases a,b]
                     [--tools crackmesh,tetgen,gmsh1,gmsh10,netgen] [--json OUT] [--cpu N]
+                    [--repeat N]
 
 The surfaces are those of shared/tools/make_corpus.py (generated into --corpus when
 missing). Every tool meshes the same boundary triangles on one thread; the table gives
@@ -14,7 +15,10 @@ section 4 of the paper does. For crackmesh, "seconds" is generation alone (octre
 the input check included) and tets/s is the tets generation made over it ("gen tets": the
 improvement stage then removes 2-3% of them); "+improve" is the final mesh's tets over
 generation plus improvement, and the p fit is over generation. The peers' times include
-their own optimisation. Run by hand; the figures go in the closing notes.
+their own optimisation. With --repeat N, every tool meshes each surface N times, the tools
+taking turns (so that a slow spell of the machine falls on all of them), and the times are
+the medians of the N (memory the largest; quality from the first run, the meshes being
+the same). Run by hand; the figures go in the closing notes.
 """
 import argparse
 import json
@@ -58,7 +62,7 @@ def build_nglib_driver(build):
     return exe
 
 
-def run_tool(tool, case, res, corpus, work, build, info):
+def run_tool(tool, case, res, corpus, work, build, info, check=True):
     base = os.path.join(corpus, "%s_%s" % (case, res))
     out_mesh = os.path.join(work, "%s_%s_%s" % (case, res, tool))
     h = info.get("h", info.get("hmax"))
@@ -101,6 +105,9 @@ def run_tool(tool, case, res, corpus, work, build, info):
     if rc != 0:
         row["error"] = out.strip().splitlines()[-1] if out.strip() else "exit %d" % rc
         return row
+    row["generated"] = generated
+    if not check:
+        return row
     q = subprocess.run([PY, os.path.join(SHARED, "tools/meshcheck.py"), out_mesh, "--surface", base + ".off"],
                        capture_output=True, text=True)
     if q.returncode == 0:
@@ -112,6 +119,32 @@ def run_tool(tool, case, res, corpus, work, build, info):
         total = seconds + improve_seconds
         row["tets_per_s_with_improvement"] = d["tets"] / total if total > 0 else float("nan")
         row["bytes_per_tet"] = kb * 1024.0 / d["tets"]
+    return row
+
+
+def median(xs):
+    xs = sorted(xs)
+    n = len(xs)
+    return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
+
+
+def merge_runs(runs):
+    """One row from the repeats of a tool on a surface: median times, largest memory,
+    quality and counts from the first run."""
+    row = dict(runs[0])
+    if not all(r["ok"] for r in runs):
+        bad = next(r for r in runs if not r["ok"])
+        return dict(bad)
+    if len(runs) == 1 or "tets" not in row:
+        return row
+    for key in ("seconds", "improve_seconds", "wall"):
+        row[key + "_runs"] = [r[key] for r in runs]
+        row[key] = median(row[key + "_runs"])
+    row["peak_kb"] = max(r["peak_kb"] for r in runs)
+    seconds, total = row["seconds"], row["seconds"] + row["improve_seconds"]
+    row["tets_per_s"] = row["generated"] / seconds if seconds > 0 else float("nan")
+    row["tets_per_s_with_improvement"] = row["tets"] / total if total > 0 else float("nan")
+    row["bytes_per_tet"] = row["peak_kb"] * 1024.0 / row["tets"]
     return row
 
 
@@ -135,6 +168,8 @@ def main():
     ap.add_argument("--cases", default="sphere,torus,cube_void,bracket,plate,graded")
     ap.add_argument("--tools", default="crackmesh,tetgen,gmsh1,gmsh10,netgen")
     ap.add_argument("--json")
+    ap.add_argument("--repeat", type=int, default=1, help="mesh each surface this many times with every tool, "
+                    "the tools taking turns, and report the median times")
     ap.add_argument("--cpu", type=int, help="run every tool on this core (taskset): on a machine whose cores "
                     "differ in speed from one moment to the next, the tools' ratios then hold better")
     a = ap.parse_args()
@@ -157,8 +192,13 @@ def main():
     print(hdr)
     for case in cases:
         for r in res:
+            runs = {tool: [] for tool in tools}
+            for k in range(max(1, a.repeat)):
+                for tool in tools:
+                    runs[tool].append(run_tool(tool, case, r, a.corpus, work, a.build, corpus["%s_%s" % (case, r)],
+                                               check=k == 0))
             for tool in tools:
-                row = run_tool(tool, case, r, a.corpus, work, a.build, corpus["%s_%s" % (case, r)])
+                row = merge_runs(runs[tool])
                 rows.append(row)
                 if not row["ok"] or "tets" not in row:
                     print("%-9s %-9s %-3s FAILED %s" % (case, tool, r, row.get("error", "")))
