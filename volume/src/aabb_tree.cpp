@@ -320,9 +320,19 @@ void AabbTree::insert_in_tree(std::int32_t id) {
     const Node& node = nodes_[n];
     float area[WIDTH], growth[WIDTH];
     for (int i = 0; i < BLOCKS; ++i) node.boxes[i].growth(fbox, area + 4 * i, growth + 4 * i);
+    // (Both are at least zero, so their bits order as they do: one integer key, and a
+    // choice the compiler makes without a branch.)
+    auto key = [&](int k) {
+      return std::uint64_t{std::bit_cast<std::uint32_t>(growth[k])} << 32 | std::bit_cast<std::uint32_t>(area[k]);
+    };
     int best = 0;
-    for (int k = 1; k < node.count; ++k)
-      if (growth[k] < growth[best] || (growth[k] == growth[best] && area[k] < area[best])) best = k;
+    std::uint64_t best_key = key(0);
+    for (int k = 1; k < node.count; ++k) {
+      const std::uint64_t candidate = key(k);
+      const bool better = candidate < best_key;
+      best = better ? k : best;
+      best_key = better ? candidate : best_key;
+    }
     n = node.child[best];
   }
   add_entry(n, id, fbox);
