@@ -153,6 +153,20 @@ std::string SurfaceCheck::describe(std::size_t max_lines) const {
   return s;
 }
 
+double enclosed_volume(const SurfaceMesh& mesh) {
+  const auto& P = mesh.points;
+  const Index np = mesh.nb_points();
+  Vec3 c{};
+  for (const Vec3& p : P) c += p;
+  if (np > 0) c = c / static_cast<double>(np);
+  double volume = 0.0;
+  for (const Triangle& f : mesh.triangles) {
+    if (std::any_of(f.begin(), f.end(), [&](Index v) { return v < 0 || v >= np; })) continue;
+    volume += dot(P[f[0]] - c, cross(P[f[1]] - c, P[f[2]] - c)) / 6.0;
+  }
+  return volume;
+}
+
 SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
   SurfaceCheck out;
   auto add = [&](SurfaceDefect d) {
@@ -226,12 +240,7 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
                                               : SurfaceDefectKind::InconsistentOrientation;
     add({kind, e.first_triangle, uses >= 2 ? e.second_triangle : NO_INDEX, a, b});
   }
-  // Enclosed volume against the centroid of the points (less cancellation than the origin).
-  Vec3 c{};
-  for (const Vec3& p : P) c += p;
-  if (!P.empty()) c = c / static_cast<double>(P.size());
-  double volume = 0.0;
-  for (const Triangle& f : mesh.triangles) volume += dot(P[f[0]] - c, cross(P[f[1]] - c, P[f[2]] - c)) / 6.0;
+  const double volume = enclosed_volume(mesh);
   out.enclosed_volume = volume;
   if (out.ok() && !(volume > 0.0)) add({SurfaceDefectKind::InwardOrientation});
   return out;

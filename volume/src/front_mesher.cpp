@@ -13,6 +13,8 @@
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/intersect.h"
 #include "crackmesh/geometry/predicates.h"
+#include "crackmesh/geometry/quality.h"
+#include "crackmesh/geometry/surface_check.h"
 
 namespace crackmesh::volume::detail {
 
@@ -47,12 +49,7 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   const Vec3 e = box.extent();
   morton_origin_ = box.min;
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
-  // (As validate() computes it: each triangle's signed volume with a point in the middle.)
-  Vec3 middle{};
-  for (const Vec3& q : boundary.points) middle += q;
-  if (boundary.nb_points() > 0) middle = middle / static_cast<double>(boundary.nb_points());
-  for (const Triangle& t : boundary.triangles)
-    enclosed_volume_ += dot(points_[t[0]] - middle, cross(points_[t[1]] - middle, points_[t[2]] - middle)) / 6.0;
+  enclosed_volume_ = geometry::enclosed_volume(boundary);
   faces_.reserve(boundary.triangles.size() * 2);
   for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
 }
@@ -169,8 +166,7 @@ Index FrontMesher::find_face(Index a, Index b, Index c) const {
 }
 
 double FrontMesher::tet_volume(const Tet& k) const {
-  const Vec3& a = points_[k[0]];
-  return dot(points_[k[3]] - a, cross(points_[k[1]] - a, points_[k[2]] - a)) / 6.0;
+  return geometry::signed_volume(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
 }
 
 Index FrontMesher::add_point(const Vec3& p) {
@@ -526,7 +522,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     // cube_void_l; it decides none of those the crossing tests refuse, by its nature.)
     {
       unsigned sides = 0;
-      for (unsigned rest = ~match.holds & 0xFu; rest != 0; rest &= rest - 1) {
+      for (unsigned rest = allowed; rest != 0; rest &= rest - 1) {
         const int o = geometry::orient3d(P[f.v[0]], P[f.v[1]], P[f.v[2]], P[tv[__builtin_ctz(rest)]]);
         sides |= o > 0 ? 1u : (o < 0 ? 2u : 3u);
       }

@@ -7,6 +7,7 @@
 
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/geometry/surface_check.h"
 
 namespace crackmesh::volume {
 namespace {
@@ -173,14 +174,7 @@ ValidationReport validate(const geometry::TetMesh& mesh, const geometry::Surface
   }
 
   // Volume.
-  Vec3 c{};
-  for (const Vec3& p : boundary.points) c += p;
-  if (boundary.nb_points() > 0) c = c / static_cast<double>(boundary.nb_points());
-  double enclosed = 0.0;
-  for (const Triangle& f : boundary.triangles) {
-    if (std::any_of(f.begin(), f.end(), [&](Index v) { return v < 0 || v >= np; })) continue;
-    enclosed += dot(P[f[0]] - c, cross(P[f[1]] - c, P[f[2]] - c)) / 6.0;
-  }
+  const double enclosed = geometry::enclosed_volume(boundary);
   r.enclosed_volume = enclosed;
   r.relative_volume_error =
       std::fabs(r.tet_volume - enclosed) / std::max(std::fabs(enclosed), std::numeric_limits<double>::min());

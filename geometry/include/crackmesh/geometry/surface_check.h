@@ -53,6 +53,11 @@ struct SurfaceCheck {
   std::string describe(std::size_t max_lines = 5) const;
 };
 
+// The volume `mesh` encloses: the sum of its triangles' signed volumes against the
+// centroid of its points (less cancellation than against the origin), positive for a
+// closed surface wound outward; triangles with ids out of range are left out.
+double enclosed_volume(const SurfaceMesh& mesh);
+
 // Checks `mesh` as the closed boundary of a solid; stops collecting after `limit` defects.
 SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit = 100);
 
