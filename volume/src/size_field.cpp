@@ -26,11 +26,16 @@ struct Cell {
   std::int32_t level = 0;
 };
 
-// A cell with its integer corner.
+// A cell with its integer corner (coordinates below SPAN = 2^30: 16 bytes, which halves
+// the memory the leaf lists and the searches walk through).
 struct Located {
   std::int32_t cell;
-  std::int64_t ix, iy, iz;
+  std::int32_t ix, iy, iz;
+  Located() = default;
+  Located(std::int32_t c, std::int64_t x, std::int64_t y, std::int64_t z)
+      : cell(c), ix(static_cast<std::int32_t>(x)), iy(static_cast<std::int32_t>(y)), iz(static_cast<std::int32_t>(z)) {}
 };
+static_assert(DEPTH < 31, "cell coordinates fit in 32 bits");
 }  // namespace
 
 struct SizeField::Impl {
