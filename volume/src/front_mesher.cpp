@@ -51,7 +51,13 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
   enclosed_volume_ = geometry::enclosed_volume(boundary);
   faces_.reserve(boundary.triangles.size() * 2);
+  // The boundary's faces enter the tree at once (built top-down), not one by one.
+  bulk_loading_ = true;
   for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
+  bulk_loading_ = false;
+  std::vector<Aabb> boxes(faces_.size());
+  for (std::size_t f = 0; f < faces_.size(); ++f) boxes[f] = face_box(static_cast<Index>(f));
+  face_tree_.assign(boxes);
 }
 
 // ---- Front records --------------------------------------------------------------------
@@ -111,7 +117,7 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
   face.waiting = false;
   face.stamp += 1;
   face.area = 0.5 * geometry::norm(geometry::cross(points_[b] - points_[a], points_[c] - points_[a]));
-  face_tree_.insert(f, face_box(f));
+  if (!bulk_loading_) face_tree_.insert(f, face_box(f));
   ++nb_alive_faces_;
   push(f);
   return f;

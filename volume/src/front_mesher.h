@@ -171,6 +171,7 @@ class FrontMesher {
   BigVector<char> tet_alive_;
 
   AabbTree face_tree_;
+  bool bulk_loading_ = false;  // add_face() leaves the tree alone (the constructor builds it)
   BigVector<std::uint32_t> point_mark_;  // gather(): stamp of the last gather that saw the point
   std::uint32_t gather_stamp_ = 0;
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
