@@ -643,9 +643,15 @@ geometry::TetMesh FrontMesher::result(const geometry::SurfaceMesh& boundary) con
   std::vector<Index> new_id(points_.size(), NO_INDEX);
   for (Index v = 0; v < nb_input_points_; ++v) new_id[v] = v;
   std::vector<char> used(points_.size(), 0);
+  std::size_t nb_alive = 0;
   for (std::size_t t = 0; t < tets_.size(); ++t)
-    if (tet_alive_[t])
+    if (tet_alive_[t]) {
+      ++nb_alive;
       for (Index v : tets_[t]) used[v] = 1;
+    }
+  mesh.points.reserve(static_cast<std::size_t>(nb_input_points_) +
+                      static_cast<std::size_t>(std::count(used.begin() + nb_input_points_, used.end(), 1)));
+  mesh.tets.reserve(nb_alive);
   mesh.points.assign(points_.begin(), points_.begin() + nb_input_points_);
   for (Index v = nb_input_points_; v < static_cast<Index>(points_.size()); ++v)
     if (used[v]) {
