@@ -21,6 +21,7 @@
 #include "crackmesh/geometry/quality.h"
 #include "crackmesh/volume/mesher.h"
 #include "front_mesher.h"
+#include "input_check.h"
 
 namespace crackmesh::volume {
 namespace detail {
@@ -212,7 +213,9 @@ geometry::TetMesh generate_impl(const geometry::SurfaceMesh& boundary, const geo
                                 const MesherParams& params, MesherStats* stats) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const std::string problems = cracks ? check_boundary(*cracks) : check_boundary(boundary);
+  detail::AabbTree boundary_tree;
+  const std::string problems =
+      cracks ? detail::check_boundary(*cracks, boundary_tree) : detail::check_boundary(boundary, boundary_tree);
   if (!problems.empty())
     throw geometry::Error(geometry::ErrorCode::InvalidMesh, "the boundary cannot be meshed:\n" + problems);
   MesherStats local;
@@ -226,7 +229,7 @@ geometry::TetMesh generate_impl(const geometry::SurfaceMesh& boundary, const geo
   const SizeField size(boundary, sp);
   s.octree_cells = static_cast<std::int64_t>(size.nb_cells());
   const auto t1 = Clock::now();
-  detail::FrontMesher mesher(boundary, cracks, size, params, s);
+  detail::FrontMesher mesher(boundary, cracks, size, params, s, std::move(boundary_tree));
   mesher.run();
   geometry::TetMesh mesh = mesher.result(boundary);
   const auto t2 = Clock::now();

@@ -19,7 +19,8 @@
 namespace crackmesh::volume::detail {
 
 FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::CrackedSurface* cracks,
-                         const SizeField& size, const MesherParams& params, MesherStats& stats)
+                         const SizeField& size, const MesherParams& params, MesherStats& stats,
+                         AabbTree&& boundary_tree)
     : size_(size), params_(params), stats_(stats), nb_input_points_(boundary.nb_points()) {
   points_.assign(boundary.points.begin(), boundary.points.end());
   if (cracks && cracks->has_cracks()) {
@@ -51,13 +52,18 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
   enclosed_volume_ = geometry::enclosed_volume(boundary);
   faces_.reserve(boundary.triangles.size() * 2);
-  // The boundary's faces enter the tree at once (built top-down), not one by one.
+  // The boundary's faces (face t: triangle t) enter the tree at once, built top-down, not
+  // one by one: the boundary check's tree when there is one (the same boxes).
   bulk_loading_ = true;
   for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
   bulk_loading_ = false;
-  std::vector<Aabb> boxes(faces_.size());
-  for (std::size_t f = 0; f < faces_.size(); ++f) boxes[f] = face_box(static_cast<Index>(f));
-  face_tree_.assign(boxes);
+  if (boundary_tree.size() == faces_.size()) {
+    face_tree_ = std::move(boundary_tree);
+  } else {
+    std::vector<Aabb> boxes(faces_.size());
+    for (std::size_t f = 0; f < faces_.size(); ++f) boxes[f] = face_box(static_cast<Index>(f));
+    face_tree_.assign(boxes);
+  }
 }
 
 // ---- Front records --------------------------------------------------------------------

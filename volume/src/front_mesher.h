@@ -79,8 +79,10 @@ struct HeapEntry {
 class FrontMesher {
  public:
   // `cracks` (may be null) gives the twins and sides of `boundary`'s crack points.
+  // `boundary_tree` holds the boxes of boundary's triangles (object t: triangle t), as
+  // the boundary check builds it, or nothing (then the front builds it).
   FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::CrackedSurface* cracks, const SizeField& size,
-              const MesherParams& params, MesherStats& stats);
+              const MesherParams& params, MesherStats& stats, AabbTree&& boundary_tree = AabbTree());
   void run();
   geometry::TetMesh result(const geometry::SurfaceMesh& boundary) const;
 

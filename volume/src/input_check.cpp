@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include "input_check.h"
+
 #include "aabb_tree.h"
 #include "crackmesh/geometry/intersect.h"
 #include "crackmesh/geometry/surface_check.h"
@@ -13,8 +15,10 @@ namespace crackmesh::volume {
 
 namespace {
 
-// `canon` (may be empty) maps each point to the id standing for it and its twin.
-std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std::vector<geometry::Index>& canon) {
+// `canon` (may be empty) maps each point to the id standing for it and its twin. The
+// triangles' tree is left in `tree`.
+std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std::vector<geometry::Index>& canon,
+                                detail::AabbTree& tree) {
   const geometry::SurfaceCheck c = geometry::check_closed_surface(boundary);
   if (!c.ok()) return c.describe();
   std::ostringstream out;
@@ -27,7 +31,6 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
   if (unused > 5) out << "\n... and " << unused - 5 << " more unused points";
   if (unused) return out.str();
 
-  detail::AabbTree tree;
   const auto& P = boundary.points;
   auto box_of = [&](const geometry::Triangle& t) {
     detail::Aabb b = detail::Aabb::of(P[t[0]]);
@@ -68,9 +71,13 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
 
 }  // namespace
 
-std::string check_boundary(const geometry::SurfaceMesh& boundary) { return check_boundary_impl(boundary, {}); }
+namespace detail {
 
-std::string check_boundary(const geometry::CrackedSurface& c) {
+std::string check_boundary(const geometry::SurfaceMesh& boundary, AabbTree& tree) {
+  return check_boundary_impl(boundary, {}, tree);
+}
+
+std::string check_boundary(const geometry::CrackedSurface& c, AabbTree& tree) {
   const geometry::SurfaceMesh& s = c.surface;
   const std::size_t np = s.points.size(), nt = s.triangles.size();
   if (c.twin.size() != np || c.point_side.size() != np || c.side.size() != nt || c.crack.size() != nt)
@@ -94,7 +101,19 @@ std::string check_boundary(const geometry::CrackedSurface& c) {
       if (c.side[t] != 0 && c.point_side[v] != 0 && c.point_side[v] != c.side[t])
         return "crack data: triangle " + std::to_string(t) + " uses point " + std::to_string(v) +
                " of the other crack side";
-  return check_boundary_impl(s, canon);
+  return check_boundary_impl(s, canon, tree);
+}
+
+}  // namespace detail
+
+std::string check_boundary(const geometry::SurfaceMesh& boundary) {
+  detail::AabbTree tree;
+  return detail::check_boundary(boundary, tree);
+}
+
+std::string check_boundary(const geometry::CrackedSurface& boundary) {
+  detail::AabbTree tree;
+  return detail::check_boundary(boundary, tree);
 }
 
 }  // namespace crackmesh::volume
