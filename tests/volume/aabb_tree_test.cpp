@@ -1,6 +1,7 @@
 // The front's box tree (private to volume/) against a brute-force list: random inserts,
 // removals and queries (query() and collect()), with objects both in the ring of recent
-// ones and in the tree, through node splits and several rebuilds, and after a bulk assign().
+// ones and in the tree, through node splits and several rebuilds, and after a bulk assign();
+// and the overlapping pairs of a bulk-built tree.
 #include "../../volume/src/aabb_tree.h"
 
 #include <gtest/gtest.h>
@@ -129,6 +130,36 @@ TEST(AabbTree, AssignBuildsAFixedSet) {
   tree.assign({});
   EXPECT_EQ(tree.size(), 0u);
   EXPECT_TRUE(query(tree, Aabb{{0, 0, 0}, {100, 100, 100}}).empty());
+}
+
+// for_each_overlapping_pair() reports, once each, exactly the pairs that a query with each
+// object's box reports (the same single-precision test), on a set large enough for three
+// levels, and nothing on an empty tree.
+TEST(AabbTree, OverlappingPairsMatchQueries) {
+  std::mt19937 rng(5);
+  std::vector<Aabb> boxes(3000);
+  for (Aabb& b : boxes) {  // packed into a cube of 30, where they meet often
+    const Aabb r = random_box(rng);
+    b.lo = 0.3 * r.lo;
+    b.hi = b.lo + (r.hi - r.lo);
+  }
+  AabbTree tree;
+  tree.assign(boxes);
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs, expected;
+  tree.for_each_overlapping_pair([&](std::int32_t i, std::int32_t j) {
+    EXPECT_NE(i, j);
+    pairs.push_back({std::min(i, j), std::max(i, j)});
+  });
+  for (std::int32_t i = 0; i < static_cast<std::int32_t>(boxes.size()); ++i)
+    for (std::int32_t j : query(tree, boxes[i]))
+      if (j > i) expected.push_back({i, j});
+  std::sort(pairs.begin(), pairs.end());
+  EXPECT_TRUE(std::adjacent_find(pairs.begin(), pairs.end()) == pairs.end()) << "a pair reported twice";
+  EXPECT_EQ(pairs, expected);
+  EXPECT_GT(expected.size(), boxes.size());  // the test has pairs to find (about 1.5 an object)
+  AabbTree empty;
+  empty.assign({});
+  empty.for_each_overlapping_pair([](std::int32_t, std::int32_t) { ADD_FAILURE() << "a pair in an empty tree"; });
 }
 
 }  // namespace

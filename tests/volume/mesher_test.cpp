@@ -6,8 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <map>
+#include <sstream>
+#include <utility>
+#include <vector>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
@@ -242,11 +246,29 @@ TEST(MesherBadInput, InwardOrientation) {
 
 TEST(MesherBadInput, SelfIntersection) {
   SurfaceMesh s = cube();
+  const int first = static_cast<int>(s.triangles.size());
   SurfaceMesh t = cube();
   for (auto& p : t.points) p = p + geometry::Vec3{0.5, 0.25, 0.3};
   samples::append(s, t);
   const std::string m = refusal(s);
+  // The five crossing pairs of lowest ids, in order (each a triangle of the first cube and
+  // one of the second), then the count of the others.
   EXPECT_NE(m.find("self-intersection: triangle "), std::string::npos) << m;
+  std::istringstream lines(m);
+  std::string line;
+  std::vector<std::pair<int, int>> pairs;
+  while (std::getline(lines, line)) {
+    int t = -1, u = -1;
+    if (std::sscanf(line.c_str(), "self-intersection: triangle %d crosses triangle %d", &t, &u) == 2)
+      pairs.push_back({t, u});
+  }
+  ASSERT_EQ(pairs.size(), 5u) << m;
+  EXPECT_TRUE(std::is_sorted(pairs.begin(), pairs.end())) << m;
+  for (const auto& [t, u] : pairs) {
+    EXPECT_LT(t, first) << m;
+    EXPECT_GE(u, first) << m;
+  }
+  EXPECT_NE(m.find(" more crossing pairs"), std::string::npos) << m;
 }
 
 TEST(MesherBadInput, DegenerateAndDuplicateTriangles) {

@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -188,6 +189,33 @@ class AabbTree {
   // lanes after the last object in its block are empty. The vectors only grow (their
   // sizes are capacity, not the count). Returns the count.
   std::size_t collect(const Aabb& box, std::vector<std::int32_t>& ids, std::vector<Boxes4>& boxes) const;
+
+  // Calls visit(i, j) once for every two objects of the tree (not of the ring of recent
+  // ones, which assign() leaves empty) whose boxes overlap, as query() would find them:
+  // one walk over pairs of nodes, not a query for each object.
+  template <class Visit>
+  void for_each_overlapping_pair(Visit&& visit) const {
+    if (root_ == NONE) return;
+    std::vector<std::pair<std::int32_t, std::int32_t>> stack{{root_, root_}};
+    while (!stack.empty()) {
+      const auto [a, b] = stack.back();
+      stack.pop_back();
+      const Node& na = nodes_[a];
+      const Node& nb = nodes_[b];  // (every leaf is as deep as the others: a pair is both leaves or neither)
+      for (int i = 0; i < na.count; ++i) {
+        unsigned m = nb.overlapping(na.box(i)) & ((1u << nb.count) - 1);
+        if (a == b) m &= ~((2u << i) - 1);  // within one node: each pair once, the entry itself apart
+        for (; m != 0; m &= m - 1) {
+          const int j = __builtin_ctz(m);
+          if (na.leaf)
+            visit(na.child[i], nb.child[j]);
+          else
+            stack.push_back({na.child[i], nb.child[j]});
+        }
+        if (a == b && !na.leaf) stack.push_back({na.child[i], na.child[i]});
+      }
+    }
+  }
 
   // Calls visit(id) for every object whose box overlaps `box`, until visit returns false.
   // `visit` may not modify the tree. Returns false when stopped. (Pruning is conservative

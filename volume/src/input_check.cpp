@@ -1,10 +1,12 @@
 // The boundary checks run before meshing: closed, manifold, outward, no degenerate or
 // duplicate triangle (geometry::check_closed_surface), every point used, and no two
 // triangles crossing beyond what they share (exact test on the pairs whose boxes touch).
+#include "input_check.h"
+
 #include <algorithm>
 #include <sstream>
-
-#include "input_check.h"
+#include <utility>
+#include <vector>
 
 #include "aabb_tree.h"
 #include "crackmesh/geometry/intersect.h"
@@ -42,30 +44,30 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
   boxes.reserve(boundary.triangles.size());
   for (const auto& t : boundary.triangles) boxes.push_back(box_of(t));
   tree.assign(boxes);
-  int found = 0;
-  for (std::size_t t = 0; t < boundary.triangles.size() && found < 5; ++t) {
-    const auto& tri = boundary.triangles[t];
-    tree.query(box_of(tri), [&](std::int32_t u) {
-      if (static_cast<std::size_t>(u) <= t) return true;
-      geometry::Triangle a = tri, b = boundary.triangles[u];
-      if (!canon.empty())
-        for (int k = 0; k < 3; ++k) {
-          a[k] = canon[a[k]];
-          b[k] = canon[b[k]];
-        }
-      // The two sides of an interface between solids (one triple), and coincident crack
-      // faces of the two sides (one canonical triple), only touch.
-      geometry::Triangle sa = a, sb = b;
-      std::sort(sa.begin(), sa.end());
-      std::sort(sb.begin(), sb.end());
-      if (sa == sb) return true;
-      if (geometry::triangles_cross(P, a, b)) {
-        out << (found ? "\n" : "") << "self-intersection: triangle " << t << " crosses triangle " << u;
-        ++found;
+  // Every two triangles whose boxes meet, in one walk over the tree; the crossings are
+  // reported by triangle ids, the first five.
+  std::vector<std::pair<std::int32_t, std::int32_t>> crossings;
+  tree.for_each_overlapping_pair([&](std::int32_t i, std::int32_t j) {
+    const std::int32_t t = std::min(i, j), u = std::max(i, j);
+    geometry::Triangle a = boundary.triangles[t], b = boundary.triangles[u];
+    if (!canon.empty())
+      for (int k = 0; k < 3; ++k) {
+        a[k] = canon[a[k]];
+        b[k] = canon[b[k]];
       }
-      return found < 5;
-    });
-  }
+    // The two sides of an interface between solids (one triple), and coincident crack
+    // faces of the two sides (one canonical triple), only touch.
+    geometry::Triangle sa = a, sb = b;
+    std::sort(sa.begin(), sa.end());
+    std::sort(sb.begin(), sb.end());
+    if (sa == sb) return;
+    if (geometry::triangles_cross(P, a, b)) crossings.push_back({t, u});
+  });
+  std::sort(crossings.begin(), crossings.end());
+  for (std::size_t k = 0; k < std::min<std::size_t>(crossings.size(), 5); ++k)
+    out << (k ? "\n" : "") << "self-intersection: triangle " << crossings[k].first << " crosses triangle "
+        << crossings[k].second;
+  if (crossings.size() > 5) out << "\n... and " << crossings.size() - 5 << " more crossing pairs";
   return out.str();
 }
 
