@@ -133,8 +133,8 @@ TEST(AabbTree, AssignBuildsAFixedSet) {
 }
 
 // for_each_overlapping_pair() reports, once each, exactly the pairs that a query with each
-// object's box reports (the same single-precision test), on a set large enough for three
-// levels, and nothing on an empty tree.
+// object's box reports (the same single-precision test), on a set of four levels (3,000
+// objects, eight a node), and nothing on an empty tree.
 TEST(AabbTree, OverlappingPairsMatchQueries) {
   std::mt19937 rng(5);
   std::vector<Aabb> boxes(3000);
@@ -156,7 +156,7 @@ TEST(AabbTree, OverlappingPairsMatchQueries) {
   std::sort(pairs.begin(), pairs.end());
   EXPECT_TRUE(std::adjacent_find(pairs.begin(), pairs.end()) == pairs.end()) << "a pair reported twice";
   EXPECT_EQ(pairs, expected);
-  EXPECT_GT(expected.size(), boxes.size());  // the test has pairs to find (about 1.5 an object)
+  EXPECT_GT(expected.size(), boxes.size());  // the test has pairs to find (3,974 with this seed)
   AabbTree empty;
   empty.assign({});
   empty.for_each_overlapping_pair([](std::int32_t, std::int32_t) { ADD_FAILURE() << "a pair in an empty tree"; });
