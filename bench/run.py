@@ -115,11 +115,17 @@ def run_tool(tool, case, res, corpus, work, build, info, check=True):
         row.update(tets=d["tets"], alpha_mean=d["alpha_mean"], alpha_min=d["alpha_min"],
                    below01=d["alpha_lt_0.1"], dihedral_min=d["dihedral_min_deg"], conforming=d.get("conforming"))
         row["generated"] = generated or d["tets"]
-        row["tets_per_s"] = row["generated"] / seconds if seconds > 0 else float("nan")
-        total = seconds + improve_seconds
-        row["tets_per_s_with_improvement"] = d["tets"] / total if total > 0 else float("nan")
-        row["bytes_per_tet"] = kb * 1024.0 / d["tets"]
+        set_rates(row)
     return row
+
+
+def set_rates(row):
+    """tets/s of generation, and with improvement, and bytes a tet, from the row's times,
+    counts and peak memory."""
+    seconds, total = row["seconds"], row["seconds"] + row["improve_seconds"]
+    row["tets_per_s"] = row["generated"] / seconds if seconds > 0 else float("nan")
+    row["tets_per_s_with_improvement"] = row["tets"] / total if total > 0 else float("nan")
+    row["bytes_per_tet"] = row["peak_kb"] * 1024.0 / row["tets"]
 
 
 def median(xs):
@@ -141,10 +147,7 @@ def merge_runs(runs):
         row[key + "_runs"] = [r[key] for r in runs]
         row[key] = median(row[key + "_runs"])
     row["peak_kb"] = max(r["peak_kb"] for r in runs)
-    seconds, total = row["seconds"], row["seconds"] + row["improve_seconds"]
-    row["tets_per_s"] = row["generated"] / seconds if seconds > 0 else float("nan")
-    row["tets_per_s_with_improvement"] = row["tets"] / total if total > 0 else float("nan")
-    row["bytes_per_tet"] = row["peak_kb"] * 1024.0 / row["tets"]
+    set_rates(row)
     return row
 
 

@@ -203,7 +203,7 @@ class AabbTree {
       const Node& na = nodes_[a];
       const Node& nb = nodes_[b];  // (every leaf is as deep as the others: a pair is both leaves or neither)
       for (int i = 0; i < na.count; ++i) {
-        unsigned m = nb.overlapping(na.box(i)) & ((1u << nb.count) - 1);
+        unsigned m = nb.overlapping(na.box(i));  // (unused lanes are empty)
         if (a == b) m &= ~((2u << i) - 1);  // within one node: each pair once, the entry itself apart
         for (; m != 0; m &= m - 1) {
           const int j = __builtin_ctz(m);

@@ -54,9 +54,7 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   faces_.reserve(boundary.triangles.size() * 2);
   // The boundary's faces (face t: triangle t) enter the tree at once, built top-down, not
   // one by one: the boundary check's tree when there is one (the same boxes).
-  bulk_loading_ = true;
-  for (const Triangle& t : boundary.triangles) add_face(t[0], t[2], t[1], NO_INDEX, -1);
-  bulk_loading_ = false;
+  for (const Triangle& t : boundary.triangles) new_face(t[0], t[2], t[1], NO_INDEX, -1);
   if (boundary_tree.size() == faces_.size()) {
     face_tree_ = std::move(boundary_tree);
   } else {
@@ -104,6 +102,12 @@ void FrontMesher::push(Index f, std::int8_t priority) {
 }
 
 Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int behind_local) {
+  const Index f = new_face(a, b, c, behind_tet, behind_local);
+  face_tree_.insert(f, face_box(f));
+  return f;
+}
+
+Index FrontMesher::new_face(Index a, Index b, Index c, Index behind_tet, int behind_local) {
   Index f;
   if (!free_faces_.empty()) {
     f = free_faces_.back();
@@ -123,7 +127,6 @@ Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int beh
   face.waiting = false;
   face.stamp += 1;
   face.area = 0.5 * geometry::norm(geometry::cross(points_[b] - points_[a], points_[c] - points_[a]));
-  if (!bulk_loading_) face_tree_.insert(f, face_box(f));
   ++nb_alive_faces_;
   push(f);
   return f;

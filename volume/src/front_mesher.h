@@ -89,6 +89,8 @@ class FrontMesher {
  private:
   // ---- Front records (front_mesher.cpp) ----
   Index add_face(Index a, Index b, Index c, Index behind_tet, int behind_local);
+  // add_face() but for the tree, which the constructor fills at once.
+  Index new_face(Index a, Index b, Index c, Index behind_tet, int behind_local);
   void remove_face(Index f);
   // The live front face (a, b, c), with that winding, or NO_INDEX: a tree query around it.
   Index find_face(Index a, Index b, Index c) const;
@@ -173,7 +175,6 @@ class FrontMesher {
   BigVector<char> tet_alive_;
 
   AabbTree face_tree_;
-  bool bulk_loading_ = false;  // add_face() leaves the tree alone (the constructor builds it)
   BigVector<std::uint32_t> point_mark_;  // gather(): stamp of the last gather that saw the point
   std::uint32_t gather_stamp_ = 0;
   std::unordered_map<std::uint64_t, int> backtrack_level_;  // by quantised location
