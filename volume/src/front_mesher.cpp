@@ -51,6 +51,10 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   morton_origin_ = box.min;
   morton_scale_ = 2097151.0 / std::max({e.x, e.y, e.z, std::numeric_limits<double>::min()});
   enclosed_volume_ = geometry::enclosed_volume(boundary);
+  // The single-precision quick accept of is_valid_tet needs its products in float's range.
+  constexpr double FLOAT_SAFE = 1e12;
+  single_precision_accept_ = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
+                                       std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)}) < FLOAT_SAFE;
   faces_.reserve(boundary.triangles.size() * 2);
   // The boundary's faces (face t: triangle t) enter the tree at once, built top-down, not
   // one by one: the boundary check's tree when there is one (the same boxes).
@@ -295,6 +299,62 @@ struct TetPlane {
   }
 };
 
+#if defined(__SSE2__)
+// The four planes of a tet in single precision, for a quick accept that is exact in its
+// verdict: separated(x) has bit i set only when orient3d(plane i, x) > 0 for certain.
+// Plane i is (x - o_i) . n_i = (x - O) . n_i - c_i with O the tet's centroid and
+// c_i = (o_i - O) . n_i. Against the exact determinant, the error of the value computed
+// here (x - O rounded to double, then everything rounded to float: the differences, n,
+// c, and four products summed) stays below 7 u (|x - O| . m + |o_i - O| . m), u = 2^-24,
+// where m bounds the exact normal's coordinates and the double error of n (TetPlane::m);
+// 16 u of the computed permanent covers that with room for its own rounding. A floor of
+// 2^-100 covers products that underflow (a few 2^-149 each). Inputs stay below 1e12 in
+// magnitude (single_precision_accept_), so nothing overflows.
+struct FloatPlanes {
+  __m128 nx, ny, nz, mx, my, mz, c, cm;
+  Vec3 o;
+
+  void set(const TetPlane (&planes)[4], const Vec3& centre) {
+    o = centre;
+    alignas(16) float v[8][4];
+    for (int i = 0; i < 4; ++i) {
+      const TetPlane& t = planes[i];
+      const Vec3 d = t.o - centre;
+      v[0][i] = static_cast<float>(t.n.x);
+      v[1][i] = static_cast<float>(t.n.y);
+      v[2][i] = static_cast<float>(t.n.z);
+      v[3][i] = static_cast<float>(t.m.x);
+      v[4][i] = static_cast<float>(t.m.y);
+      v[5][i] = static_cast<float>(t.m.z);
+      v[6][i] = static_cast<float>(d.x * t.n.x + d.y * t.n.y + d.z * t.n.z);
+      v[7][i] = static_cast<float>(std::fabs(d.x) * t.m.x + std::fabs(d.y) * t.m.y + std::fabs(d.z) * t.m.z);
+    }
+    nx = _mm_load_ps(v[0]);
+    ny = _mm_load_ps(v[1]);
+    nz = _mm_load_ps(v[2]);
+    mx = _mm_load_ps(v[3]);
+    my = _mm_load_ps(v[4]);
+    mz = _mm_load_ps(v[5]);
+    c = _mm_load_ps(v[6]);
+    cm = _mm_load_ps(v[7]);
+  }
+  unsigned separated(const Vec3& x) const {
+    const __m128d xy = _mm_sub_pd(_mm_loadu_pd(&x.x), _mm_loadu_pd(&o.x));
+    const __m128d zz = _mm_sub_sd(_mm_load_sd(&x.z), _mm_load_sd(&o.z));
+    const __m128 d = _mm_movelh_ps(_mm_cvtpd_ps(xy), _mm_cvtpd_ps(zz));  // (dx, dy, dz, 0)
+    const __m128 a = _mm_andnot_ps(_mm_set1_ps(-0.0f), d);
+    const __m128 dx = _mm_shuffle_ps(d, d, 0x00), dy = _mm_shuffle_ps(d, d, 0x55), dz = _mm_shuffle_ps(d, d, 0xAA);
+    const __m128 ax = _mm_shuffle_ps(a, a, 0x00), ay = _mm_shuffle_ps(a, a, 0x55), az = _mm_shuffle_ps(a, a, 0xAA);
+    const __m128 det =
+        _mm_sub_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, nx), _mm_mul_ps(dy, ny)), _mm_mul_ps(dz, nz)), c);
+    const __m128 permanent =
+        _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, mx), _mm_mul_ps(ay, my)), _mm_mul_ps(az, mz)), cm);
+    const __m128 err = _mm_max_ps(_mm_mul_ps(permanent, _mm_set1_ps(0x1p-20f)), _mm_set1_ps(0x1p-100f));
+    return static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(det, err)));
+  }
+};
+#endif
+
 }  // namespace
 
 void FrontMesher::gather(const Aabb& box) {
@@ -445,6 +505,8 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     for (int k = 0; k < 3; ++k) unit[k] = _mm_loadu_ps(u[k]);
   }
   const Vec3 tet_centre = 0.25 * (P[a] + P[b] + P[c] + P[p]);
+  FloatPlanes single;
+  single.set(planes, tet_centre);
   // Of the planes in `allowed`, the one the centroid of face f lies farthest out of.
   auto likely_plane = [&](const NearFace& f, unsigned allowed) {
     const Vec3 d = (P[f.v[0]] + P[f.v[1]] + P[f.v[2]]) * (1.0 / 3.0) - tet_centre;
@@ -496,6 +558,15 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     return m;
 #endif
   };
+#if defined(__SSE2__)
+  // The planes (bits) that certainly separate f's points that are not tet vertices from
+  // the tet, of those whose opposite vertex f does not hold: a quick accept, as in clears.
+  auto quick_accept = [&](const NearFace& f, Match match) {
+    unsigned sep = ~match.holds & 0xFu;
+    for (int j = 0; j < 3; ++j) sep &= single.separated(P[f.v[j]]) | (0u - ((match.shared >> j) & 1u));
+    return single_precision_accept_ & (sep != 0) & (__builtin_popcount(match.holds) <= 2);
+  };
+#endif
   // Whether front face f leaves the tet valid (updating must_close).
   auto clears = [&](const NearFace& f, Match match) {
     // Only a face through p can be one the tet closes (all three new faces hold p; a
@@ -572,46 +643,78 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   if (blocker_ < near_faces_.size() && near_faces_[blocker_].id != base && near_box(blocker_).overlaps(fbox) &&
       !clears(near_faces_[blocker_], tet_vertices(blocker_)))
     return false;
-  std::int32_t deferred[128];
-  std::size_t nb_deferred = 0;
-  bool overflow = false;
-  for (std::size_t block = 0; block < near_blocks(); ++block)
-    for (unsigned m = near_boxes_[block].overlapping(fbox); m != 0; m &= m - 1) {
-      const std::size_t k = 4 * block + static_cast<std::size_t>(__builtin_ctz(m));
-      const NearFace& f = near_faces_[k];
-      if (f.id == base) continue;
-      if (const Match match = tet_vertices(k); match.holds != 0) {
-        if (!clears(f, match)) {
-          blocker_ = k;
-          return false;
-        }
-      } else if (nb_deferred < std::size(deferred)) {
-        deferred[nb_deferred++] = static_cast<std::int32_t>(k);
-      } else {
-        overflow = true;
-      }
+  // The near faces whose boxes meet the tet's, and of those the ones the quick accept
+  // leaves (all of them without SSE2), written out without a branch per face.
+  std::vector<std::int32_t>& meeting = meeting_;
+  if (meeting.size() < near_faces_.size() + 4) meeting.resize(near_faces_.size() + 4);
+  std::size_t nb_meeting = 0;
+  for (std::size_t block = 0; block < near_blocks(); ++block) {
+    const unsigned m = near_boxes_[block].overlapping(fbox);
+    for (unsigned j = 0; j < 4; ++j) {
+      meeting[nb_meeting] = static_cast<std::int32_t>(4 * block + j);
+      nb_meeting += (m >> j) & 1u;
     }
-  for (std::size_t k = 0; k < nb_deferred; ++k)
-    if (!clears(near_faces_[deferred[k]], NONE_SHARED)) {
-      blocker_ = static_cast<std::size_t>(deferred[k]);
+  }
+  std::size_t nb_left = 0;
+  for (std::size_t i = 0; i < nb_meeting; ++i) {
+    const std::size_t k = static_cast<std::size_t>(meeting[i]);
+    const NearFace& f = near_faces_[k];
+#if defined(__SSE2__)
+    const bool left = (f.id != base) & !quick_accept(has_cracks_ ? near_canon_[k] : f, tet_vertices(k));
+#else
+    const bool left = f.id != base;
+#endif
+    meeting[nb_left] = static_cast<std::int32_t>(k);
+    nb_left += left;
+  }
+  // The faces that share a point with the tet first (see above), then the others.
+  std::size_t nb_deferred = 0;
+  for (std::size_t i = 0; i < nb_left; ++i) {
+    const std::size_t k = static_cast<std::size_t>(meeting[i]);
+    if (const Match match = tet_vertices(k); match.holds != 0) {
+      if (!clears(near_faces_[k], match)) {
+        blocker_ = k;
+        return false;
+      }
+    } else {
+      meeting[nb_deferred++] = static_cast<std::int32_t>(k);  // (behind i: nothing unread is overwritten)
+    }
+  }
+  for (std::size_t i = 0; i < nb_deferred; ++i)
+    if (!clears(near_faces_[meeting[i]], NONE_SHARED)) {
+      blocker_ = static_cast<std::size_t>(meeting[i]);
       return false;
     }
-  if (overflow)  // more than the list holds: the rest in a second pass
-    for (std::size_t k = 0; k < near_faces_.size(); ++k) {
-      const NearFace& f = near_faces_[k];
-      if (f.id == base || !near_box(k).overlaps(fbox)) continue;
-      if (tet_vertices(k).holds == 0 && !clears(f, NONE_SHARED)) return false;
-    }
   if (must_close != 0) return false;
+  // No front point in the tet: of the near points, those in its box (picked out without a
+  // branch per point) are located.
+  std::vector<std::int32_t>& inside = meeting_;
+  if (inside.size() < near_points_.size()) inside.resize(near_points_.size());
+  std::size_t nb_inside = 0;
+#if defined(__SSE2__)
+  const __m128d lo_xy = _mm_set_pd(box.lo.y, box.lo.x), hi_xy = _mm_set_pd(box.hi.y, box.hi.x);
+  const __m128d lo_z = _mm_set_pd(-HUGE_VAL, box.lo.z), hi_z = _mm_set_pd(HUGE_VAL, box.hi.z);
+#endif
   for (const Index q : near_points_) {
-    if (q == a || q == b || q == c || q == p) continue;
+    const Vec3& pq = P[q];
+#if defined(__SSE2__)
+    const __m128d xy = _mm_loadu_pd(&pq.x), z = _mm_load_sd(&pq.z);
+    const __m128d in = _mm_and_pd(_mm_and_pd(_mm_cmple_pd(lo_xy, xy), _mm_cmple_pd(xy, hi_xy)),
+                                  _mm_and_pd(_mm_cmple_pd(lo_z, z), _mm_cmple_pd(z, hi_z)));
+    const bool in_box = _mm_movemask_pd(in) == 3;
+#else
+    const bool in_box = (box.lo.x <= pq.x) & (pq.x <= box.hi.x) & (box.lo.y <= pq.y) & (pq.y <= box.hi.y) &
+                        (box.lo.z <= pq.z) & (pq.z <= box.hi.z);
+#endif
+    inside[nb_inside] = q;
+    nb_inside += in_box & (q != a) & (q != b) & (q != c) & (q != p);
+  }
+  for (std::size_t i = 0; i < nb_inside; ++i) {
+    const Index q = inside[i];
     if (has_cracks_) {
       const Index cq = canon(q);
       if (cq == ctv[0] || cq == ctv[1] || cq == ctv[2] || cq == ctv[3]) continue;
     }
-    const Vec3& pq = P[q];
-    if (pq.x < box.lo.x || pq.x > box.hi.x || pq.y < box.lo.y || pq.y > box.hi.y || pq.z < box.lo.z || pq.z > box.hi.z)
-      continue;
     if (geometry::locate_in_tet(P[q], P[a], P[b], P[c], P[p]) != geometry::TetLocation::Outside) return false;
   }
   closed_base_ = base;

@@ -168,6 +168,7 @@ class FrontMesher {
   // domain (only a wrong validity decision could let it) would fill the unbounded outside
   // for ever; it ends the run once the tets hold more than the domain.
   double enclosed_volume_ = 0.0;
+  bool single_precision_accept_ = false;  // is_valid_tet's quick accept in floats may run
   double tet_volume_ = 0.0;
 
   BigVector<Tet> tets_;
@@ -201,6 +202,7 @@ class FrontMesher {
   mutable Index closed_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   Index edge_guard_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   std::vector<Index> near_points_;
+  mutable std::vector<std::int32_t> meeting_;  // is_valid_tet's scratch (only grows)
   std::vector<Index> point_buffer_;  // gather()'s scratch (only grows)
   std::vector<std::pair<double, Index>> ranked_;
 };
