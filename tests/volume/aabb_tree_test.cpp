@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -160,6 +161,38 @@ TEST(AabbTree, OverlappingPairsMatchQueries) {
   AabbTree empty;
   empty.assign({});
   empty.for_each_overlapping_pair([](std::int32_t, std::int32_t) { ADD_FAILURE() << "a pair in an empty tree"; });
+}
+
+}  // namespace
+
+namespace {
+
+// BoxF::outward rounds each bound to the nearest float on its outer side: the float box
+// holds the double one, and no float box strictly inside it does.
+TEST(BoxF, OutwardIsTheTightestEnclosingFloatBox) {
+  using crackmesh::volume::detail::BoxF;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-140, 100);
+  std::vector<double> values = {0.0, -0.0, 1.0, -1.0, 0.1, -0.1, 1e-45, -1e-45, 1e-40, -1e-40, 3.0e38, -3.0e38};
+  for (int k = 0; k < 20000; ++k) {
+    const double v = std::ldexp(unit(rng), exponent(rng));
+    values.push_back(v);
+    values.push_back(static_cast<float>(v));  // (exact in float: must stay as it is)
+  }
+  int rounded = 0;
+  for (const double v : values) {
+    const BoxF f = BoxF::outward({{v, v, v}, {v, v, v}});
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_LE(static_cast<double>(f.lo[a]), v) << v;
+      ASSERT_GE(static_cast<double>(f.hi[a]), v) << v;
+      // Tight: the next float inward is past v.
+      ASSERT_GT(static_cast<double>(std::nextafter(f.lo[a], HUGE_VALF)), v) << v;
+      ASSERT_LT(static_cast<double>(std::nextafter(f.hi[a], -HUGE_VALF)), v) << v;
+    }
+    rounded += static_cast<double>(f.lo[0]) != v;
+  }
+  EXPECT_GT(rounded, 10000);  // (most random doubles are not floats: the rounding was tried)
 }
 
 }  // namespace

@@ -75,21 +75,23 @@ struct Aabb {
 struct BoxF {
   float lo[3], hi[3];
 
+  // (Written in integer arithmetic, without branches: whether a coordinate rounds the
+  // wrong way is a coin toss.)
   static BoxF outward(const Aabb& b) {
     BoxF f;
     for (int k = 0; k < 3; ++k) {
-      f.lo[k] = static_cast<float>(b.lo[k]);
-      if (static_cast<double>(f.lo[k]) > b.lo[k]) f.lo[k] = next_down(f.lo[k]);
-      f.hi[k] = static_cast<float>(b.hi[k]);
-      if (static_cast<double>(f.hi[k]) < b.hi[k]) f.hi[k] = -next_down(-f.hi[k]);
+      f.lo[k] = below_if(static_cast<float>(b.lo[k]), static_cast<double>(static_cast<float>(b.lo[k])) > b.lo[k]);
+      f.hi[k] = -below_if(-static_cast<float>(b.hi[k]), static_cast<double>(static_cast<float>(b.hi[k])) < b.hi[k]);
     }
     return f;
   }
-  // std::nextafter(x, -inf) for a finite x, inline: the float just below x.
-  static float next_down(float x) {
-    if (x == 0.0f) return -std::numeric_limits<float>::denorm_min();
+  // std::nextafter(x, -inf) for a finite x when `step`, else x.
+  static float below_if(float x, bool step) {
     const auto u = std::bit_cast<std::uint32_t>(x);
-    return std::bit_cast<float>(x > 0.0f ? u - 1 : u + 1);
+    const std::uint32_t negative = u >> 31, zero = (u & 0x7FFFFFFFu) == 0;
+    // x > 0: one less; x < 0: one more; x = +-0: the negative denormal nearest zero.
+    const std::uint32_t below = (u - 1 + 2 * negative) * (1 - zero) + 0x80000001u * zero;
+    return std::bit_cast<float>(u ^ ((u ^ below) & (0u - static_cast<std::uint32_t>(step))));
   }
   static BoxF merge(const BoxF& a, const BoxF& b) {
     BoxF f;
