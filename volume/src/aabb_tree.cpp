@@ -35,24 +35,42 @@ std::size_t AabbTree::collect(const Aabb& box, std::vector<std::int32_t>& ids, s
     const unsigned m = ring_.boxes[i].overlapping(q);
     if (m != 0) emit(ring_.boxes[i], &ring_.id[4 * i], m);
   }
-  if (root_ != NONE) {
+  // The inner nodes on a stack, and the leaves they reach in a list, which is emptied when
+  // it fills up and at the end: a node's children are all leaves or all inner nodes (every
+  // leaf is as deep as the others), so they go to one or the other without a branch.
+  std::int32_t leaves[LEAVES];
+  int nb_leaves = 0;
+  auto emit_leaves = [&] {
+    for (int k = 0; k < nb_leaves; ++k) {
+      const Node& leaf = nodes_[leaves[k]];
+      const unsigned m = leaf.overlapping(q);
+      for (int i = 0; i < BLOCKS; ++i)
+        if (const unsigned mi = (m >> (4 * i)) & 0xFu; mi != 0) emit(leaf.boxes[i], &leaf.child[4 * i], mi);
+    }
+    nb_leaves = 0;
+  };
+  if (root_ != NONE && nodes_[root_].leaf) {
+    leaves[nb_leaves++] = root_;
+  } else if (root_ != NONE) {
     std::int32_t stack[STACK + WIDTH];
     int top = 0;
     stack[top++] = root_;
     while (top > 0) {
       const Node& node = nodes_[stack[--top]];
       const unsigned m = node.overlapping(q);
-      if (node.leaf) {
-        for (int i = 0; i < BLOCKS; ++i)
-          if (const unsigned mi = (m >> (4 * i)) & 0xFu; mi != 0) emit(node.boxes[i], &node.child[4 * i], mi);
-        continue;
-      }
+      const bool to_leaves = node.above_leaves;
+      std::int32_t* out = to_leaves ? leaves + nb_leaves : stack + top;
+      int added = 0;
       for (int j = 0; j < WIDTH; ++j) {
-        stack[top] = node.child[j];
-        top += (m >> j) & 1;
+        out[added] = node.child[j];
+        added += (m >> j) & 1;
       }
+      nb_leaves += to_leaves ? added : 0;
+      top += to_leaves ? 0 : added;
+      if (nb_leaves > LEAVES - WIDTH) emit_leaves();
     }
   }
+  emit_leaves();
   if (n % 4 != 0)
     for (std::size_t k = n; k % 4 != 0; ++k) boxes[k / 4].clear(static_cast<int>(k % 4));
   return n;
@@ -64,7 +82,7 @@ void AabbTree::clear_recent() {
   recent_next_ = 0;
 }
 
-std::int32_t AabbTree::allocate(bool leaf) {
+std::int32_t AabbTree::allocate(bool leaf, bool above_leaves) {
   std::int32_t n;
   if (!free_.empty()) {
     n = free_.back();
@@ -82,6 +100,7 @@ std::int32_t AabbTree::allocate(bool leaf) {
   node.slot = 0;
   node.count = 0;
   node.leaf = leaf;
+  node.above_leaves = above_leaves;
   return n;
 }
 
@@ -174,7 +193,7 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
     bool moves[ALL] = {};
     for (int k = best_cut; k < ALL; ++k) moves[best_order[k]] = true;
     const bool leaf = nodes_[n].leaf;
-    const std::int32_t m = allocate(leaf);
+    const std::int32_t m = allocate(leaf, nodes_[n].above_leaves);
     Node& node = nodes_[n];
     for (int k = 0; k < WIDTH; ++k) {
       node.child[k] = NONE;
@@ -185,7 +204,7 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
     const std::int32_t p = nodes_[n].parent;
     if (p == NONE) {
       // The root split: a new root above the two halves.
-      const std::int32_t r = allocate(false);
+      const std::int32_t r = allocate(false, leaf);
       put(r, n, nodes_[n].bounds());
       put(r, m, nodes_[m].bounds());
       root_ = r;
@@ -204,7 +223,7 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
 // lower (WIDTH^(height - 1) objects each), every group full but the last, so that the
 // leaves are full (queries visit fewer nodes than with groups of equal size).
 std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, int height, std::int32_t parent, int slot) {
-  const std::int32_t n = allocate(height == 1);
+  const std::int32_t n = allocate(height == 1, height == 2);
   nodes_[n].parent = parent;
   nodes_[n].slot = static_cast<std::int8_t>(slot);
   if (height == 1) {
@@ -313,7 +332,7 @@ void AabbTree::insert_in_tree(std::int32_t id) {
     return;
   }
   const BoxF fbox = BoxF::outward(object_box_[id]);
-  if (root_ == NONE) root_ = allocate(true);
+  if (root_ == NONE) root_ = allocate(true, false);
   // Down to a leaf, through the entry whose box grows least (then the smaller one).
   std::int32_t n = root_;
   while (!nodes_[n].leaf) {

@@ -260,6 +260,7 @@ class AabbTree {
   // entries or more, and a node splits at WIDTH + 1): the inserts before the next rebuild
   // (fewer than 2^33) add at most 21 levels. 64 levels leave room to spare.
   static constexpr int STACK = 64 * (WIDTH - 1) + 2;
+  static constexpr int LEAVES = 128;  // collect()'s list of leaves to read
 
   // Entries 0..count-1 are used: node ids for an inner node, object ids for a leaf; the
   // unused lanes of `boxes` are empty.
@@ -270,6 +271,7 @@ class AabbTree {
     std::int8_t slot;  // this node's entry in its parent
     std::int8_t count;
     bool leaf;
+    bool above_leaves;  // its children are leaves
 
     BoxF box(int k) const { return boxes[k / 4].get(k % 4); }
     void set_box(int k, const BoxF& b) { boxes[k / 4].set(k % 4, b); }
@@ -309,7 +311,7 @@ class AabbTree {
   void clear_recent();
   void insert_in_tree(std::int32_t id);
   void remove_from_tree(std::int32_t id);
-  std::int32_t allocate(bool leaf);
+  std::int32_t allocate(bool leaf, bool above_leaves);
   // Puts entry `ref` (a node, or an object in a leaf) with box `box` into node n, which
   // has room, and records where it went.
   void put(std::int32_t n, std::int32_t ref, const BoxF& box);
