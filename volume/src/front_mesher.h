@@ -73,7 +73,11 @@ struct HeapEntry {
   }
   Index face() const { return static_cast<Index>(tail & 0xFFFFFFFFu); }
   // The heap is a max-heap: "less" means "later".
-  bool operator<(const HeapEntry& o) const { return key != o.key ? key > o.key : tail > o.tail; }
+  // (As one 128-bit comparison: a subtraction with borrow, no branch.)
+  bool operator<(const HeapEntry& o) const {
+    __extension__ using Wide = unsigned __int128;
+    return (Wide{key} << 64 | tail) > (Wide{o.key} << 64 | o.tail);
+  }
 };
 
 class FrontMesher {
