@@ -67,16 +67,21 @@ bool FrontMesher::try_geometry(Index f) {
   gather(region);
 
   // Candidate region: a sphere around the ideal point, above the lower bound height.
-  ranked_.clear();
+  // (The points in it are picked out first, without a branch per point.)
+  ranked_.resize(near_points_.size());
+  std::size_t nb_in = 0;
   bool crowded = false;  // an existing point is too close to the ideal one to add it
+  const double lowest = params_.min_height * height;
   for (const Index q : near_points_) {
     const Vec3& pq = points_[q];
     const double d2 = squared_distance(pq, ideal);
-    if (d2 < keep_away * keep_away) crowded = true;
-    if (q == face.v[0] || q == face.v[1] || q == face.v[2] || d2 > radius * radius) continue;
-    if (dot(pq - centroid, normal) < params_.min_height * height) continue;
-    ranked_.push_back({geometry::radius_ratio(a, b, c, pq), q});
+    crowded |= d2 < keep_away * keep_away;
+    ranked_[nb_in].second = q;
+    nb_in += (q != face.v[0]) & (q != face.v[1]) & (q != face.v[2]) & (d2 <= radius * radius) &
+             (dot(pq - centroid, normal) >= lowest);
   }
+  ranked_.resize(nb_in);
+  for (auto& [quality, q] : ranked_) quality = geometry::radius_ratio(a, b, c, points_[q]);
   std::sort(ranked_.begin(), ranked_.end(),
             [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
 
