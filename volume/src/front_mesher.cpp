@@ -489,41 +489,8 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     planes[i] = TetPlane(P[tv[lf[0]]], P[tv[lf[1]]], P[tv[lf[2]]]);
   }
 #if defined(__SSE2__)
-  // For guessing which plane separates a face: the planes' unit normals (lane i: plane
-  // i) and the tet's centroid, in single precision (a guess only orders the tries).
-  __m128 unit[3];
-  {
-    float u[3][4];
-    for (int i = 0; i < 4; ++i) {
-      const Vec3& n = planes[i].n;
-      const double len = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
-      const double inv = len > 0.0 ? 1.0 / len : 0.0;
-      u[0][i] = static_cast<float>(n.x * inv);
-      u[1][i] = static_cast<float>(n.y * inv);
-      u[2][i] = static_cast<float>(n.z * inv);
-    }
-    for (int k = 0; k < 3; ++k) unit[k] = _mm_loadu_ps(u[k]);
-  }
-  const Vec3 tet_centre = 0.25 * (P[a] + P[b] + P[c] + P[p]);
   FloatPlanes single;
-  single.set(planes, tet_centre);
-  // Of the planes in `allowed`, the one the centroid of face f lies farthest out of.
-  auto likely_plane = [&](const NearFace& f, unsigned allowed) {
-    const Vec3 d = (P[f.v[0]] + P[f.v[1]] + P[f.v[2]]) * (1.0 / 3.0) - tet_centre;
-    const __m128 dist = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(static_cast<float>(d.x)), unit[0]),
-                                              _mm_mul_ps(_mm_set1_ps(static_cast<float>(d.y)), unit[1])),
-                                   _mm_mul_ps(_mm_set1_ps(static_cast<float>(d.z)), unit[2]));
-    alignas(16) float v[4];
-    _mm_store_ps(v, dist);
-    int best = __builtin_ctz(allowed);
-    for (unsigned rest = allowed & (allowed - 1); rest != 0; rest &= rest - 1) {
-      const int i = __builtin_ctz(rest);
-      best = v[i] > v[best] ? i : best;
-    }
-    return best;
-  };
-#else
-  auto likely_plane = [](const NearFace&, unsigned allowed) { return __builtin_ctz(allowed); };
+  single.set(planes, 0.25 * (P[a] + P[b] + P[c] + P[p]));
 #endif
   // Which points of front face f are tet vertices (by canonical id): `shared` has bit j
   // for point j, `holds` bit i for tet vertex i.
@@ -588,20 +555,17 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     // strictly outside, and no point of f at the tet vertex opposite the plane; then f
     // meets the tet only in the vertices it shares with it. Plane i (opposite tet vertex
     // i) holds every tet vertex but i: so the planes to try are those whose opposite
-    // vertex f does not hold.
-    // The plane the face lies farthest out of first: most often the one that separates.
+    // vertex f does not hold. (The same test in single precision, quick_accept, settles
+    // most faces before they come here; this one, in double and exact when in doubt,
+    // decides what that left.)
     auto separates = [&](int i) {
       for (int j = 0; j < 3; ++j)
         if (((match.shared >> j) & 1u) == 0 && planes[i].side(P[f.v[j]]) <= 0) return false;
       return true;
     };
     const unsigned allowed = ~match.holds & 0xFu;
-    if (allowed != 0) {
-      const int first = likely_plane(f, allowed);
-      if (separates(first)) return true;
-      for (unsigned tried = allowed & ~(1u << first); tried != 0; tried &= tried - 1)
-        if (separates(__builtin_ctz(tried))) return true;
-    }
+    for (unsigned tried = allowed; tried != 0; tried &= tried - 1)
+      if (separates(__builtin_ctz(tried))) return true;
     // Then f's own plane: with every tet vertex that f does not hold strictly on one side
     // of it, the tet meets that plane only in the vertices f holds, so f meets the tet only
     // there, which is no crossing. (Of the faces no tet plane separates, 44% on
