@@ -531,7 +531,10 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   auto quick_accept = [&](const NearFace& f, Match match) {
     unsigned sep = ~match.holds & 0xFu;
     for (int j = 0; j < 3; ++j) sep &= single.separated(P[f.v[j]]) | (0u - ((match.shared >> j) & 1u));
-    return single_precision_accept_ & (sep != 0) & (__builtin_popcount(match.holds) <= 2);
+    // (At most two of the four bits: a table in a constant, where __builtin_popcount would
+    // be a library call on the baseline x86-64.)
+    constexpr unsigned AT_MOST_TWO = 0x177Fu;  // bit h set when h has at most two bits set
+    return single_precision_accept_ & (sep != 0) & ((AT_MOST_TWO >> match.holds) & 1u);
   };
 #endif
   // Whether front face f leaves the tet valid (updating must_close).
