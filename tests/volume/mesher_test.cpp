@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -189,6 +190,27 @@ TEST(Mesher, SameInputSameMeshBitForBit) {
   EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(geometry::Vec3)), 0);
   EXPECT_EQ(a.tets, b.tets);
   EXPECT_EQ(a.region, b.region);
+}
+
+// Scaling the input by a power of two scales every coordinate and every rounded result
+// exactly, so the mesh must be the same, scaled. The scales reach the two ends of the
+// validity test's single-precision accept: at 2^-40 its values fall below its floor (it
+// accepts nothing and the double test decides all), at 2^45 the coordinates pass its
+// range guard (it is off).
+TEST(Mesher, ScaledByAPowerOfTwoTheSameMesh) {
+  const SurfaceMesh s = cube_void();
+  const geometry::TetMesh want = volume::generate(s);
+  for (const int e : {-40, -12, 20, 45}) {
+    SurfaceMesh scaled = s;
+    for (geometry::Vec3& p : scaled.points) p = std::ldexp(1.0, e) * p;
+    const geometry::TetMesh got = volume::generate(scaled);
+    EXPECT_TRUE(volume::validate(got, scaled).ok()) << "scale 2^" << e;
+    EXPECT_EQ(got.tets, want.tets) << "scale 2^" << e;
+    ASSERT_EQ(got.points.size(), want.points.size()) << "scale 2^" << e;
+    std::size_t moved = 0;
+    for (std::size_t v = 0; v < got.points.size(); ++v) moved += !(got.points[v] == std::ldexp(1.0, e) * want.points[v]);
+    EXPECT_EQ(moved, 0u) << "scale 2^" << e;
+  }
 }
 
 TEST(Mesher, MaxSizeGivesMoreTets) {
