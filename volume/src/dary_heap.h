@@ -44,7 +44,7 @@ class DaryHeap {
       std::size_t best = first;
       const std::size_t end = first + ARITY < n ? first + ARITY : n;
       for (std::size_t c = first + 1; c < end; ++c)
-        best = items_[best] < items_[c] ? c : best;
+        if (items_[best] < items_[c]) best = c;
       if (!(last < items_[best])) break;
       items_[i] = items_[best];
       i = best;
