@@ -299,6 +299,42 @@ struct TetPlane {
   }
 };
 
+// Whether points lie in a box (bounds included), the box's part of the work done once:
+// (x, y) in one compare and z in another whose second lane always passes.
+class InBox {
+ public:
+  explicit InBox(const Aabb& box)
+#if defined(__SSE2__)
+      : lo_xy_(_mm_set_pd(box.lo.y, box.lo.x)),
+        hi_xy_(_mm_set_pd(box.hi.y, box.hi.x)),
+        lo_z_(_mm_set_pd(-HUGE_VAL, box.lo.z)),
+        hi_z_(_mm_set_pd(HUGE_VAL, box.hi.z)) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  }
+#else
+      : box_(box) {
+  }
+#endif
+  bool operator()(const Vec3& p) const {
+#if defined(__SSE2__)
+    const __m128d xy = _mm_loadu_pd(&p.x), z = _mm_load_sd(&p.z);
+    const __m128d in = _mm_and_pd(_mm_and_pd(_mm_cmple_pd(lo_xy_, xy), _mm_cmple_pd(xy, hi_xy_)),
+                                  _mm_and_pd(_mm_cmple_pd(lo_z_, z), _mm_cmple_pd(z, hi_z_)));
+    return _mm_movemask_pd(in) == 3;
+#else
+    return (box_.lo.x <= p.x) & (p.x <= box_.hi.x) & (box_.lo.y <= p.y) & (p.y <= box_.hi.y) &
+           (box_.lo.z <= p.z) & (p.z <= box_.hi.z);
+#endif
+  }
+
+ private:
+#if defined(__SSE2__)
+  __m128d lo_xy_, hi_xy_, lo_z_, hi_z_;
+#else
+  Aabb box_;
+#endif
+};
+
 #if defined(__SSE2__)
 // The four planes of a tet in single precision, for a quick accept that is exact in its
 // verdict: separated(x) has bit i set only when orient3d(plane i, x) > 0 for certain.
@@ -384,28 +420,13 @@ void FrontMesher::gather(const Aabb& box) {
   // when it is new and inside.)
   if (point_buffer_.size() < 3 * n) point_buffer_.resize(6 * n);
   std::size_t count = 0;
-#if defined(__SSE2__)
-  // (x, y) in one compare, and z in another whose second lane always passes.
-  const __m128d lo_xy = _mm_set_pd(box.lo.y, box.lo.x), hi_xy = _mm_set_pd(box.hi.y, box.hi.x);
-  const __m128d lo_z = _mm_set_pd(-HUGE_VAL, box.lo.z), hi_z = _mm_set_pd(HUGE_VAL, box.hi.z);
-  static_assert(sizeof(Vec3) == 3 * sizeof(double));
-#endif
+  const InBox in_box(box);
   for (const NearFace& f : near_faces_)
     for (Index v : f.v) {
       const bool fresh = point_mark_[v] != gather_stamp_;
       point_mark_[v] = gather_stamp_;
-      const Vec3& p = points_[v];
-#if defined(__SSE2__)
-      const __m128d xy = _mm_loadu_pd(&p.x), z = _mm_load_sd(&p.z);
-      const __m128d in = _mm_and_pd(_mm_and_pd(_mm_cmple_pd(lo_xy, xy), _mm_cmple_pd(xy, hi_xy)),
-                                    _mm_and_pd(_mm_cmple_pd(lo_z, z), _mm_cmple_pd(z, hi_z)));
-      const bool inside = _mm_movemask_pd(in) == 3;
-#else
-      const bool inside = (box.lo.x <= p.x) & (p.x <= box.hi.x) & (box.lo.y <= p.y) & (p.y <= box.hi.y) &
-                          (box.lo.z <= p.z) & (p.z <= box.hi.z);
-#endif
       point_buffer_[count] = v;
-      count += fresh & inside;
+      count += fresh & in_box(points_[v]);
     }
   near_points_.assign(point_buffer_.begin(), point_buffer_.begin() + static_cast<std::ptrdiff_t>(count));
 }
@@ -658,23 +679,10 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   std::vector<std::int32_t>& inside = meeting_;
   if (inside.size() < near_points_.size()) inside.resize(near_points_.size());
   std::size_t nb_inside = 0;
-#if defined(__SSE2__)
-  const __m128d lo_xy = _mm_set_pd(box.lo.y, box.lo.x), hi_xy = _mm_set_pd(box.hi.y, box.hi.x);
-  const __m128d lo_z = _mm_set_pd(-HUGE_VAL, box.lo.z), hi_z = _mm_set_pd(HUGE_VAL, box.hi.z);
-#endif
+  const InBox in_box(box);
   for (const Index q : near_points_) {
-    const Vec3& pq = P[q];
-#if defined(__SSE2__)
-    const __m128d xy = _mm_loadu_pd(&pq.x), z = _mm_load_sd(&pq.z);
-    const __m128d in = _mm_and_pd(_mm_and_pd(_mm_cmple_pd(lo_xy, xy), _mm_cmple_pd(xy, hi_xy)),
-                                  _mm_and_pd(_mm_cmple_pd(lo_z, z), _mm_cmple_pd(z, hi_z)));
-    const bool in_box = _mm_movemask_pd(in) == 3;
-#else
-    const bool in_box = (box.lo.x <= pq.x) & (pq.x <= box.hi.x) & (box.lo.y <= pq.y) & (pq.y <= box.hi.y) &
-                        (box.lo.z <= pq.z) & (pq.z <= box.hi.z);
-#endif
     inside[nb_inside] = q;
-    nb_inside += in_box & (q != a) & (q != b) & (q != c) & (q != p);
+    nb_inside += in_box(P[q]) & (q != a) & (q != b) & (q != c) & (q != p);
   }
   for (std::size_t i = 0; i < nb_inside; ++i) {
     const Index q = inside[i];
