@@ -33,7 +33,6 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <span>
 #include <utility>
 #include <vector>
@@ -80,8 +79,9 @@ struct BoxF {
   static BoxF outward(const Aabb& b) {
     BoxF f;
     for (int k = 0; k < 3; ++k) {
-      f.lo[k] = below_if(static_cast<float>(b.lo[k]), static_cast<double>(static_cast<float>(b.lo[k])) > b.lo[k]);
-      f.hi[k] = -below_if(-static_cast<float>(b.hi[k]), static_cast<double>(static_cast<float>(b.hi[k])) < b.hi[k]);
+      const float lo = static_cast<float>(b.lo[k]), hi = static_cast<float>(b.hi[k]);
+      f.lo[k] = below_if(lo, static_cast<double>(lo) > b.lo[k]);
+      f.hi[k] = -below_if(-hi, static_cast<double>(hi) < b.hi[k]);
     }
     return f;
   }
