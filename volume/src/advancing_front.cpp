@@ -39,12 +39,24 @@ bool FrontMesher::try_candidates(Index f, std::span<const std::pair<double, Inde
   std::size_t tries = 0;
   for (const auto& [q, p] : ranked) {
     if (tries++ >= max_tries) break;
-    if (is_valid_tet(f, p)) {
-      make_tet(f, p);
-      wake_gathered();
-      return true;
-    }
+    if (try_point(f, p)) return true;
   }
+  return false;
+}
+
+// After the first candidate on a base face fails, most of the next ones lie behind a
+// front face across one of its edges (two thirds of the failing validity tests on the
+// corpus): the edge guards, found then, refuse those with an orient3d per edge, which
+// is_valid_tet would refuse too (see find_edge_guards), at a tenth of its cost. (Found
+// only then: most bases take their first candidate.)
+bool FrontMesher::try_point(Index f, Index p) {
+  if (guards_for_ == f && behind_guard(p)) return false;
+  if (is_valid_tet(f, p)) {
+    make_tet(f, p);
+    wake_gathered();
+    return true;
+  }
+  if (guards_for_ != f) find_edge_guards(f);
   return false;
 }
 
@@ -110,9 +122,7 @@ bool FrontMesher::try_geometry(Index f) {
   }
   if (may_insert) {
     const Index p = add_point(ideal);
-    if (is_valid_tet(f, p)) {
-      make_tet(f, p);
-      wake_gathered();
+    if (try_point(f, p)) {
       ++stats_.geometry_tets;
       return true;
     }
@@ -143,7 +153,7 @@ bool FrontMesher::try_topology(Index f) {
   for (const Index q : near_points_) {
     if (q == face.v[0] || q == face.v[1] || q == face.v[2]) continue;
     const Vec3& pq = points_[q];
-    if (geometry::orient3d(a, b, c, pq) <= 0 || behind_guard(pq)) continue;
+    if (geometry::orient3d(a, b, c, pq) <= 0 || behind_guard(q)) continue;
     const double ratio = geometry::radius_ratio(a, b, c, pq);
     // Four boundary points in one plane (a planar crack or face) make a tet that is positive
     // only by rounding, and that no later stage can mend: its points cannot move.

@@ -395,6 +395,7 @@ struct FloatPlanes {
 
 void FrontMesher::gather(const Aabb& box) {
   blocker_ = SIZE_MAX;
+  guards_for_ = NO_INDEX;
   const std::size_t n = face_tree_.collect(box, near_ids_, near_boxes_);
   near_faces_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -436,11 +437,38 @@ void FrontMesher::find_edge_guards(Index base) {
   const Index a = bv[0], b = bv[1], c = bv[2];
   int on_edge[3] = {0, 0, 0};  // edge k is (bv[k], bv[k + 1])
   for (Index& g : edge_guard_) g = NO_INDEX;
-  for (const NearFace& n : near_faces_) {
-    // Which base points the face holds, as bits (1 a, 2 b, 4 c).
+  guards_for_ = base;
+  // Which base points a near face holds, as bits (1 a, 2 b, 4 c).
+#if defined(__SSE2__)
+  const __m128i va = _mm_set1_epi32(a), vb = _mm_set1_epi32(b), vc = _mm_set1_epi32(c);
+  auto held_of = [&](const NearFace& n) {
+    // Lanes (id, v0, v1, v2), the id's lane masked out.
+    const __m128i lanes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&n));
+    const unsigned ha = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(lanes, va)))) & 0xEu;
+    const unsigned hb = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(lanes, vb)))) & 0xEu;
+    const unsigned hc = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(lanes, vc)))) & 0xEu;
+    return unsigned(ha != 0) | unsigned(hb != 0) << 1 | unsigned(hc != 0) << 2;
+  };
+#else
+  auto held_of = [&](const NearFace& n) {
     unsigned held = 0;
     for (const Index v : n.v) held |= unsigned(v == a) | unsigned(v == b) << 1 | unsigned(v == c) << 2;
-    if (held == 0 || held == 1 || held == 2 || held == 4 || n.id == base) continue;
+    return held;
+  };
+#endif
+  // The faces with two base points or three, picked out without a branch per face.
+  std::vector<std::int32_t>& on_base_edges = meeting_;
+  if (on_base_edges.size() < near_faces_.size()) on_base_edges.resize(near_faces_.size());
+  std::size_t count = 0;
+  constexpr unsigned TWO_OR_MORE = 0xE8u;  // bit h set when h has two bits set or three
+  for (std::size_t k = 0; k < near_faces_.size(); ++k) {
+    on_base_edges[count] = static_cast<std::int32_t>(k);
+    count += (TWO_OR_MORE >> held_of(near_faces_[k])) & 1u;
+  }
+  for (std::size_t j = 0; j < count; ++j) {
+    const NearFace& n = near_faces_[static_cast<std::size_t>(on_base_edges[j])];
+    if (n.id == base) continue;
+    const unsigned held = held_of(n);
     for (int k = 0; k < 3; ++k) {
       const int k1 = (k + 1) % 3;
       if (!((held >> k) & 1) || !((held >> k1) & 1)) continue;
@@ -463,11 +491,13 @@ void FrontMesher::find_edge_guards(Index base) {
   }
 }
 
-bool FrontMesher::behind_guard(const Vec3& q) const {
+bool FrontMesher::behind_guard(Index q) const {
   for (const Index g : edge_guard_)
     if (g != NO_INDEX) {
       const Index* gv = faces_[g].v;
-      if (geometry::orient3d(points_[gv[0]], points_[gv[1]], points_[gv[2]], q) < 0) return true;
+      // (A point of the guard lies on its plane: no orient3d, whose exact path that zero takes.)
+      if (q == gv[0] || q == gv[1] || q == gv[2]) continue;
+      if (geometry::orient3d(points_[gv[0]], points_[gv[1]], points_[gv[2]], points_[q]) < 0) return true;
     }
   return false;
 }

@@ -120,7 +120,7 @@ class FrontMesher {
   // faces, so a point strictly behind the guard makes a tet that holds part of it, which
   // is_valid_tet would refuse: behind_guard() refuses it with one orient3d per edge.
   void find_edge_guards(Index base);
-  bool behind_guard(const Vec3& q) const;
+  bool behind_guard(Index q) const;
   // Cracks: a tet may not have points of both sides, and it must lie on the material side
   // of the crack faces around each of its crack points (the paper's side test, exact).
   bool on_crack_sides(const Index (&tv)[4]) const;
@@ -136,6 +136,8 @@ class FrontMesher {
   bool try_geometry(Index f);
   bool try_topology(Index f);
   bool try_candidates(Index f, std::span<const std::pair<double, Index>> ranked, std::size_t max_tries);
+  // The tet on base face f with apex p when it is valid (then made): true.
+  bool try_point(Index f, Index p);
 
   // ---- Back-tracking with face deletion (backtracking.cpp) ----
   void backtrack(Index f);
@@ -205,8 +207,9 @@ class FrontMesher {
   mutable std::size_t blocker_ = SIZE_MAX;
   mutable Index closed_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
   Index edge_guard_[3] = {NO_INDEX, NO_INDEX, NO_INDEX};
+  Index guards_for_ = NO_INDEX;  // the base face edge_guard_ holds the guards of, since the last gather()
   std::vector<Index> near_points_;
-  mutable std::vector<std::int32_t> meeting_;  // is_valid_tet's scratch (only grows)
+  mutable std::vector<std::int32_t> meeting_;  // scratch of is_valid_tet and find_edge_guards (only grows)
   std::vector<Index> point_buffer_;  // gather()'s scratch (only grows)
   std::vector<std::pair<double, Index>> ranked_;
 };
