@@ -109,6 +109,7 @@ struct SizeField::Impl {
   // All leaves with their corners.
   BigVector<Located> all_leaves() const {
     BigVector<Located> out, stack{{0, 0, 0, 0}};
+    out.reserve(leaves);
     while (!stack.empty()) {
       const Located at = stack.back();
       stack.pop_back();
@@ -225,26 +226,30 @@ struct SizeField::Impl {
     const BigVector<Located> leaves = all_leaves();
     double cap = 0.0;
     for (const auto& entry : leaf_of_face) cap = std::max(cap, entry.second);
-    BigVector<double> size(cells.size(), HUGE_VAL);
-    struct Mean {
-      double sum = 0.0;
-      int count = 0;
-    };
-    BigVector<Mean> mean(cells.size());
+    // The triangles' edges summed per leaf (in `size`, in the triangles' order), then
+    // their mean; HUGE_VAL where no centroid lies.
+    BigVector<double> size(cells.size(), 0.0);
+    BigVector<std::int32_t> count(cells.size(), 0);
     for (const auto& [cell, edge] : leaf_of_face) {
-      mean[cell].sum += edge;
-      mean[cell].count += 1;
+      size[cell] += edge;
+      count[cell] += 1;
     }
-    // The search enumerates a leaf's face neighbours when it settles it (each once).
-    BigVector<Located> located(cells.size());
-    for (const Located& at : leaves) located[at.cell] = at;
-    using Entry = std::pair<double, std::int32_t>;  // (size, cell)
+    // The search enumerates a leaf's face neighbours when it settles it (each once); an
+    // entry carries the leaf's corner for that. Ordered by (size, cell).
+    struct Entry {
+      double size;
+      Located at;
+      bool operator>(const Entry& o) const { return size != o.size ? size > o.size : at.cell > o.at.cell; }
+    };
     BigVector<Entry> seeds;
-    for (const Located& at : leaves)
-      if (mean[at.cell].count > 0) {
-        size[at.cell] = std::min(cap, mean[at.cell].sum / mean[at.cell].count);
-        seeds.push_back({size[at.cell], at.cell});
+    for (const Located& at : leaves) {
+      if (count[at.cell] == 0) {
+        size[at.cell] = HUGE_VAL;
+        continue;
       }
+      size[at.cell] = std::min(cap, size[at.cell] / count[at.cell]);
+      seeds.push_back({size[at.cell], at});
+    }
     std::priority_queue<Entry, BigVector<Entry>, std::greater<Entry>> queue(std::greater<Entry>(), std::move(seeds));
     const double unit = root_edge / static_cast<double>(SPAN);
     auto cell_centre = [&](const Located& at) {
@@ -253,17 +258,16 @@ struct SizeField::Impl {
     };
     BigVector<Located> finer;
     while (!queue.empty()) {
-      const auto [h, c] = queue.top();
+      const auto [h, at] = queue.top();
       queue.pop();
-      if (h > size[c]) continue;
-      const Located at = located[c];
+      if (h > size[at.cell]) continue;
       const Vec3 c0 = cell_centre(at);
       for_each_face_neighbour(at, finer, [&](const Located& n) {
         const double candidate = std::min(cap, h + params.grading * distance(c0, cell_centre(n)));
         if (candidate < size[n.cell]) {
           size[n.cell] = candidate;
           // A leaf at the cap lowers no neighbour below it: nothing to search from there.
-          if (candidate < cap) queue.push({candidate, n.cell});
+          if (candidate < cap) queue.push({candidate, n});
         }
       });
     }
