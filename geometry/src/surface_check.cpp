@@ -1,8 +1,8 @@
 #include "crackmesh/geometry/surface_check.h"
 
 #include <algorithm>
-#include <bit>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "crackmesh/geometry/predicates.h"
@@ -15,83 +15,41 @@ bool is_collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
          orient2d(a.z, a.x, b.z, b.x, c.z, c.x) == 0;
 }
 
-struct EdgeUse {
-  Index first_triangle = NO_INDEX;
-  Index second_triangle = NO_INDEX;
-  int forward = 0;   // uses as (min, max)
-  int backward = 0;  // uses as (max, min)
-};
-
-// A hash table with open addressing and linear probing, for the check's edges and
-// triangles: keys are only added (none removed), so a slot holds a key or the empty one.
-template <class Key, class Value, class Hash>
-class FlatTable {
+// Items grouped by a small key (a point id), in their order of arrival within each group:
+// a counting sort (compressed rows). The check groups edges and triangles by their
+// smallest point: the counts fit in cache and most rows hold a handful, where a hash table
+// of all edges would take a cache miss for nearly every lookup.
+template <class Item>
+class Rows {
  public:
-  FlatTable(std::size_t expected, Key empty) : empty_(empty) {
-    std::size_t capacity = 16;
-    while (capacity < 2 * expected) capacity *= 2;
-    slots_.assign(capacity, {empty_, Value{}});
+  // keys(emit) calls emit(key, item) for every item, the same sequence each time it runs.
+  template <class Keys>
+  Rows(std::size_t nb_keys, Keys&& keys) : start_(nb_keys + 1, 0) {
+    keys([&](Index key, const Item&) { ++start_[static_cast<std::size_t>(key) + 1]; });
+    for (std::size_t k = 0; k < nb_keys; ++k) start_[k + 1] += start_[k];
+    items_.resize(start_[nb_keys]);
+    std::vector<std::size_t> next(start_.begin(), start_.end() - 1);
+    keys([&](Index key, const Item& item) { items_[next[static_cast<std::size_t>(key)]++] = item; });
   }
-  // The value of key k; a new key gets Value{} (and `added` is set).
-  Value& at(const Key& k, bool& added) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    for (std::size_t i = home(k);; i = (i + 1) & (slots_.size() - 1)) {
-      Slot& s = slots_[i];
-      if (s.key == k) {
-        added = false;
-        return s.value;
-      }
-      if (s.key == empty_) {
-        s.key = k;
-        ++size_;
-        added = true;
-        return s.value;
-      }
-    }
-  }
-  template <class Visit>
-  void for_each(Visit&& visit) const {
-    for (const Slot& s : slots_)
-      if (!(s.key == empty_)) visit(s.key, s.value);
-  }
+  std::size_t size() const { return start_.size() - 1; }
+  std::span<Item> row(std::size_t k) { return {items_.data() + start_[k], items_.data() + start_[k + 1]}; }
 
  private:
-  struct Slot {
-    Key key;
-    Value value;
-  };
-  void grow() {
-    std::vector<Slot> old(2 * slots_.size(), Slot{empty_, Value{}});
-    old.swap(slots_);
-    for (const Slot& s : old)
-      if (!(s.key == empty_))
-        for (std::size_t i = home(s.key);; i = (i + 1) & (slots_.size() - 1))
-          if (slots_[i].key == empty_) {
-            slots_[i] = s;
-            break;
-          }
-  }
-  // The top bits of the key's 64-bit mix (Fibonacci hashing): the low bits of a product
-  // depend on the low bits of the key alone.
-  std::size_t home(const Key& k) const {
-    return static_cast<std::size_t>(Hash{}(k) >> (64 - std::countr_zero(slots_.size())));
-  }
-  Key empty_;
-  std::vector<Slot> slots_;
-  std::size_t size_ = 0;
+  std::vector<std::size_t> start_;
+  std::vector<Item> items_;
 };
 
-struct EdgeHash {
-  std::uint64_t operator()(std::uint64_t k) const { return k * 0x9E3779B97F4A7C15ull; }
-};
-struct TriangleHash {
-  std::uint64_t operator()(const Triangle& s) const {
-    const std::uint64_t k = static_cast<std::uint64_t>(static_cast<std::uint32_t>(s[0])) * 0x9E3779B97F4A7C15ull ^
-                            static_cast<std::uint64_t>(static_cast<std::uint32_t>(s[1])) * 0xC2B2AE3D27D4EB4Full ^
-                            static_cast<std::uint64_t>(static_cast<std::uint32_t>(s[2])) * 0x165667B19E3779F9ull;
-    return (k ^ (k >> 29)) * 0xBF58476D1CE4E5B9ull;
+// Sorts a row by `less`, stably: rows are short, so by insertion, but a long one (a point
+// of very high valence) by merge sort.
+template <class Item, class Less>
+void sort_row(std::span<Item> row, Less less) {
+  if (row.size() > 32) {
+    std::stable_sort(row.begin(), row.end(), less);
+    return;
   }
-};
+  for (std::size_t i = 1; i < row.size(); ++i)
+    for (std::size_t j = i; j > 0 && less(row[j], row[j - 1]); --j) std::swap(row[j], row[j - 1]);
+}
 
 }  // namespace
 
@@ -177,68 +135,111 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
     if (!is_finite(P[v])) add({SurfaceDefectKind::NonFinitePoint, NO_INDEX, NO_INDEX, v});
   if (!out.ok()) return out;
 
-  FlatTable<std::uint64_t, EdgeUse, EdgeHash> edges(mesh.triangles.size() * 3 / 2, ~std::uint64_t{0});
-  // The sorted triple -> the first triangle with it.
-  FlatTable<Triangle, Index, TriangleHash> seen(mesh.triangles.size(), Triangle{NO_INDEX, NO_INDEX, NO_INDEX});
-  std::vector<char> paired(mesh.triangles.size(), 0);  // a first triangle that met its reverse
+  // Per triangle, in order: out of range, degenerate, a duplicate (of `first`), or kept.
+  enum Status : std::int8_t { KEPT, OUT_OF_RANGE, DEGENERATE, DUPLICATE };
+  const Index nt = mesh.nb_triangles();
+  std::vector<std::int8_t> status(static_cast<std::size_t>(nt), KEPT);
   bool indices_ok = true;
-  for (Index t = 0; t < mesh.nb_triangles(); ++t) {
+  for (Index t = 0; t < nt; ++t) {
     const Triangle& f = mesh.triangles[t];
     if (std::any_of(f.begin(), f.end(), [&](Index v) { return v < 0 || v >= mesh.nb_points(); })) {
-      add({SurfaceDefectKind::PointOutOfRange, t});
+      status[t] = OUT_OF_RANGE;
       indices_ok = false;
-      continue;
-    }
-    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || is_collinear(P[f[0]], P[f[1]], P[f[2]])) {
-      add({SurfaceDefectKind::DegenerateTriangle, t});
-      continue;
-    }
-    Triangle s = f;
-    std::sort(s.begin(), s.end());
-    bool added = false;
-    Index& seen_first = seen.at(s, added);
-    if (added) {
-      seen_first = t;
-    } else {
-      const Index first_id = seen_first;
-      const Triangle& first = mesh.triangles[first_id];
-      if (paired[first_id] || sort_ids(f[0], f[1], f[2]).odd == sort_ids(first[0], first[1], first[2]).odd) {
-        add({SurfaceDefectKind::DuplicateTriangle, t, first_id});
-        continue;
-      }
-      paired[first_id] = 1;  // an interface between two solids: the triangle and its reverse
-      ++out.interface_pairs;
-    }
-    for (int k = 0; k < 3; ++k) {
-      const Index a = f[k], b = f[(k + 1) % 3];
-      EdgeUse& e = edges.at(edge_key(a, b), added);
-      if (e.first_triangle == NO_INDEX)
-        e.first_triangle = t;
-      else if (e.second_triangle == NO_INDEX)
-        e.second_triangle = t;
-      (a < b ? e.forward : e.backward) += 1;
+    } else if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || is_collinear(P[f[0]], P[f[1]], P[f[2]])) {
+      status[t] = DEGENERATE;
     }
   }
+  // Triangles with the same three points, by their smallest one: the first of a set keeps
+  // its place; the next is an interface (the reverse of the first: two solids meet there)
+  // or, wound the same way, a duplicate; any later one is a duplicate.
+  std::vector<Index> first(static_cast<std::size_t>(nt), NO_INDEX);
+  {
+    struct Same {
+      Index b, c, t;
+    };
+    Rows<Same> by_point(static_cast<std::size_t>(mesh.nb_points()), [&](auto&& emit) {
+      for (Index t = 0; t < nt; ++t)
+        if (status[t] == KEPT) {
+          const SortedIds s = sort_ids(mesh.triangles[t][0], mesh.triangles[t][1], mesh.triangles[t][2]);
+          emit(s.a, Same{s.b, s.c, t});
+        }
+    });
+    for (std::size_t v = 0; v < by_point.size(); ++v) {
+      const std::span<Same> row = by_point.row(v);
+      if (row.size() < 2) continue;
+      sort_row(row, [](const Same& x, const Same& y) { return x.b != y.b ? x.b < y.b : x.c < y.c; });
+      for (std::size_t i = 0; i < row.size();) {
+        std::size_t j = i + 1;
+        while (j < row.size() && row[j].b == row[i].b && row[j].c == row[i].c) ++j;
+        const Index lead = row[i].t;  // (a stable sort: the first in triangle order)
+        const Triangle& lf = mesh.triangles[lead];
+        const bool lead_odd = sort_ids(lf[0], lf[1], lf[2]).odd;
+        bool paired = false;
+        for (std::size_t k = i + 1; k < j; ++k) {
+          const Triangle& f = mesh.triangles[row[k].t];
+          if (paired || sort_ids(f[0], f[1], f[2]).odd == lead_odd) {
+            status[row[k].t] = DUPLICATE;
+            first[row[k].t] = lead;
+          } else {
+            paired = true;  // an interface between two solids: the triangle and its reverse
+            ++out.interface_pairs;
+          }
+        }
+        i = j;
+      }
+    }
+  }
+  for (Index t = 0; t < nt; ++t) {
+    if (status[t] == OUT_OF_RANGE) add({SurfaceDefectKind::PointOutOfRange, t});
+    if (status[t] == DEGENERATE) add({SurfaceDefectKind::DegenerateTriangle, t});
+    if (status[t] == DUPLICATE) add({SurfaceDefectKind::DuplicateTriangle, t, first[t]});
+  }
   if (!indices_ok) return out;
-  // Report edge defects in the order of their first triangle (deterministic).
-  std::vector<std::pair<std::uint64_t, EdgeUse>> bad;
-  edges.for_each([&](std::uint64_t key, const EdgeUse& e) {
-    if (e.forward != e.backward)
-      bad.push_back({key, e});
-    else if (e.forward > 1)
-      ++out.shared_edges;
+  // The uses of each edge of the kept triangles, by its smaller point, in triangle order.
+  struct Use {
+    Index other;  // the edge's larger point
+    Index t;
+    bool forward;  // used as (smaller, larger)
+  };
+  Rows<Use> edges(static_cast<std::size_t>(mesh.nb_points()), [&](auto&& emit) {
+    for (Index t = 0; t < nt; ++t)
+      if (status[t] == KEPT)
+        for (int k = 0; k < 3; ++k) {
+          const Index a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+          emit(std::min(a, b), Use{std::max(a, b), t, a < b});
+        }
   });
-  std::sort(bad.begin(), bad.end(), [](const auto& x, const auto& y) {
-    return x.second.first_triangle != y.second.first_triangle ? x.second.first_triangle < y.second.first_triangle
-                                                              : x.first < y.first;
+  // Edges whose uses do not pair up, reported in the order of their first triangle
+  // (deterministic); each with its first two triangles.
+  struct Bad {
+    Index first_triangle, second_triangle, a, b;
+    int uses;
+  };
+  std::vector<Bad> bad;
+  for (std::size_t v = 0; v < edges.size(); ++v) {
+    const std::span<Use> row = edges.row(v);
+    sort_row(row, [](const Use& x, const Use& y) { return x.other < y.other; });
+    for (std::size_t i = 0; i < row.size();) {
+      std::size_t j = i;
+      int forward = 0, backward = 0;
+      for (; j < row.size() && row[j].other == row[i].other; ++j) (row[j].forward ? forward : backward) += 1;
+      if (forward != backward)
+        bad.push_back({row[i].t, j - i >= 2 ? row[i + 1].t : NO_INDEX, static_cast<Index>(v), row[i].other,
+                       forward + backward});
+      else if (forward > 1)
+        ++out.shared_edges;
+      i = j;
+    }
+  }
+  std::sort(bad.begin(), bad.end(), [](const Bad& x, const Bad& y) {
+    return x.first_triangle != y.first_triangle ? x.first_triangle < y.first_triangle
+                                                : edge_key(x.a, x.b) < edge_key(y.a, y.b);
   });
-  for (const auto& [key, e] : bad) {
-    const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xFFFFFFFFu);
-    const int uses = e.forward + e.backward;
-    const SurfaceDefectKind kind = uses == 1  ? SurfaceDefectKind::OpenEdge
-                                   : uses > 2 ? SurfaceDefectKind::NonManifoldEdge
-                                              : SurfaceDefectKind::InconsistentOrientation;
-    add({kind, e.first_triangle, uses >= 2 ? e.second_triangle : NO_INDEX, a, b});
+  for (const Bad& e : bad) {
+    const SurfaceDefectKind kind = e.uses == 1  ? SurfaceDefectKind::OpenEdge
+                                   : e.uses > 2 ? SurfaceDefectKind::NonManifoldEdge
+                                                : SurfaceDefectKind::InconsistentOrientation;
+    add({kind, e.first_triangle, e.uses >= 2 ? e.second_triangle : NO_INDEX, e.a, e.b});
   }
   const double volume = enclosed_volume(mesh);
   out.enclosed_volume = volume;
