@@ -49,7 +49,8 @@ struct SizeField::Impl {
   std::size_t leaves = 1;
   int max_level = 0;
 
-  double edge(int level) const { return std::ldexp(root_edge, -level); }
+  double edges[DEPTH + 1] = {};  // edge(level), computed once: the searches ask for it per cell
+  double edge(int level) const { return edges[level]; }
 
   std::int64_t to_int(double v, double o) const {
     const double t = (v - o) / root_edge * static_cast<double>(SPAN);
@@ -294,6 +295,7 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   const double range = std::max({e.x, e.y, e.z});
   // A margin so that boundary points never sit on the root's faces.
   m.root_edge = range * 1.0625 + std::numeric_limits<double>::min();
+  for (int level = 0; level <= DEPTH; ++level) m.edges[level] = std::ldexp(m.root_edge, -level);
   const Vec3 centre = (box.min + box.max) / 2.0;
   m.origin = centre - Vec3{m.root_edge / 2, m.root_edge / 2, m.root_edge / 2};
   m.cells.push_back(Cell{});
