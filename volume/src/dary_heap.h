@@ -57,4 +57,41 @@ class DaryHeap {
   BigVector<T> items_;
 };
 
+// A DaryHeap behind a small sorted buffer of recent entries, in the same order: a new
+// entry goes into the buffer, the least buffered entry moves into the heap when the buffer
+// is full (or is dropped, when dead(entry) says it will never be wanted), and top() and
+// pop() take the greater of the buffer's greatest and the heap's top. The front's new
+// faces are mostly the next to be taken: on the corpus, half the entries leave from the
+// buffer and never pass through the heap (whose pushes and pops each cost a few cache
+// misses). 16 entries: 32 and 64 were no faster.
+template <class T, std::size_t R>
+class BufferedHeap {
+ public:
+  bool empty() const { return n_ == 0 && heap_.empty(); }
+  const T& top() const { return from_buffer() ? buffer_[n_ - 1] : heap_.top(); }
+  void pop() {
+    if (from_buffer())
+      --n_;
+    else
+      heap_.pop();
+  }
+  template <class Dead>
+  void push(const T& value, Dead&& dead) {
+    if (n_ == R) {
+      if (!dead(buffer_[0])) heap_.push(buffer_[0]);
+      for (std::size_t k = 1; k < R; ++k) buffer_[k - 1] = buffer_[k];
+      --n_;
+    }
+    std::size_t j = n_++;
+    for (; j > 0 && value < buffer_[j - 1]; --j) buffer_[j] = buffer_[j - 1];
+    buffer_[j] = value;
+  }
+
+ private:
+  bool from_buffer() const { return n_ > 0 && (heap_.empty() || heap_.top() < buffer_[n_ - 1]); }
+  T buffer_[R];  // ascending: the greatest last
+  std::size_t n_ = 0;
+  DaryHeap<T> heap_;
+};
+
 }  // namespace crackmesh::volume::detail

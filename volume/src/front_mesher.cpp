@@ -102,7 +102,11 @@ void FrontMesher::push(Index f, std::int8_t priority) {
   const FrontFace& face = faces_[f];
   const Vec3 c = (points_[face.v[0]] + points_[face.v[1]] + points_[face.v[2]]) / 3.0;
   const int area_class = face.area > 0.0 ? std::ilogb(face.area) : INT_MIN / 2;
-  heap_.push(HeapEntry::make(priority, area_class, morton_of(c), f, face.stamp));
+  // (An entry whose face has gone, or changed since, is dead for good: stamps only grow.)
+  heap_.push(HeapEntry::make(priority, area_class, morton_of(c), f, face.stamp), [&](const HeapEntry& e) {
+    const FrontFace& g = faces_[e.face()];
+    return !g.alive || g.stamp != e.stamp;
+  });
 }
 
 Index FrontMesher::add_face(Index a, Index b, Index c, Index behind_tet, int behind_local) {

@@ -165,7 +165,7 @@ class FrontMesher {
 
   BigVector<FrontFace> faces_;
   std::vector<Index> free_faces_;
-  DaryHeap<HeapEntry> heap_;
+  BufferedHeap<HeapEntry, 16> heap_;
   Index nb_alive_faces_ = 0;
   Index nb_waiting_ = 0;  // live faces with the waiting flag
 
