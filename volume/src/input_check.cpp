@@ -56,11 +56,16 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
         b[k] = canon[b[k]];
       }
     // The two sides of an interface between solids (one triple), and coincident crack
-    // faces of the two sides (one canonical triple), only touch.
-    geometry::Triangle sa = a, sb = b;
-    std::sort(sa.begin(), sa.end());
-    std::sort(sb.begin(), sb.end());
-    if (sa == sb) return;
+    // faces of the two sides (one canonical triple), only touch. (One triple shares each
+    // id at least once: the sorting is only for those.)
+    int shared = 0;
+    for (const geometry::Index x : a) shared += int(x == b[0]) + int(x == b[1]) + int(x == b[2]);
+    if (shared >= 3) {
+      geometry::Triangle sa = a, sb = b;
+      std::sort(sa.begin(), sa.end());
+      std::sort(sb.begin(), sb.end());
+      if (sa == sb) return;
+    }
     if (geometry::triangles_cross(P, a, b)) crossings.push_back({t, u});
   });
   std::sort(crossings.begin(), crossings.end());
