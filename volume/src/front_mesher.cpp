@@ -460,15 +460,30 @@ void FrontMesher::find_edge_guards(Index base) {
     return held;
   };
 #endif
-  // The faces with two base points or three, picked out without a branch per face.
+  // The faces with two base points or three, picked out without a branch per face, of
+  // those whose boxes meet the base's (as a face on a base edge does).
   std::vector<std::int32_t>& on_base_edges = meeting_;
-  if (on_base_edges.size() < near_faces_.size()) on_base_edges.resize(near_faces_.size());
+  if (on_base_edges.size() < near_faces_.size() + 4) on_base_edges.resize(near_faces_.size() + 4);
+  Aabb base_box = Aabb::of(points_[a]);
+  base_box.extend(points_[b]);
+  base_box.extend(points_[c]);
+  const BoxF fbox = BoxF::outward(base_box);
   std::size_t count = 0;
-  constexpr unsigned TWO_OR_MORE = 0xE8u;  // bit h set when h has two bits set or three
-  for (std::size_t k = 0; k < near_faces_.size(); ++k) {
-    on_base_edges[count] = static_cast<std::int32_t>(k);
-    count += (TWO_OR_MORE >> held_of(near_faces_[k])) & 1u;
+  for (std::size_t block = 0; block < near_blocks(); ++block) {
+    const unsigned m = near_boxes_[block].overlapping(fbox);
+    for (unsigned j = 0; j < 4; ++j) {
+      on_base_edges[count] = static_cast<std::int32_t>(4 * block + j);
+      count += (m >> j) & 1u;
+    }
   }
+  std::size_t kept = 0;
+  constexpr unsigned TWO_OR_MORE = 0xE8u;  // bit h set when h has two bits set or three
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::int32_t k = on_base_edges[i];
+    on_base_edges[kept] = k;
+    kept += (TWO_OR_MORE >> held_of(near_faces_[static_cast<std::size_t>(k)])) & 1u;
+  }
+  count = kept;
   for (std::size_t j = 0; j < count; ++j) {
     const NearFace& n = near_faces_[static_cast<std::size_t>(on_base_edges[j])];
     if (n.id == base) continue;
