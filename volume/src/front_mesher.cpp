@@ -581,8 +581,11 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
     const __m128i e01 = _mm_packs_epi32(_mm_cmpeq_epi32(lanes, tet_id[0]), _mm_cmpeq_epi32(lanes, tet_id[1]));
     const __m128i e23 = _mm_packs_epi32(_mm_cmpeq_epi32(lanes, tet_id[2]), _mm_cmpeq_epi32(lanes, tet_id[3]));
     const unsigned bits = static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(e01, e23))) & 0xEEEEu;
-    const unsigned holds = unsigned((bits & 0xEu) != 0) | unsigned((bits & 0xE0u) != 0) << 1 |
-                           unsigned((bits & 0xE00u) != 0) << 2 | unsigned((bits & 0xE000u) != 0) << 3;
+    // Tet vertex i is held when nibble i is not zero: its bits 1..3 ORed into bit 1, and
+    // bits 1, 5, 9, 13 gathered into 10..13 by one product (its terms fall on distinct
+    // bits: no carries).
+    const unsigned any = (bits | bits >> 1 | bits >> 2) & 0x2222u;
+    const unsigned holds = (any * 0x249u >> 10) & 0xFu;
     return {holds, ((bits | bits >> 4 | bits >> 8 | bits >> 12) >> 1) & 7u};
 #else
     Match m{0, 0};
