@@ -111,14 +111,16 @@ bool FrontMesher::try_geometry(Index f) {
   if (may_insert) {
     const double clear2 = 0.25 * height * height;
     const BoxF clear_box = BoxF::outward(box_around(ideal, 0.5 * height));
-    for (std::size_t k = 0; k < near_faces_.size(); ++k) {
-      const NearFace& o = near_faces_[k];
-      if (o.id == f || !near_box(k).overlaps(clear_box)) continue;
-      if (geometry::squared_distance_to_triangle(ideal, points_[o.v[0]], points_[o.v[1]], points_[o.v[2]]) < clear2) {
-        may_insert = false;
-        break;
+    // (The near faces whose boxes meet clear_box, four boxes a test.)
+    for (std::size_t block = 0; block < near_blocks() && may_insert; ++block)
+      for (unsigned m = near_boxes_[block].overlapping(clear_box); m != 0; m &= m - 1) {
+        const NearFace& o = near_faces_[4 * block + static_cast<std::size_t>(__builtin_ctz(m))];
+        if (o.id != f &&
+            geometry::squared_distance_to_triangle(ideal, points_[o.v[0]], points_[o.v[1]], points_[o.v[2]]) < clear2) {
+          may_insert = false;
+          break;
+        }
       }
-    }
   }
   if (may_insert) {
     const Index p = add_point(ideal);
