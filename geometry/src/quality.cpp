@@ -63,6 +63,33 @@ double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) 
   return alpha_of(frame(a, b, c, d), b, c, d);
 }
 
+// The expressions of frame() and alpha_of(), in the same order, the terms of the base
+// computed once.
+RadiusRatioOnBase::RadiusRatioOnBase(const Vec3& a, const Vec3& b, const Vec3& c)
+    : a_(a), b_(b), c_(c), e1_(b - a), e2_(c - a), n3_(cross(e1_, e2_)), cb_(c - b) {
+  s1_ = squared_norm(e1_);
+  s2_ = squared_norm(e2_);
+  s12_ = s1_ + s2_;
+  scb_ = squared_distance(c, b);
+  norm_n3_ = norm(n3_);
+}
+
+double RadiusRatioOnBase::operator()(const Vec3& d) const {
+  TetFrame f;
+  f.e1 = e1_;
+  f.e2 = e2_;
+  f.e3 = d - a_;
+  f.det = dot(f.e1, cross(f.e2, f.e3));
+  const double s3 = squared_norm(f.e3);
+  f.s2_mean = (s12_ + s3 + scb_ + squared_distance(d, b_) + squared_distance(d, c_)) / 6.0;
+  if (is_zero(f)) return 0.0;
+  const Vec3 n1 = cross(f.e2, f.e3), n2 = cross(f.e3, f.e1);
+  const double s = norm(cross(cb_, d - b_)) + norm(n1) + norm(n2) + norm_n3_;
+  const Vec3 numerator = s1_ * n1 + s2_ * n2 + s3 * n3_;
+  const double alpha = 6.0 * f.det * f.det / (s * norm(numerator));
+  return std::isfinite(alpha) ? alpha : 0.0;
+}
+
 double gamma_measure(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const TetFrame f = frame(a, b, c, d);
   if (is_zero(f)) return std::numeric_limits<double>::infinity();

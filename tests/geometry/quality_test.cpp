@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "structured_box.h"
 
@@ -80,4 +82,32 @@ TEST(QualityStats, StructuredBox) {
   EXPECT_EQ(s.inverted, 0);
   EXPECT_NEAR(s.dihedral_min, 45.0, 1e-9);
   EXPECT_NEAR(s.dihedral_max, 90.0, 1e-9);
+}
+
+// The ratio on a fixed base is radius_ratio itself, bit for bit (the front's choices
+// depend on its exact value): random apexes of every scale, flat and degenerate ones too.
+TEST(RadiusRatioOnBase, SameValueAsRadiusRatio) {
+  std::uint64_t state = 12345;
+  auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;  // [-0.5, 0.5)
+  };
+  int compared = 0, zero = 0;
+  for (int base = 0; base < 200; ++base) {
+    const double scale = std::ldexp(1.0, static_cast<int>(next() * 60));
+    const Vec3 a{next() * scale, next() * scale, next() * scale}, b{next() * scale, next() * scale, next() * scale},
+        c{next() * scale, next() * scale, next() * scale};
+    const RadiusRatioOnBase ratio(a, b, c);
+    for (int k = 0; k < 50; ++k) {
+      Vec3 d{next() * scale, next() * scale, next() * scale};
+      if (k % 10 == 0) d = a + 0.25 * (b - a) + 0.5 * (c - a);  // in the base's plane
+      if (k % 10 == 1) d = b;                                   // a base point
+      const double expected = radius_ratio(a, b, c, d), got = ratio(d);
+      ASSERT_EQ(std::memcmp(&expected, &got, sizeof(double)), 0) << expected << " vs " << got;
+      ++compared;
+      zero += expected == 0.0;
+    }
+  }
+  EXPECT_EQ(compared, 10000);
+  EXPECT_GE(zero, 400);  // the flat apexes and the base points (and only a few others)
 }

@@ -93,11 +93,12 @@ bool FrontMesher::try_geometry(Index f) {
              (dot(pq - centroid, normal) >= lowest);
   }
   ranked_.resize(nb_in);
-  for (auto& [quality, q] : ranked_) quality = geometry::radius_ratio(a, b, c, points_[q]);
+  const geometry::RadiusRatioOnBase ratio_on_base(a, b, c);
+  for (auto& [quality, q] : ranked_) quality = ratio_on_base(points_[q]);
   std::sort(ranked_.begin(), ranked_.end(),
             [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
 
-  const double ideal_quality = geometry::radius_ratio(a, b, c, ideal);
+  const double ideal_quality = ratio_on_base(ideal);
   // Existing points first when they are nearly as good as a new one.
   std::size_t good = 0;
   while (good < ranked_.size() && ranked_[good].first >= 0.8 * ideal_quality) ++good;
@@ -152,11 +153,12 @@ bool FrontMesher::try_topology(Index f) {
   // Most nearby points lie behind a face across a base edge (the valid one came 14th in
   // the ranking, on average, without this filter).
   find_edge_guards(f);
+  const geometry::RadiusRatioOnBase ratio_on_base(a, b, c);
   for (const Index q : near_points_) {
     if (q == face.v[0] || q == face.v[1] || q == face.v[2]) continue;
     const Vec3& pq = points_[q];
     if (geometry::orient3d(a, b, c, pq) <= 0 || behind_guard(q)) continue;
-    const double ratio = geometry::radius_ratio(a, b, c, pq);
+    const double ratio = ratio_on_base(pq);
     // Four boundary points in one plane (a planar crack or face) make a tet that is positive
     // only by rounding, and that no later stage can mend: its points cannot move.
     if (ratio < 1e-6 && q < nb_input_points_ && face.v[0] < nb_input_points_ && face.v[1] < nb_input_points_ &&

@@ -39,6 +39,20 @@ double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 double gamma_measure(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
+// radius_ratio(a, b, c, d) for many apexes d on one base (a, b, c), the same value bit
+// for bit, with the base's share of the work done once (an advancing front ranks its
+// candidate points so).
+class RadiusRatioOnBase {
+ public:
+  RadiusRatioOnBase(const Vec3& a, const Vec3& b, const Vec3& c);
+  double operator()(const Vec3& d) const;
+
+ private:
+  Vec3 a_, b_, c_;
+  Vec3 e1_, e2_, n3_, cb_;  // b - a, c - a, e1 x e2, c - b
+  double s1_, s2_, s12_, scb_, norm_n3_;  // |e1|^2, |e2|^2, their sum, |c - b|^2, |n3|
+};
+
 // Whole-mesh statistics: the paper's Table 1 (count, alpha avg / min / max) plus the
 // fractions below 0.1 and 0.2, dihedral extremes and the alpha histogram of Figs 16-18.
 struct QualityStats {
