@@ -436,6 +436,19 @@ void FrontMesher::gather(const Aabb& box) {
   near_points_.assign(point_buffer_.begin(), point_buffer_.begin() + static_cast<std::ptrdiff_t>(count));
 }
 
+std::size_t FrontMesher::near_faces_meeting(const BoxF& box, std::vector<std::int32_t>& out) const {
+  if (out.size() < near_faces_.size() + 4) out.resize(near_faces_.size() + 4);
+  std::size_t count = 0;
+  for (std::size_t block = 0; block < near_blocks(); ++block) {
+    const unsigned m = near_boxes_[block].overlapping(box);
+    for (unsigned j = 0; j < 4; ++j) {
+      out[count] = static_cast<std::int32_t>(4 * block + j);
+      count += (m >> j) & 1u;
+    }
+  }
+  return count;
+}
+
 void FrontMesher::find_edge_guards(Index base) {
   const Index* bv = faces_[base].v;
   const Index a = bv[0], b = bv[1], c = bv[2];
@@ -463,19 +476,10 @@ void FrontMesher::find_edge_guards(Index base) {
   // The faces with two base points or three, picked out without a branch per face, of
   // those whose boxes meet the base's (as a face on a base edge does).
   std::vector<std::int32_t>& on_base_edges = meeting_;
-  if (on_base_edges.size() < near_faces_.size() + 4) on_base_edges.resize(near_faces_.size() + 4);
   Aabb base_box = Aabb::of(points_[a]);
   base_box.extend(points_[b]);
   base_box.extend(points_[c]);
-  const BoxF fbox = BoxF::outward(base_box);
-  std::size_t count = 0;
-  for (std::size_t block = 0; block < near_blocks(); ++block) {
-    const unsigned m = near_boxes_[block].overlapping(fbox);
-    for (unsigned j = 0; j < 4; ++j) {
-      on_base_edges[count] = static_cast<std::int32_t>(4 * block + j);
-      count += (m >> j) & 1u;
-    }
-  }
+  std::size_t count = near_faces_meeting(BoxF::outward(base_box), on_base_edges);
   std::size_t kept = 0;
   constexpr unsigned TWO_OR_MORE = 0xE8u;  // bit h set when h has two bits set or three
   for (std::size_t i = 0; i < count; ++i) {
@@ -686,15 +690,7 @@ bool FrontMesher::is_valid_tet(Index base, Index p) const {
   // The near faces whose boxes meet the tet's, and of those the ones the quick accept
   // leaves (all of them without SSE2), written out without a branch per face.
   std::vector<std::int32_t>& meeting = meeting_;
-  if (meeting.size() < near_faces_.size() + 4) meeting.resize(near_faces_.size() + 4);
-  std::size_t nb_meeting = 0;
-  for (std::size_t block = 0; block < near_blocks(); ++block) {
-    const unsigned m = near_boxes_[block].overlapping(fbox);
-    for (unsigned j = 0; j < 4; ++j) {
-      meeting[nb_meeting] = static_cast<std::int32_t>(4 * block + j);
-      nb_meeting += (m >> j) & 1u;
-    }
-  }
+  const std::size_t nb_meeting = near_faces_meeting(fbox, meeting);
   std::size_t nb_left = 0;
   for (std::size_t i = 0; i < nb_meeting; ++i) {
     const std::size_t k = static_cast<std::size_t>(meeting[i]);
