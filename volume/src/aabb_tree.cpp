@@ -297,6 +297,14 @@ void AabbTree::assign(std::span<const Aabb> boxes) {
   rebuild();
 }
 
+void AabbTree::reserve(std::size_t n) {
+  present_.reserve(n);
+  object_node_.reserve(n);
+  object_slot_.reserve(n);
+  object_box_.reserve(n);
+  recent_slot_.reserve(n);
+}
+
 void AabbTree::insert(std::int32_t id, const Aabb& box) {
   if (id >= static_cast<std::int32_t>(present_.size())) {
     const std::size_t n = std::max<std::size_t>(id + 1, present_.size() * 3 / 2);

@@ -184,6 +184,8 @@ class AabbTree {
   // Replaces the content by objects 0..n-1 with boxes `boxes`, built top-down at once
   // (for a fixed set: cheaper and tighter than n insertions).
   void assign(std::span<const Aabb> boxes);
+  // Room for objects with ids below n (reserved, not touched).
+  void reserve(std::size_t n);
   std::size_t size() const { return objects_; }
 
   // The objects whose boxes overlap `box`, as query() finds them, written out without a

@@ -19,6 +19,7 @@ class DaryHeap {
   bool empty() const { return items_.empty(); }
   std::size_t size() const { return items_.size(); }
   const T& top() const { return items_.front(); }
+  void reserve(std::size_t n) { items_.reserve(n); }
 
   void push(const T& value) {
     std::size_t i = items_.size();
@@ -69,6 +70,7 @@ class BufferedHeap {
  public:
   bool empty() const { return n_ == 0 && heap_.empty(); }
   const T& top() const { return from_buffer() ? buffer_[n_ - 1] : heap_.top(); }
+  void reserve(std::size_t n) { heap_.reserve(n); }
   void pop() {
     if (from_buffer())
       --n_;

@@ -55,7 +55,18 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   constexpr double FLOAT_SAFE = 1e12;
   single_precision_accept_ = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
                                        std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)}) < FLOAT_SAFE;
-  faces_.reserve(boundary.triangles.size() * 2);
+  // Room for what the front will make, from the octree's size (on the corpus, 0.9-2.4
+  // tets, 0.2-0.8 face slots and fewer new points than there are cells): reserved, not touched
+  // (a page costs only once written), so the arrays do not grow by copying, which writes
+  // every page of each larger copy afresh (plate_l: generation -3%).
+  const std::size_t cells = size.nb_cells();
+  tets_.reserve(3 * cells);
+  neighbours_.reserve(3 * cells);
+  tet_alive_.reserve(3 * cells);
+  points_.reserve(points_.size() + cells);
+  const std::size_t faces = std::max(boundary.triangles.size() * 2, cells);
+  faces_.reserve(faces);
+  heap_.reserve(faces);
   // The boundary's faces (face t: triangle t) enter the tree at once, built top-down, not
   // one by one: the boundary check's tree when there is one (the same boxes).
   for (const Triangle& t : boundary.triangles) new_face(t[0], t[2], t[1], NO_INDEX, -1);
@@ -66,6 +77,7 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
     for (std::size_t f = 0; f < faces_.size(); ++f) boxes[f] = face_box(static_cast<Index>(f));
     face_tree_.assign(boxes);
   }
+  face_tree_.reserve(faces);
 }
 
 // ---- Front records --------------------------------------------------------------------
