@@ -298,6 +298,10 @@ SizeField::SizeField(const geometry::SurfaceMesh& boundary, const SizeFieldParam
   for (int level = 0; level <= DEPTH; ++level) m.edges[level] = std::ldexp(m.root_edge, -level);
   const Vec3 centre = (box.min + box.max) / 2.0;
   m.origin = centre - Vec3{m.root_edge / 2, m.root_edge / 2, m.root_edge / 2};
+  // (Room reserved, not touched, for the cells to come: 3-8 a triangle on the corpus. The
+  // arrays then do not grow by copying, which writes every page of each copy afresh.)
+  m.cells.reserve(8 * boundary.triangles.size() + 1);
+  m.parent.reserve(8 * boundary.triangles.size() + 1);
   m.cells.push_back(Cell{});
   m.parent.push_back(-1);
 
