@@ -56,9 +56,9 @@ FrontMesher::FrontMesher(const geometry::SurfaceMesh& boundary, const geometry::
   single_precision_accept_ = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
                                        std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)}) < FLOAT_SAFE;
   // Room for what the front will make, from the octree's size (on the corpus, 0.9-2.4
-  // tets, 0.2-0.8 face slots and fewer new points than there are cells): reserved, not touched
-  // (a page costs only once written), so the arrays do not grow by copying, which writes
-  // every page of each larger copy afresh (plate_l: generation -3%).
+  // tets, 0.2-0.8 face slots and fewer new points than there are cells): reserved, not
+  // touched (a page costs only once written), so the arrays do not grow by copying, which
+  // writes every page of each larger copy afresh (plate_l: generation -3%).
   const std::size_t cells = size.nb_cells();
   tets_.reserve(3 * cells);
   neighbours_.reserve(3 * cells);

@@ -120,10 +120,10 @@ class FrontMesher {
   // faces, so a point strictly behind the guard makes a tet that holds part of it, which
   // is_valid_tet would refuse: behind_guard() refuses it with one orient3d per edge.
   void find_edge_guards(Index base);
+  bool behind_guard(Index q) const;
   // The near faces (indices into near_faces_) whose boxes meet `box`, written to the
   // front of `out` (which grows as needed) without a branch per face; returns the count.
   std::size_t near_faces_meeting(const BoxF& box, std::vector<std::int32_t>& out) const;
-  bool behind_guard(Index q) const;
   // Cracks: a tet may not have points of both sides, and it must lie on the material side
   // of the crack faces around each of its crack points (the paper's side test, exact).
   bool on_crack_sides(const Index (&tv)[4]) const;

@@ -45,7 +45,8 @@ struct MesherStats {
   std::int64_t backtracking_tets = 0;  // ... by filling back-tracked cavities
   std::int64_t backtracks = 0;         // back-tracking steps
   std::int64_t deleted_tets = 0;       // tets deleted by back-tracking
-  std::int64_t candidate_tests = 0;    // candidate tets checked for validity
+  std::int64_t candidate_tests = 0;    // candidate tets given the full validity test (not
+                                       // those an edge guard refused before it)
   std::int64_t geometry_attempts = 0;  // base faces tried in the geometry phase
   std::int64_t topology_attempts = 0;  // ... in the topology phase
   std::int64_t octree_cells = 0;
