@@ -150,8 +150,8 @@ SurfaceCheck check_closed_surface(const SurfaceMesh& mesh, std::size_t limit) {
     }
   }
   // Triangles with the same three points, by their smallest one: the first of a set keeps
-  // its place; the next is an interface (the reverse of the first: two solids meet there)
-  // or, wound the same way, a duplicate; any later one is a duplicate.
+  // its place, and each later one is a duplicate of it, but for the first wound the other
+  // way, which makes an interface with it (two solids meet there).
   std::vector<Index> first(static_cast<std::size_t>(nt), NO_INDEX);
   {
     struct Same {
