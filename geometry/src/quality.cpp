@@ -32,18 +32,6 @@ TetFrame frame(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 // |V| <= 1e-12 (mean edge)^3, squared: no root needed.
 bool is_zero(const TetFrame& f) { return f.det * f.det <= 36e-24 * (f.s2_mean * f.s2_mean * f.s2_mean); }
 
-double alpha_of(const TetFrame& f, const Vec3& b, const Vec3& c, const Vec3& d) {
-  if (is_zero(f)) return 0.0;
-  // r_in = 3 V / A = |det| / S with S the sum of the face normals' lengths (twice the
-  // areas); r_circ = |N| / (2 |det|) with N = |e1|^2 e2 x e3 + |e2|^2 e3 x e1 + |e3|^2 e1 x e2
-  // (the circumcentre relative to a is N / (2 det)). So alpha = 6 det^2 / (S |N|).
-  const Vec3 n1 = cross(f.e2, f.e3), n2 = cross(f.e3, f.e1), n3 = cross(f.e1, f.e2);
-  const double s = norm(cross(c - b, d - b)) + norm(n1) + norm(n2) + norm(n3);
-  const Vec3 numerator = squared_norm(f.e1) * n1 + squared_norm(f.e2) * n2 + squared_norm(f.e3) * n3;
-  const double alpha = 6.0 * f.det * f.det / (s * norm(numerator));
-  return std::isfinite(alpha) ? alpha : 0.0;
-}
-
 }  // namespace
 
 double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -60,11 +48,10 @@ double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  return alpha_of(frame(a, b, c, d), b, c, d);
+  return RadiusRatioOnBase(a, b, c)(d);
 }
 
-// The expressions of frame() and alpha_of(), in the same order, the terms of the base
-// computed once.
+// The expressions of frame(), in the same order, the terms of the base computed once.
 RadiusRatioOnBase::RadiusRatioOnBase(const Vec3& a, const Vec3& b, const Vec3& c)
     : a_(a), b_(b), c_(c), e1_(b - a), e2_(c - a), n3_(cross(e1_, e2_)), cb_(c - b) {
   s1_ = squared_norm(e1_);
@@ -83,6 +70,9 @@ double RadiusRatioOnBase::operator()(const Vec3& d) const {
   const double s3 = squared_norm(f.e3);
   f.s2_mean = (s12_ + s3 + scb_ + squared_distance(d, b_) + squared_distance(d, c_)) / 6.0;
   if (is_zero(f)) return 0.0;
+  // r_in = 3 V / A = |det| / S with S the sum of the face normals' lengths (twice the
+  // areas); r_circ = |N| / (2 |det|) with N = |e1|^2 e2 x e3 + |e2|^2 e3 x e1 + |e3|^2 e1 x e2
+  // (the circumcentre relative to a is N / (2 det)). So alpha = 6 det^2 / (S |N|).
   const Vec3 n1 = cross(f.e2, f.e3), n2 = cross(f.e3, f.e1);
   const double s = norm(cross(cb_, d - b_)) + norm(n1) + norm(n2) + norm_n3_;
   const Vec3 numerator = s1_ * n1 + s2_ * n2 + s3 * n3_;
@@ -101,7 +91,7 @@ TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
   TetQuality q;
   q.volume = f.det / 6.0;
   q.is_zero_volume = is_zero(f);
-  q.alpha = alpha_of(f, b, c, d);
+  q.alpha = radius_ratio(a, b, c, d);
   q.gamma = q.is_zero_volume ? std::numeric_limits<double>::infinity()
                              : (f.s2_mean * std::sqrt(f.s2_mean)) / std::fabs(q.volume);
   // Outward normals of the four faces (for det > 0), face i opposite vertex i.

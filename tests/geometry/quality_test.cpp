@@ -84,8 +84,26 @@ TEST(QualityStats, StructuredBox) {
   EXPECT_NEAR(s.dihedral_max, 90.0, 1e-9);
 }
 
-// The ratio on a fixed base is radius_ratio itself, bit for bit (the front's choices
-// depend on its exact value): random apexes of every scale, flat and degenerate ones too.
+namespace {
+// alpha = 6 det^2 / (S |N|) in the order of operations radius_ratio has always used (the
+// front's choices depend on its exact value), written out on its own.
+double reference_alpha(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 e1 = b - a, e2 = c - a, e3 = d - a;
+  const double det = dot(e1, cross(e2, e3));
+  const double s2_mean = (squared_norm(e1) + squared_norm(e2) + squared_norm(e3) + squared_distance(c, b) +
+                          squared_distance(d, b) + squared_distance(d, c)) /
+                         6.0;
+  if (det * det <= 36e-24 * (s2_mean * s2_mean * s2_mean)) return 0.0;
+  const Vec3 n1 = cross(e2, e3), n2 = cross(e3, e1), n3 = cross(e1, e2);
+  const double s = norm(cross(c - b, d - b)) + norm(n1) + norm(n2) + norm(n3);
+  const Vec3 numerator = squared_norm(e1) * n1 + squared_norm(e2) * n2 + squared_norm(e3) * n3;
+  const double alpha = 6.0 * det * det / (s * norm(numerator));
+  return std::isfinite(alpha) ? alpha : 0.0;
+}
+}  // namespace
+
+// The ratio on a fixed base, radius_ratio and tet_quality's alpha are the reference value,
+// bit for bit: random apexes of every scale, flat and degenerate ones too.
 TEST(RadiusRatioOnBase, SameValueAsRadiusRatio) {
   std::uint64_t state = 12345;
   auto next = [&] {
@@ -102,8 +120,11 @@ TEST(RadiusRatioOnBase, SameValueAsRadiusRatio) {
       Vec3 d{next() * scale, next() * scale, next() * scale};
       if (k % 10 == 0) d = a + 0.25 * (b - a) + 0.5 * (c - a);  // in the base's plane
       if (k % 10 == 1) d = b;                                   // a base point
-      const double expected = radius_ratio(a, b, c, d), got = ratio(d);
+      const double expected = reference_alpha(a, b, c, d), got = ratio(d), single = radius_ratio(a, b, c, d),
+                   quality = tet_quality(a, b, c, d).alpha;
       ASSERT_EQ(std::memcmp(&expected, &got, sizeof(double)), 0) << expected << " vs " << got;
+      ASSERT_EQ(std::memcmp(&expected, &single, sizeof(double)), 0) << expected << " vs " << single;
+      ASSERT_EQ(std::memcmp(&expected, &quality, sizeof(double)), 0) << expected << " vs " << quality;
       ++compared;
       zero += expected == 0.0;
     }
