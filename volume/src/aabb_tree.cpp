@@ -38,6 +38,9 @@ std::size_t AabbTree::collect(const Aabb& box, std::vector<std::int32_t>& ids, s
   // The inner nodes on a stack, and the leaves they reach in a list, which is emptied when
   // it fills up and at the end: a node's children are all leaves or all inner nodes (every
   // leaf is as deep as the others), so they go to one or the other without a branch.
+  // The stack is popped BATCH nodes at a time: one node at a time, each node's address came
+  // from the node before it (through the stack), so their loads waited for each other;
+  // a batch's loads overlap. (2: -1%, 4: -3%, 8: -2% of the front on cube_void_l.)
   std::int32_t leaves[LEAVES];
   int nb_leaves = 0;
   auto emit_leaves = [&] {
@@ -52,22 +55,33 @@ std::size_t AabbTree::collect(const Aabb& box, std::vector<std::int32_t>& ids, s
   if (root_ != NONE && nodes_[root_].leaf) {
     leaves[nb_leaves++] = root_;
   } else if (root_ != NONE) {
-    std::int32_t stack[STACK + WIDTH];
+    // A batch is taken while it leaves the stack at BATCH_LIMIT - BATCH entries or fewer
+    // (k nodes out, at most k WIDTH in); above that, one node at a time, which, as for any
+    // depth-first walk, stacks at most WIDTH - 1 entries a level below the node it starts
+    // from (see STACK).
+    constexpr int BATCH = 4, BATCH_LIMIT = 256;
+    std::int32_t stack[BATCH_LIMIT + STACK + WIDTH];  // (+ WIDTH: every child is written, the misses overwritten)
     int top = 0;
     stack[top++] = root_;
     while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
-      const unsigned m = node.overlapping(q);
-      const bool to_leaves = node.above_leaves;
-      std::int32_t* out = to_leaves ? leaves + nb_leaves : stack + top;
-      int added = 0;
-      for (int j = 0; j < WIDTH; ++j) {
-        out[added] = node.child[j];
-        added += (m >> j) & 1;
+      const int k = top + BATCH * WIDTH <= BATCH_LIMIT ? std::min(top, BATCH) : 1;
+      top -= k;
+      std::int32_t batch[BATCH];
+      for (int i = 0; i < k; ++i) batch[i] = stack[top + i];
+      for (int i = 0; i < k; ++i) {
+        const Node& node = nodes_[batch[i]];
+        const unsigned m = node.overlapping(q);
+        const bool to_leaves = node.above_leaves;
+        std::int32_t* out = to_leaves ? leaves + nb_leaves : stack + top;
+        int added = 0;
+        for (int j = 0; j < WIDTH; ++j) {
+          out[added] = node.child[j];
+          added += (m >> j) & 1;
+        }
+        nb_leaves += to_leaves ? added : 0;
+        top += to_leaves ? 0 : added;
+        if (nb_leaves > LEAVES - WIDTH) emit_leaves();
       }
-      nb_leaves += to_leaves ? added : 0;
-      top += to_leaves ? 0 : added;
-      if (nb_leaves > LEAVES - WIDTH) emit_leaves();
     }
   }
   emit_leaves();
