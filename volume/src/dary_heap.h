@@ -5,6 +5,7 @@
 // std::priority_queue (top() is the greatest by operator<).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -42,10 +43,23 @@ class DaryHeap {
     for (;;) {
       const std::size_t first = ARITY * i + 1;
       if (first >= n) break;
+      // Which child comes next depends on the children's loads, and the next level's
+      // address on that choice: a chain of misses. The grandchildren (ARITY * ARITY entries
+      // in a row) are fetched now, while the children are compared.
+      if (const std::size_t g = ARITY * first + 1; g < n) {
+        const char* p = reinterpret_cast<const char*>(&items_[g]);
+        const std::size_t bytes = std::min(ARITY * ARITY, n - g) * sizeof(T);
+        for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(p + b);
+      }
       std::size_t best = first;
-      const std::size_t end = first + ARITY < n ? first + ARITY : n;
-      for (std::size_t c = first + 1; c < end; ++c)
-        if (items_[best] < items_[c]) best = c;
+      if (first + ARITY <= n) {  // (a tournament: the two pairs are compared independently)
+        const std::size_t a = items_[first] < items_[first + 1] ? first + 1 : first;
+        const std::size_t b = items_[first + 2] < items_[first + 3] ? first + 3 : first + 2;
+        best = items_[a] < items_[b] ? b : a;
+      } else {
+        for (std::size_t c = first + 1; c < n; ++c)
+          if (items_[best] < items_[c]) best = c;
+      }
       if (!(last < items_[best])) break;
       items_[i] = items_[best];
       i = best;
