@@ -799,6 +799,7 @@ geometry::TetMesh FrontMesher::result(const geometry::SurfaceMesh& boundary) con
   mesh.points.reserve(static_cast<std::size_t>(nb_input_points_) +
                       static_cast<std::size_t>(std::count(used.begin() + nb_input_points_, used.end(), 1)));
   mesh.tets.reserve(nb_alive);
+  advise_huge_pages(mesh.tets);
   mesh.points.assign(points_.begin(), points_.begin() + nb_input_points_);
   for (Index v = nb_input_points_; v < static_cast<Index>(points_.size()); ++v)
     if (used[v]) {
@@ -806,30 +807,39 @@ geometry::TetMesh FrontMesher::result(const geometry::SurfaceMesh& boundary) con
       mesh.points.push_back(points_[v]);
     }
   // Regions: connected sets of tets across interior faces (first found by first tet).
-  std::vector<Index> alive_index(tets_.size(), NO_INDEX);
+  BigVector<Index> alive_index(tets_.size(), NO_INDEX);
   for (std::size_t t = 0; t < tets_.size(); ++t)
     if (tet_alive_[t]) {
       alive_index[t] = mesh.nb_tets();
       const Tet& k = tets_[t];
       mesh.tets.push_back({new_id[k[0]], new_id[k[1]], new_id[k[2]], new_id[k[3]]});
     }
-  mesh.region.assign(mesh.tets.size(), NO_INDEX);
-  Index region = 0;
-  std::vector<Index> stack;
+  // (Found by union-find over the tets in the order they were made, each set's root its
+  // first tet, so that regions are numbered as a flood fill from each first tet would: a
+  // tet's neighbours were mostly made shortly before it, and this walk stays in the cache
+  // where the flood fill's jumped around.)
+  BigVector<Index> root(tets_.size());
+  for (std::size_t t = 0; t < tets_.size(); ++t) root[t] = static_cast<Index>(t);
+  auto find = [&](Index x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
   for (std::size_t t = 0; t < tets_.size(); ++t) {
-    if (!tet_alive_[t] || mesh.region[alive_index[t]] != NO_INDEX) continue;
-    mesh.region[alive_index[t]] = region;
-    stack.push_back(static_cast<Index>(t));
-    while (!stack.empty()) {
-      const Index u = stack.back();
-      stack.pop_back();
-      for (Index n : neighbours_[u])
-        if (n != NO_INDEX && tet_alive_[n] && mesh.region[alive_index[n]] == NO_INDEX) {
-          mesh.region[alive_index[n]] = region;
-          stack.push_back(n);
-        }
-    }
-    ++region;
+    if (!tet_alive_[t]) continue;
+    for (Index n : neighbours_[t])  // (links are two-way: each pair once, from the later tet)
+      if (n != NO_INDEX && static_cast<std::size_t>(n) < t && tet_alive_[n]) {
+        const Index a = find(static_cast<Index>(t)), b = find(n);
+        root[std::max(a, b)] = std::min(a, b);
+      }
+  }
+  mesh.region.reserve(mesh.tets.size());
+  advise_huge_pages(mesh.region);
+  mesh.region.resize(mesh.tets.size());
+  Index region = 0;
+  for (std::size_t t = 0; t < tets_.size(); ++t) {
+    if (!tet_alive_[t]) continue;
+    const Index r = find(static_cast<Index>(t));
+    mesh.region[alive_index[t]] = r == static_cast<Index>(t) ? region++ : mesh.region[alive_index[r]];
   }
   // Numbered in the order of the first input triangle that bounds each (a solid's shell
   // bounds its region: an assembly's regions follow its solids when the surface lists
