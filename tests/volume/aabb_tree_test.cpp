@@ -133,6 +133,21 @@ TEST(AabbTree, AssignBuildsAFixedSet) {
   EXPECT_TRUE(query(tree, Aabb{{0, 0, 0}, {100, 100, 100}}).empty());
 }
 
+// Queries that meet most of a large tree: collect() walks its stack in batches while the
+// stack is short and node by node when it is long (50,000 objects, six levels: a query over
+// everything stacks hundreds of nodes).
+TEST(AabbTree, LargeQueriesOverALargeTree) {
+  std::mt19937 rng(13);
+  std::vector<Aabb> boxes(50000);
+  for (Aabb& b : boxes) b = random_box(rng);
+  AabbTree tree;
+  tree.assign(boxes);
+  const std::vector<char> present(boxes.size(), 1);
+  expect_same(tree, boxes, present, Aabb{{-1, -1, -1}, {200, 200, 200}});
+  expect_same(tree, boxes, present, Aabb{{-1, -1, -1}, {50, 120, 120}});
+  expect_same(tree, boxes, present, Aabb{{20, 20, 20}, {80, 80, 80}});
+}
+
 // for_each_overlapping_pair() reports, once each, exactly the pairs that a query with each
 // object's box reports (the same single-precision test), on a set of four levels (3,000
 // objects, eight a node), and nothing on an empty tree.

@@ -58,8 +58,9 @@ std::size_t AabbTree::collect(const Aabb& box, std::vector<std::int32_t>& ids, s
     // A batch is taken while it leaves the stack at BATCH_LIMIT - BATCH entries or fewer
     // (k nodes out, at most k WIDTH in); above that, one node at a time, which, as for any
     // depth-first walk, stacks at most WIDTH - 1 entries a level below the node it starts
-    // from (see STACK).
-    constexpr int BATCH = 4, BATCH_LIMIT = 256;
+    // from (see STACK). (The front's queries stack fewer than 32 nodes, nearly always: on
+    // cube_void_l, 56 of 7.9 million steps had more.)
+    constexpr int BATCH = 4, BATCH_LIMIT = 64;
     std::int32_t stack[BATCH_LIMIT + STACK + WIDTH];  // (+ WIDTH: every child is written, the misses overwritten)
     int top = 0;
     stack[top++] = root_;
