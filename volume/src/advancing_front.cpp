@@ -44,20 +44,20 @@ bool FrontMesher::try_candidates(Index f, std::span<const std::pair<double, Inde
   return false;
 }
 
-// After the first candidate on a base face fails, most of the next ones lie behind a
-// front face across one of its edges (two thirds of the failing validity tests on the
-// corpus): the edge guards, found then, refuse those with an orient3d per edge, which
-// is_valid_tet would refuse too (see find_edge_guards), at a tenth of its cost. (Found
-// only then: most bases take their first candidate.)
+// Most failing candidates lie behind a front face across one of the base's edges (two
+// thirds of the failing validity tests on the corpus): the edge guards refuse those with
+// an orient3d per edge, which is_valid_tet would refuse too (see find_edge_guards), at a
+// tenth of its cost. They are found once per base, before its first candidate. (Found
+// only after a first failure, since most bases take their first candidate, they left the
+// first candidates behind a guard to full tests: 213k of 1.26M on cube_void_l, and the
+// front took 1.5-2.5% longer.)
 bool FrontMesher::try_point(Index f, Index p) {
-  if (guards_for_ == f && behind_guard(p)) return false;
-  if (is_valid_tet(f, p)) {
-    make_tet(f, p);
-    wake_gathered();
-    return true;
-  }
   if (guards_for_ != f) find_edge_guards(f);
-  return false;
+  if (behind_guard(p)) return false;
+  if (!is_valid_tet(f, p)) return false;
+  make_tet(f, p);
+  wake_gathered();
+  return true;
 }
 
 bool FrontMesher::try_geometry(Index f) {
