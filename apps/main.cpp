@@ -17,11 +17,11 @@ int main(int argc, char** argv) {
   // resident, so peak memory grows by half again. A fixed threshold maps them and gives
   // them back when freed.
   mallopt(M_MMAP_THRESHOLD, 256 * 1024);
-  // The smaller ones come from the heap, and glibc gives back its top at each free as it
-  // goes: the next array then faults its pages in afresh, which is dear on a virtual
-  // machine. 16 MB kept at the top when it trims: the octree stage (input check + size
-  // field) of the l corpus cases 20-25% faster (bracket_l 0.242 -> 0.186 s), at 1.5-3%
-  // more peak memory (graded_l 87 -> 90 MB).
+  // The smaller ones come from the heap, and glibc gives back its top whenever more than
+  // 128 KB lies free there: the next arrays then fault their pages in afresh, which is
+  // dear on a virtual machine. With 16 MB kept at the top when it trims, the octree stage
+  // (input check + size field) of the l corpus cases runs 20-30% faster (bracket_l 0.236
+  // -> 0.182 s), at 1.5-3% more peak memory (graded_l 87 -> 90 MB).
   mallopt(M_TOP_PAD, 16 * 1024 * 1024);
   CLI::App app{"crackmesh " CRACKMESH_VERSION " - tetrahedral meshes of cracked solids for fracture mechanics",
                "crackmesh"};
