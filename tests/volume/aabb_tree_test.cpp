@@ -22,6 +22,12 @@ Aabb random_box(std::mt19937& rng) {
   return {lo, lo + crackmesh::geometry::Vec3{extent(rng), extent(rng), extent(rng)}};
 }
 
+std::vector<Aabb> random_boxes(std::mt19937& rng, std::size_t n) {
+  std::vector<Aabb> boxes(n);
+  for (Aabb& b : boxes) b = random_box(rng);
+  return boxes;
+}
+
 std::vector<std::int32_t> query(const AabbTree& tree, const Aabb& box) {
   std::vector<std::int32_t> found;
   tree.query(box, [&](std::int32_t id) {
@@ -117,8 +123,7 @@ TEST(AabbTree, MatchesBruteForceThroughInsertsRemovalsAndRebuilds) {
 
 TEST(AabbTree, AssignBuildsAFixedSet) {
   std::mt19937 rng(11);
-  std::vector<Aabb> boxes(2000);
-  for (Aabb& b : boxes) b = random_box(rng);
+  const std::vector<Aabb> boxes = random_boxes(rng, 2000);
   AabbTree tree;
   tree.assign(boxes);
   EXPECT_EQ(tree.size(), boxes.size());
@@ -134,12 +139,11 @@ TEST(AabbTree, AssignBuildsAFixedSet) {
 }
 
 // Queries that meet most of a large tree: collect() walks its stack in batches while the
-// stack is short and node by node when it is long (50,000 objects, six levels: a query over
-// everything stacks hundreds of nodes).
+// stack holds 32 nodes or fewer, and node by node past that (50,000 objects, six levels: a
+// query over everything stacks some 65).
 TEST(AabbTree, LargeQueriesOverALargeTree) {
   std::mt19937 rng(13);
-  std::vector<Aabb> boxes(50000);
-  for (Aabb& b : boxes) b = random_box(rng);
+  const std::vector<Aabb> boxes = random_boxes(rng, 50000);
   AabbTree tree;
   tree.assign(boxes);
   const std::vector<char> present(boxes.size(), 1);
