@@ -28,6 +28,13 @@ namespace detail {
 namespace {
 
 constexpr double IDEAL_HEIGHT = 1.0;  // paper 2.2.1: the ideal point lies one octree size above the centroid
+// The topology phase's nearby points: those within TOPOLOGY_REACH x h of the base's
+// centroid on every axis (h: the size there, or the base's longest edge if longer). Of the
+// apexes the phase took on cube_void_l with a reach of 2, 98% lay within 1 h and 99.8%
+// within 1.25 h, none beyond 1.75 h; the faces a reach gathers grow as its cube, and the
+// phase's time with them (1.25 against 2: a quarter of the faces, the front 3.5% faster on
+// cube_void_l and bracket_l, the same quality after improvement on the corpus).
+constexpr double TOPOLOGY_REACH = 1.25;
 
 Aabb box_around(const Vec3& c, double r) { return {c - Vec3{r, r, r}, c + Vec3{r, r, r}}; }
 
@@ -147,7 +154,7 @@ bool FrontMesher::try_topology(Index f) {
   const double longest = std::max({distance(a, b), distance(b, c), distance(c, a)});
   const double h = std::max(size_.size(centroid), longest);
   ranked_.clear();
-  Aabb region = box_around(centroid, 2.0 * h);
+  Aabb region = box_around(centroid, TOPOLOGY_REACH * h);
   for (const Vec3& v : {a, b, c}) region.extend(v);
   gather(region);
   // Most nearby points lie behind a face across a base edge (the valid one came 14th in
