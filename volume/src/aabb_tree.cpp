@@ -232,48 +232,92 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
   }
 }
 
-// Builds the subtree of `objects` with its nodes in depth-first order (appended to
-// nodes_), `height` levels down to its leaves: a node splits its objects, by splits along
-// the longest extent of their centres, into as few groups as fit in subtrees one level
-// lower (WIDTH^(height - 1) objects each), every group full but the last, so that the
-// leaves are full (queries visit fewer nodes than with groups of equal size).
-std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, int height, std::int32_t parent, int slot) {
+namespace {
+
+// Reorders items[0, n) so that the k smallest by (c[axis], id), a strict order, come
+// first, in no particular order: std::nth_element's result, by a quickselect whose
+// partition has no branch per item (a branchless Lomuto partition; the comparisons of
+// nth_element's partition mispredict about half the time, and the tree's rebuilds spent
+// most of their time there). Medians of three; past a budget of rounds, nth_element.
+void select_smallest(AabbTree::BuildItem* items, std::size_t n, std::size_t k, int axis) {
+  using Item = AabbTree::BuildItem;
+  auto less = [axis](const Item& x, const Item& y) {
+    return (x.c[axis] < y.c[axis]) | ((x.c[axis] == y.c[axis]) & (x.id < y.id));
+  };
+  std::size_t lo = 0, hi = n;  // [0, lo) are the smallest, [hi, n) the largest
+  int budget = 2 * static_cast<int>(std::bit_width(n)) + 4;
+  while (hi - lo > 16) {
+    if (k <= lo || k >= hi) return;
+    if (budget-- == 0) {
+      std::nth_element(items + lo, items + k, items + hi, less);
+      return;
+    }
+    std::size_t a = lo, b = lo + (hi - lo) / 2;
+    const std::size_t c = hi - 1;
+    if (less(items[b], items[a])) std::swap(a, b);
+    if (less(items[c], items[b])) b = less(items[c], items[a]) ? a : c;
+    std::swap(items[b], items[hi - 1]);
+    const Item pivot = items[hi - 1];
+    std::size_t j = lo;
+    for (std::size_t i = lo; i + 1 < hi; ++i) {
+      const Item x = items[i];
+      items[i] = items[j];
+      items[j] = x;
+      j += less(x, pivot);
+    }
+    std::swap(items[j], items[hi - 1]);  // [lo, j) < items[j] < (j, hi)
+    if (k <= j)
+      hi = j;
+    else
+      lo = j + 1;
+  }
+  if (k > lo && k < hi) std::sort(items + lo, items + hi, less);
+}
+
+}  // namespace
+
+// Builds the subtree of `items` with its nodes in depth-first order (appended to nodes_),
+// `height` levels down to its leaves: a node splits its objects, by splits along the
+// longest extent of their centres, into as few groups as fit in subtrees one level lower
+// (WIDTH^(height - 1) objects each), every group full but the last, so that the leaves
+// are full (queries visit fewer nodes than with groups of equal size).
+std::int32_t AabbTree::build(BuildItem* items, std::int32_t count, int height, std::int32_t parent, int slot) {
   const std::int32_t n = allocate(height == 1, height == 2);
   nodes_[n].parent = parent;
   nodes_[n].slot = static_cast<std::int8_t>(slot);
   if (height == 1) {
-    for (std::int32_t k = 0; k < count; ++k) put(n, objects[k], BoxF::outward(object_box_[objects[k]]));
+    for (std::int32_t k = 0; k < count; ++k) put(n, items[k].id, items[k].box);
     return n;
   }
   std::int64_t per_child = 1;  // what a subtree one level down holds at most
   for (int h = 1; h < height; ++h) per_child *= WIDTH;
   const int groups = static_cast<int>((count + per_child - 1) / per_child);
-  // Split [objects, objects + count) into `groups` runs, full ones first.
+  // Split [items, items + count) into `groups` runs, full ones first.
   std::int32_t cut[WIDTH + 1];
   cut[0] = 0;
   cut[groups] = count;
   auto split = [&](auto&& self, int g0, int g1) -> void {
     if (g1 - g0 < 2) return;
     const int gm = (g0 + g1) / 2;
-    std::int32_t* first = objects + cut[g0];
+    BuildItem* first = items + cut[g0];
     const std::int32_t size = cut[g1] - cut[g0];
     const std::int32_t half = static_cast<std::int32_t>(std::min<std::int64_t>(size, (gm - g0) * per_child));
-    Aabb centres{{HUGE_VAL, HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
-    for (std::int32_t k = 0; k < size; ++k) centres.extend((object_box_[first[k]].lo + object_box_[first[k]].hi) * 0.5);
-    const Vec3 e = centres.hi - centres.lo;
-    const int axis = (e.x >= e.y && e.x >= e.z) ? 0 : (e.y >= e.z ? 1 : 2);
-    auto centre = [&](std::int32_t o) { return object_box_[o].lo[axis] + object_box_[o].hi[axis]; };
-    std::nth_element(first, first + half, first + size, [&](std::int32_t a, std::int32_t b) {
-      const double ca = centre(a), cb = centre(b);
-      return ca != cb ? ca < cb : a < b;
-    });
+    float lo[3] = {HUGE_VALF, HUGE_VALF, HUGE_VALF}, hi[3] = {-HUGE_VALF, -HUGE_VALF, -HUGE_VALF};
+    for (std::int32_t k = 0; k < size; ++k)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], first[k].c[a]);
+        hi[a] = std::max(hi[a], first[k].c[a]);
+      }
+    const float e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    const int axis = (e[0] >= e[1] && e[0] >= e[2]) ? 0 : (e[1] >= e[2] ? 1 : 2);
+    select_smallest(first, static_cast<std::size_t>(size), static_cast<std::size_t>(half), axis);
     cut[gm] = cut[g0] + half;
     self(self, g0, gm);
     self(self, gm, g1);
   };
   split(split, 0, groups);
   for (int g = 0; g < groups; ++g) {
-    const std::int32_t c = build(objects + cut[g], cut[g + 1] - cut[g], height - 1, n, g);
+    const std::int32_t c = build(items + cut[g], cut[g + 1] - cut[g], height - 1, n, g);
     Node& node = nodes_[n];
     node.child[g] = c;
     node.set_box(g, nodes_[c].bounds());
@@ -282,21 +326,26 @@ std::int32_t AabbTree::build(std::int32_t* objects, std::int32_t count, int heig
   return n;
 }
 
+// (The build orders records of centre, id and box side by side: ordering ids, it read
+// their boxes at random.)
 void AabbTree::rebuild() {
   inserts_since_rebuild_ = 0;
-  std::vector<std::int32_t> objects;
-  objects.reserve(in_tree_);
+  std::vector<BuildItem> items;
+  items.reserve(in_tree_);
   for (std::int32_t id = 0; id < static_cast<std::int32_t>(present_.size()); ++id)
-    if (present_[id] == IN_TREE) objects.push_back(id);
+    if (present_[id] == IN_TREE) {
+      const BoxF b = BoxF::outward(object_box_[id]);
+      items.push_back({{b.lo[0] + b.hi[0], b.lo[1] + b.hi[1], b.lo[2] + b.hi[2]}, id, b});
+    }
   nodes_.clear();
   free_.clear();
   root_ = NONE;
-  if (objects.empty()) return;
-  const auto count = static_cast<std::int32_t>(objects.size());
+  if (items.empty()) return;
+  const auto count = static_cast<std::int32_t>(items.size());
   int height = 1;
   for (std::int64_t capacity = WIDTH; capacity < count; capacity *= WIDTH) ++height;
-  nodes_.reserve(objects.size() / 2 + 16);
-  root_ = build(objects.data(), count, height, NONE, 0);
+  nodes_.reserve(items.size() / 2 + 16);
+  root_ = build(items.data(), count, height, NONE, 0);
 }
 
 void AabbTree::assign(std::span<const Aabb> boxes) {

@@ -188,6 +188,14 @@ class AabbTree {
   void reserve(std::size_t n);
   std::size_t size() const { return objects_; }
 
+  // An object as the top-down build orders it: its box's lo + hi (twice its centre), its
+  // id and its box.
+  struct BuildItem {
+    float c[3];
+    std::int32_t id;
+    BoxF box;
+  };
+
   // The objects whose boxes overlap `box`, as query() finds them, written out without a
   // branch per object: object k is ids[k], its box lane k % 4 of boxes[k / 4], and the
   // lanes after the last object in its block are empty. The vectors only grow (their
@@ -327,7 +335,7 @@ class AabbTree {
   void rebuild();
   // Builds a subtree of `count` objects with leaves `height` levels down (1: a leaf),
   // its nodes appended in depth-first order; returns its root.
-  std::int32_t build(std::int32_t* objects, std::int32_t count, int height, std::int32_t parent, int slot);
+  std::int32_t build(BuildItem* items, std::int32_t count, int height, std::int32_t parent, int slot);
 
   BigVector<Node> nodes_;
   std::vector<std::int32_t> free_;
