@@ -190,7 +190,7 @@ void FrontMesher::run() {
       const HeapEntry e = heap_.top();
       heap_.pop();
       const FrontFace& face = faces_[e.face()];
-      if (!face.alive || face.stamp != e.stamp || face.waiting) continue;
+      if (!face.alive || face.stamp != e.stamp() || face.waiting) continue;
       // (No reference into faces_ survives the attempt: making a tet may grow it.)
       const bool geometry_phase = face.phase == GEOMETRY;
       const bool made = geometry_phase ? try_geometry(e.face()) : try_topology(e.face());

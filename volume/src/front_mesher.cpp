@@ -117,7 +117,7 @@ void FrontMesher::push(Index f, std::int8_t priority) {
   // (An entry whose face has gone, or changed since, is dead for good: stamps only grow.)
   heap_.push(HeapEntry::make(priority, area_class, morton_of(c), f, face.stamp), [&](const HeapEntry& e) {
     const FrontFace& g = faces_[e.face()];
-    return !g.alive || g.stamp != e.stamp;
+    return !g.alive || g.stamp != e.stamp();
   });
 }
 

@@ -57,21 +57,24 @@ struct FrontFace {
 // Heap order: phase, then area (smallest first, paper 2.2.1) by factors of two, then a
 // Morton code of the centroid, so that faces of one size class are taken in a spatially
 // coherent sweep (what the front touches next is what it touched last: warm caches), then
-// the face id. The four are packed into two words compared in turn: `key` holds the phase
-// (4 bits, biased), the binary exponent of the area (12 bits, biased; a zero area below
-// all) and the top 48 bits of the 63-bit Morton code, `tail` its low 15 bits and the face.
-// (The first word nearly always decides, so the heap's choices compile to few branches.)
+// the face id. Two words compared in turn: `key` holds the phase (4 bits, biased), the
+// binary exponent of the area (12 bits, biased; a zero area below all) and the top 48 bits
+// of the 63-bit Morton code, `tail` the face and its stamp. (The Morton code's last 15
+// bits, cells of 2^-16 of the bounding box, far below any element, are left out: the
+// meshes of the corpus are the same without its last 36. Sixteen bytes an entry, four
+// children of the heap's in one cache line. The first word nearly always decides, so the
+// heap's choices compile to few branches.)
 struct HeapEntry {
   std::uint64_t key;
   std::uint64_t tail;
-  std::uint32_t stamp;
 
   static HeapEntry make(int phase, int area_class, std::uint64_t morton, Index face, std::uint32_t stamp) {
     const auto p = static_cast<std::uint64_t>(std::clamp(phase + 8, 0, 15));
     const auto a = static_cast<std::uint64_t>(std::clamp(area_class + 2048, 0, 4095));
-    return {p << 60 | a << 48 | morton >> 15, (morton & 0x7FFFu) << 32 | static_cast<std::uint32_t>(face), stamp};
+    return {p << 60 | a << 48 | morton >> 15, std::uint64_t{static_cast<std::uint32_t>(face)} << 32 | stamp};
   }
-  Index face() const { return static_cast<Index>(tail & 0xFFFFFFFFu); }
+  Index face() const { return static_cast<Index>(tail >> 32); }
+  std::uint32_t stamp() const { return static_cast<std::uint32_t>(tail); }
   // The heap is a max-heap: "less" means "later".
   // (As one 128-bit comparison: a subtraction with borrow, no branch.)
   bool operator<(const HeapEntry& o) const {
