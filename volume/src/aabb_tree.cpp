@@ -169,9 +169,11 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
       refit_upward(n);
       return;
     }
-    // Split: the WIDTH + 1 entries, ordered along an axis by their boxes' centres, are cut
-    // in two (at least MIN_FILL each); of every axis and cut, the one whose halves make
-    // the least surface area together.
+    // Split: the WIDTH + 1 entries, ordered by their boxes' centres along the axis where
+    // those spread most, are cut in two (at least MIN_FILL each) where the halves have the
+    // least surface area together. (The best cut along any of the three axes, as an
+    // R*-tree takes it, cost a third more a split, and the front as a whole was 2% slower
+    // on cube_void_l and bracket_l, 1.5% on plate_l.)
     std::int32_t refs[WIDTH + 1];
     BoxF boxes[WIDTH + 1];
     for (int k = 0; k < WIDTH; ++k) {
@@ -181,28 +183,36 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
     refs[WIDTH] = ref;
     boxes[WIDTH] = box;
     constexpr int ALL = WIDTH + 1;
+    float centre[ALL][3];
+    float lo[3] = {HUGE_VALF, HUGE_VALF, HUGE_VALF}, hi[3] = {-HUGE_VALF, -HUGE_VALF, -HUGE_VALF};
+    for (int k = 0; k < ALL; ++k)
+      for (int a = 0; a < 3; ++a) {
+        centre[k][a] = boxes[k].lo[a] + boxes[k].hi[a];
+        lo[a] = std::min(lo[a], centre[k][a]);
+        hi[a] = std::max(hi[a], centre[k][a]);
+      }
+    const float e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    const int axis = (e[0] >= e[1] && e[0] >= e[2]) ? 0 : (e[1] >= e[2] ? 1 : 2);
     int best_order[ALL];
+    for (int k = 0; k < ALL; ++k) best_order[k] = k;
+    for (int k = 1; k < ALL; ++k) {  // (insertion sort by (centre, entry))
+      const int x = best_order[k];
+      int j = k;
+      for (; j > 0 && centre[best_order[j - 1]][axis] > centre[x][axis]; --j) best_order[j] = best_order[j - 1];
+      best_order[j] = x;
+    }
+    BoxF prefix[ALL], suffix[ALL];
+    prefix[0] = boxes[best_order[0]];
+    for (int k = 1; k < ALL; ++k) prefix[k] = BoxF::merge(prefix[k - 1], boxes[best_order[k]]);
+    suffix[ALL - 1] = boxes[best_order[ALL - 1]];
+    for (int k = ALL - 2; k >= 0; --k) suffix[k] = BoxF::merge(suffix[k + 1], boxes[best_order[k]]);
     int best_cut = ALL / 2;
     double best = HUGE_VAL;
-    for (int axis = 0; axis < 3; ++axis) {
-      int order[ALL];
-      for (int k = 0; k < ALL; ++k) order[k] = k;
-      std::sort(order, order + ALL, [&](int x, int y) {
-        const float cx = boxes[x].lo[axis] + boxes[x].hi[axis], cy = boxes[y].lo[axis] + boxes[y].hi[axis];
-        return cx != cy ? cx < cy : x < y;
-      });
-      BoxF prefix[ALL], suffix[ALL];
-      prefix[0] = boxes[order[0]];
-      for (int k = 1; k < ALL; ++k) prefix[k] = BoxF::merge(prefix[k - 1], boxes[order[k]]);
-      suffix[ALL - 1] = boxes[order[ALL - 1]];
-      for (int k = ALL - 2; k >= 0; --k) suffix[k] = BoxF::merge(suffix[k + 1], boxes[order[k]]);
-      for (int cut = MIN_FILL; cut <= ALL - MIN_FILL; ++cut) {
-        const double cost = prefix[cut - 1].half_area() + suffix[cut].half_area();
-        if (cost < best) {
-          best = cost;
-          best_cut = cut;
-          std::copy(order, order + ALL, best_order);
-        }
+    for (int cut = MIN_FILL; cut <= ALL - MIN_FILL; ++cut) {
+      const double cost = prefix[cut - 1].half_area() + suffix[cut].half_area();
+      if (cost < best) {
+        best = cost;
+        best_cut = cut;
       }
     }
     bool moves[ALL] = {};
