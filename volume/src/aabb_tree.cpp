@@ -337,16 +337,29 @@ std::int32_t AabbTree::build(BuildItem* items, std::int32_t count, int height, s
 }
 
 // (The build orders records of centre, id and box side by side: ordering ids, it read
-// their boxes at random.)
-void AabbTree::rebuild() {
-  inserts_since_rebuild_ = 0;
+// their boxes at random.) The objects and their boxes are those of the leaves, and
+// `extra` when given (an object on its way in).
+void AabbTree::rebuild(const BoxF* extra, std::int32_t extra_id) {
   std::vector<BuildItem> items;
   items.reserve(in_tree_);
-  for (std::int32_t id = 0; id < static_cast<std::int32_t>(present_.size()); ++id)
-    if (present_[id] == IN_TREE) {
-      const BoxF b = BoxF::outward(object_box_[id]);
-      items.push_back({{b.lo[0] + b.hi[0], b.lo[1] + b.hi[1], b.lo[2] + b.hi[2]}, id, b});
+  if (root_ != NONE) {
+    std::vector<std::int32_t> stack{root_};
+    while (!stack.empty()) {
+      const Node& node = nodes_[stack.back()];
+      stack.pop_back();
+      for (int k = 0; k < node.count; ++k)
+        if (node.leaf)
+          items.push_back(BuildItem::of(node.child[k], node.box(k)));
+        else
+          stack.push_back(node.child[k]);
     }
+  }
+  if (extra) items.push_back(BuildItem::of(extra_id, *extra));
+  build_from(items);
+}
+
+void AabbTree::build_from(std::vector<BuildItem>& items) {
+  inserts_since_rebuild_ = 0;
   nodes_.clear();
   free_.clear();
   root_ = NONE;
@@ -365,17 +378,17 @@ void AabbTree::assign(std::span<const Aabb> boxes) {
   recent_slot_.assign(n, -1);
   object_node_.assign(n, NONE);
   object_slot_.assign(n, 0);
-  object_box_.assign(boxes.begin(), boxes.end());
   objects_ = n;
   in_tree_ = n;
-  rebuild();
+  std::vector<BuildItem> items(n);
+  for (std::size_t k = 0; k < n; ++k) items[k] = BuildItem::of(static_cast<std::int32_t>(k), BoxF::outward(boxes[k]));
+  build_from(items);
 }
 
 void AabbTree::reserve(std::size_t n) {
   present_.reserve(n);
   object_node_.reserve(n);
   object_slot_.reserve(n);
-  object_box_.reserve(n);
   recent_slot_.reserve(n);
 }
 
@@ -385,14 +398,13 @@ void AabbTree::insert(std::int32_t id, const Aabb& box) {
     present_.resize(n, 0);
     object_node_.resize(n, NONE);
     object_slot_.resize(n, 0);
-    object_box_.resize(n);
     recent_slot_.resize(n, -1);
   }
-  object_box_[id] = box;
+  const BoxF fbox = BoxF::outward(box);
   ++objects_;
   if (recent_used_ < RECENT) {
     recent_slot_[id] = static_cast<std::int32_t>(recent_used_);
-    ring_.set(recent_used_++, id, BoxF::outward(box));
+    ring_.set(recent_used_++, id, fbox);
     present_[id] = RECENT_OBJECT;
     return;
   }
@@ -400,20 +412,20 @@ void AabbTree::insert(std::int32_t id, const Aabb& box) {
   const std::size_t slot = recent_next_;
   recent_next_ = (recent_next_ + 1) % RECENT;
   const std::int32_t oldest = ring_.id[slot];
-  ring_.set(slot, id, BoxF::outward(box));
+  const BoxF oldest_box = ring_.boxes[slot / 4].get(static_cast<int>(slot % 4));
+  ring_.set(slot, id, fbox);
   recent_slot_[id] = static_cast<std::int32_t>(slot);
   present_[id] = RECENT_OBJECT;
-  if (oldest >= 0) insert_in_tree(oldest);
+  if (oldest >= 0) insert_in_tree(oldest, oldest_box);
 }
 
-void AabbTree::insert_in_tree(std::int32_t id) {
+void AabbTree::insert_in_tree(std::int32_t id, const BoxF& fbox) {
   present_[id] = IN_TREE;
   ++in_tree_;
   if (++inserts_since_rebuild_ > std::max<std::size_t>(2 * in_tree_, 1024)) {
-    rebuild();  // takes the new object in with the others
+    rebuild(&fbox, id);  // takes the new object in with the others
     return;
   }
-  const BoxF fbox = BoxF::outward(object_box_[id]);
   if (root_ == NONE) root_ = allocate(true, false);
   // Down to a leaf, through the entry whose box grows least (then the smaller one).
   std::int32_t n = root_;

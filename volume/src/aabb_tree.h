@@ -194,6 +194,9 @@ class AabbTree {
     float c[3];
     std::int32_t id;
     BoxF box;
+    static BuildItem of(std::int32_t id, const BoxF& b) {
+      return {{b.lo[0] + b.hi[0], b.lo[1] + b.hi[1], b.lo[2] + b.hi[2]}, id, b};
+    }
   };
 
   // The objects whose boxes overlap `box`, as query() finds them, written out without a
@@ -319,7 +322,7 @@ class AabbTree {
   }
 
   void clear_recent();
-  void insert_in_tree(std::int32_t id);
+  void insert_in_tree(std::int32_t id, const BoxF& box);
   void remove_from_tree(std::int32_t id);
   std::int32_t allocate(bool leaf, bool above_leaves);
   // Puts entry `ref` (a node, or an object in a leaf) with box `box` into node n, which
@@ -332,7 +335,8 @@ class AabbTree {
   void take(std::int32_t n, int k);
   // From node n up: the box each parent keeps for its child, while it changes.
   void refit_upward(std::int32_t n);
-  void rebuild();
+  void rebuild(const BoxF* extra = nullptr, std::int32_t extra_id = -1);
+  void build_from(std::vector<BuildItem>& items);
   // Builds a subtree of `count` objects with leaves `height` levels down (1: a leaf),
   // its nodes appended in depth-first order; returns its root.
   std::int32_t build(BuildItem* items, std::int32_t count, int height, std::int32_t parent, int slot);
@@ -347,7 +351,6 @@ class AabbTree {
   std::size_t recent_used_ = 0;          // slots used so far (they fill in order)
   std::size_t recent_next_ = 0;
   static constexpr char IN_TREE = 1, RECENT_OBJECT = 2;
-  BigVector<Aabb> object_box_;  // object id -> exact box (valid while present)
   std::int32_t root_ = NONE;
   std::size_t objects_ = 0;
   std::size_t in_tree_ = 0;
