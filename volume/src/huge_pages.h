@@ -1,8 +1,10 @@
 // Private: an allocator for the mesher's large arrays that asks Linux for transparent huge
-// pages (madvise) for blocks of 4 MB and more. The front, its tree and the octree are read
+// pages (madvise) for blocks of 2 MB and more. The front, its tree and the octree are read
 // at random; with 2 MB pages those reads miss the TLB less: the octree of the l corpus cases
 // is built 23-43% faster (medians of 5 interleaved runs), the front the same or a little
-// faster, at about 6% more peak memory. Smaller blocks come from operator new as usual.
+// faster, at about 6% more peak memory. (From 2 MB rather than 4: generation of cube_void_l
+// and bracket_l another 1.5-2% faster, peak memory of graded_l +0.3%.) Smaller blocks come
+// from operator new as usual.
 #pragma once
 
 #include <sys/mman.h>
@@ -20,7 +22,7 @@ template <class T>
 struct HugePageAllocator {
   using value_type = T;
   static constexpr std::size_t PAGE = std::size_t{2} << 20;
-  static constexpr std::size_t LARGE = 2 * PAGE;
+  static constexpr std::size_t LARGE = PAGE;
 
   HugePageAllocator() = default;
   template <class U>
