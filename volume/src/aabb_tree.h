@@ -10,8 +10,8 @@
 // front query on cube_void_l, 47 of them inner ones, for 23 leaves: the front's upper
 // levels overlap much; eight made the front 5% faster, and sixteen no faster than eight.)
 // Insertion descends toward the entry whose box grows least, and a node that overflows
-// splits in two (along the axis and at the cut, of the entries ordered by their centres,
-// whose halves have the least surface area together), up to the root,
+// splits in two (its entries ordered by their centres along the axis where those spread
+// most, cut where the halves have the least surface area together), up to the root,
 // so every leaf stays at the same depth: each operation costs O(log n) whatever the size
 // distribution of the objects (a uniform grid would not cope with the 100:1 gradings of
 // crack meshes).

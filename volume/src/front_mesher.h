@@ -61,9 +61,10 @@ struct FrontFace {
 // binary exponent of the area (12 bits, biased; a zero area below all) and the top 48 bits
 // of the 63-bit Morton code, `tail` the face and its stamp. (The Morton code's last 15
 // bits, cells of 2^-16 of the bounding box, far below any element, are left out: the
-// meshes of the corpus are the same without its last 36. Sixteen bytes an entry, four
-// children of the heap's in one cache line. The first word nearly always decides, so the
-// heap's choices compile to few branches.)
+// corpus meshes are the same without them, and cube_void_l's without the last 36. Sixteen
+// bytes an entry, not 24: a heap node's four children take 64 bytes, and graded_l's peak
+// memory is 2.6 MB less. The first word nearly always decides, so the heap's
+// choices compile to few branches.)
 struct HeapEntry {
   std::uint64_t key;
   std::uint64_t tail;
