@@ -193,19 +193,19 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
       }
     const float e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
     const int axis = (e[0] >= e[1] && e[0] >= e[2]) ? 0 : (e[1] >= e[2] ? 1 : 2);
-    int best_order[ALL];
-    for (int k = 0; k < ALL; ++k) best_order[k] = k;
+    int order[ALL];
+    for (int k = 0; k < ALL; ++k) order[k] = k;
     for (int k = 1; k < ALL; ++k) {  // (insertion sort by (centre, entry))
-      const int x = best_order[k];
+      const int x = order[k];
       int j = k;
-      for (; j > 0 && centre[best_order[j - 1]][axis] > centre[x][axis]; --j) best_order[j] = best_order[j - 1];
-      best_order[j] = x;
+      for (; j > 0 && centre[order[j - 1]][axis] > centre[x][axis]; --j) order[j] = order[j - 1];
+      order[j] = x;
     }
     BoxF prefix[ALL], suffix[ALL];
-    prefix[0] = boxes[best_order[0]];
-    for (int k = 1; k < ALL; ++k) prefix[k] = BoxF::merge(prefix[k - 1], boxes[best_order[k]]);
-    suffix[ALL - 1] = boxes[best_order[ALL - 1]];
-    for (int k = ALL - 2; k >= 0; --k) suffix[k] = BoxF::merge(suffix[k + 1], boxes[best_order[k]]);
+    prefix[0] = boxes[order[0]];
+    for (int k = 1; k < ALL; ++k) prefix[k] = BoxF::merge(prefix[k - 1], boxes[order[k]]);
+    suffix[ALL - 1] = boxes[order[ALL - 1]];
+    for (int k = ALL - 2; k >= 0; --k) suffix[k] = BoxF::merge(suffix[k + 1], boxes[order[k]]);
     int best_cut = ALL / 2;
     double best = HUGE_VAL;
     for (int cut = MIN_FILL; cut <= ALL - MIN_FILL; ++cut) {
@@ -216,7 +216,7 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
       }
     }
     bool moves[ALL] = {};
-    for (int k = best_cut; k < ALL; ++k) moves[best_order[k]] = true;
+    for (int k = best_cut; k < ALL; ++k) moves[order[k]] = true;
     const bool leaf = nodes_[n].leaf;
     const std::int32_t m = allocate(leaf, nodes_[n].above_leaves);
     Node& node = nodes_[n];
@@ -226,18 +226,20 @@ void AabbTree::add_entry(std::int32_t n, std::int32_t ref, BoxF box) {
     }
     node.count = 0;
     for (int k = 0; k <= WIDTH; ++k) put(moves[k] ? m : n, refs[k], boxes[k]);
+    // The halves' bounds are those of the cut.
+    const BoxF n_bounds = prefix[best_cut - 1], m_bounds = suffix[best_cut];
     const std::int32_t p = nodes_[n].parent;
     if (p == NONE) {
       // The root split: a new root above the two halves.
       const std::int32_t r = allocate(false, leaf);
-      put(r, n, nodes_[n].bounds());
-      put(r, m, nodes_[m].bounds());
+      put(r, n, n_bounds);
+      put(r, m, m_bounds);
       root_ = r;
       return;
     }
-    nodes_[p].set_box(nodes_[n].slot, nodes_[n].bounds());
+    nodes_[p].set_box(nodes_[n].slot, n_bounds);
     ref = m;
-    box = nodes_[m].bounds();
+    box = m_bounds;
     n = p;
   }
 }
