@@ -70,6 +70,7 @@ void add_volume(CLI::App& app, Command& run) {
   struct Options {
     std::string input, output;
     double size = 0.0, max_size = 0.0;
+    double angle_deg = surface::TriangulationParams{}.angle_deg, deflection = 0.0;  // CAD input only
     bool quiet = false;
     bool improve = true;
   };
@@ -82,6 +83,12 @@ void add_volume(CLI::App& app, Command& run) {
   cmd->add_option("--size", opt->size, "Target edge length inside the volume (model units)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-size", opt->max_size, "Largest edge length inside the volume (model units)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--angle", opt->angle_deg,
+                  "CAD input: largest angle an element spans on a curved face (degrees; 30 = 12 per 2 pi)")
+      ->check(CLI::Range(1.0, 90.0));
+  cmd->add_option("--deflection", opt->deflection,
+                  "CAD input: largest distance of a triangle from its CAD face (model units; default size / 10)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress and no summary");
   cmd->add_flag("--improve,!--no-improve", opt->improve,
@@ -97,6 +104,8 @@ void add_volume(CLI::App& app, Command& run) {
         surface::TriangulationParams tp;
         tp.size = opt->size;
         tp.max_size = opt->max_size;
+        tp.angle_deg = opt->angle_deg;
+        tp.deflection = opt->deflection;
         tp.remesh = true;
         surface = surface::triangulate(surface::import_cad(opt->input), tp);
       } else {

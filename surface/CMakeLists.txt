@@ -5,6 +5,8 @@ crackmesh_library(surface
   src/primitive.cpp
   src/cleanup.cpp
   src/face_map.cpp
+  src/sizing.cpp
+  src/feature_size.cpp
 )
 target_include_directories(surface SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(surface PUBLIC geometry PRIVATE CGAL::CGAL TKSTEP TKIGES TKBO TKPrim TKXSBase TKShHealing TKMesh TKTopAlgo TKBRep

@@ -43,6 +43,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <optional>
@@ -51,8 +52,11 @@
 
 #include "cad_impl.h"
 #include "cleanup.h"
+#include "feature_size.h"
+#include "sizing.h"
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/surface_check.h"
+#include "crackmesh/surface/surface.h"
 #include "remesh.h"
 
 namespace crackmesh::surface {
@@ -305,7 +309,10 @@ class FaceProjector {
   explicit FaceProjector(const TopoDS_Shape& shape) { TopExp::MapShapes(shape, TopAbs_FACE, faces_); }
   const TopTools_IndexedMapOfShape& faces() const { return faces_; }
 
-  std::optional<geometry::Vec3> onto(int face_id, const geometry::Vec3& p) {
+  // `outside` (if given) is set when the projection lands off the face's trimmed domain
+  // or on the bounds of its parameter box, and cleared otherwise.
+  std::optional<geometry::Vec3> onto(int face_id, const geometry::Vec3& p, bool* outside = nullptr) {
+    if (outside) *outside = false;
     try {
       Face& f = face(face_id);
       if (!f.projector) return std::nullopt;
@@ -318,8 +325,11 @@ class FaceProjector {
         return std::fabs(x - lo) <= tol || std::fabs(x - hi) <= tol;
       };
       // (A seam is no border: a periodic direction has no bound to land on.)
-      if ((!f.u_periodic && at_bound(u, f.u0, f.u1)) || (!f.v_periodic && at_bound(v, f.v0, f.v1))) return std::nullopt;
-      if (f.classifier->Perform(gp_Pnt2d(u, v)) != TopAbs_IN) return std::nullopt;
+      if ((!f.u_periodic && at_bound(u, f.u0, f.u1)) || (!f.v_periodic && at_bound(v, f.v0, f.v1)) ||
+          f.classifier->Perform(gp_Pnt2d(u, v)) != TopAbs_IN) {
+        if (outside) *outside = true;
+        return std::nullopt;
+      }
       const gp_Pnt r = f.projector->NearestPoint().Transformed(f.to_global);
       return geometry::Vec3{r.X(), r.Y(), r.Z()};
     } catch (const Standard_Failure&) {
@@ -427,9 +437,179 @@ void project_onto_cad(FaceProjector& projector, const EdgeProjector& edges, geom
   }
 }
 
+// A BRepMesh node of a curved face: where it is, the smaller principal radius of
+// curvature there, and a third of the area of its triangles.
+struct CurvatureNode {
+  geometry::Vec3 point;
+  double radius = 0.0, weight = 0.0;
+};
+
+// The size each node's curvature allows, h <= R angle (Curvature) and h <= sqrt(8 R d)
+// (Deflection: a chord of length h sags h^2 / (8 R) from its circle), as samples where it is
+// below the node's face target; and each curved face's remeshing target lowered to the
+// allowed size at its area-weighted median (a face of one radius gets that radius's size; a
+// B-spline face with a tight spot keeps the size of most of its area, and the field refines
+// around the spot). `min_size` bounds every sample from below.
+std::vector<SizeSample> curvature_samples(const std::map<geometry::Index, std::vector<CurvatureNode>>& face_nodes,
+                                          const std::function<double(geometry::Index)>& face_target, double angle,
+                                          double deflection, double min_size,
+                                          std::map<geometry::Index, double>& patch_size) {
+  std::vector<SizeSample> samples;
+  for (const auto& [face, nodes] : face_nodes) {
+    const double target = face_target(face);
+    std::vector<std::pair<double, double>> allowed;  // (size, area)
+    double total = 0.0;
+    for (const CurvatureNode& n : nodes) {
+      const double by_angle = n.radius * angle, by_chord = std::sqrt(8.0 * n.radius * deflection);
+      const double h = std::max(std::min(by_angle, by_chord), min_size);
+      allowed.push_back({std::min(h, target), n.weight});
+      total += n.weight;
+      if (h < target) samples.push_back({n.point, h, by_angle <= by_chord ? SizeRule::Curvature : SizeRule::Deflection});
+    }
+    std::sort(allowed.begin(), allowed.end());
+    double sum = 0.0;
+    for (const auto& [h, weight] : allowed) {
+      sum += weight;
+      if (sum >= 0.5 * total) {
+        patch_size[face] = std::min(patch_size[face], h);
+        break;
+      }
+    }
+  }
+  return samples;
+}
+
+// Lowers the target of every patch of `remeshed` over most of whose area (the
+// area-weighted median of its triangles' centroids) the field asks for less than 0.7 of it,
+// to what the field asks there. Returns whether a target changed.
+bool lower_targets(const geometry::SurfaceMesh& remeshed, const GradedSizes& field,
+                   std::map<geometry::Index, double>& patch_size) {
+  std::map<geometry::Index, std::vector<std::pair<double, double>>> by_patch;  // (size asked, area)
+  for (geometry::Index t = 0; t < remeshed.nb_triangles(); ++t) {
+    const geometry::Triangle& f = remeshed.triangles[t];
+    const geometry::Vec3 &a = remeshed.points[f[0]], &b = remeshed.points[f[1]], &c = remeshed.points[f[2]];
+    by_patch[remeshed.patch[t]].push_back(
+        {field.at((1.0 / 3.0) * (a + b + c)).first, 0.5 * geometry::norm(geometry::cross(b - a, c - a))});
+  }
+  bool changed = false;
+  for (auto& [patch, asked] : by_patch) {
+    double total = 0.0;
+    for (const auto& [h, area] : asked) total += area;
+    std::sort(asked.begin(), asked.end());
+    double sum = 0.0;
+    for (const auto& [h, area] : asked) {
+      sum += area;
+      if (sum < 0.5 * total) continue;
+      double& target = patch_size[patch];
+      if (h < 0.7 * target) {
+        target = h;
+        changed = true;
+      }
+      break;
+    }
+  }
+  return changed;
+}
+
+// Per CAD face: the triangles, the count the plain target would give (the face's area over
+// that of an equilateral triangle of the target's edge), and which rule made each triangle:
+// the field's rule (or the size function's) where they ask for less than 3/4 of the target
+// at its centroid, else Border where the triangle is finer than 3/4 of what is asked (graded
+// from short CAD edges and small faces), else Size.
+TriangulationReport sizing_report(const geometry::SurfaceMesh& mesh, const std::function<double(geometry::Index)>& face_target,
+                                  const GradedSizes& field, const std::function<double(const geometry::Vec3&)>& size_function) {
+  TriangulationReport report;
+  std::map<geometry::Index, FaceSizing> faces;
+  for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t) {
+    const geometry::Triangle& f = mesh.triangles[t];
+    const geometry::Vec3 &a = mesh.points[f[0]], &b = mesh.points[f[1]], &c = mesh.points[f[2]];
+    const geometry::Vec3 centre = (1.0 / 3.0) * (a + b + c);
+    const double target = face_target(mesh.patch[t]);
+    const double area = 0.5 * geometry::norm(geometry::cross(b - a, c - a));
+    const double edge = (geometry::distance(a, b) + geometry::distance(b, c) + geometry::distance(c, a)) / 3.0;
+    std::pair<double, SizeRule> asked = field.empty() ? std::pair<double, SizeRule>{HUGE_VAL, SizeRule::Size} : field.at(centre);
+    if (size_function) {
+      const double h = size_function(centre);
+      if (h < asked.first) asked = {h, SizeRule::SizeFunction};
+    }
+    SizeRule rule = SizeRule::Size;
+    const double wanted = std::min(asked.first, target);
+    if (asked.first < 0.75 * target)
+      rule = asked.second;
+    if (edge < 0.75 * wanted) rule = SizeRule::Border;
+    FaceSizing& face = faces[mesh.patch[t]];
+    face.face = static_cast<int>(mesh.patch[t]);
+    face.target = target;
+    ++face.triangles;
+    face.plain_triangles += area / (std::sqrt(3.0) / 4.0 * target * target);
+    ++face.by_rule[size_rule_name(rule)];
+  }
+  for (auto& [id, face] : faces) {
+    report.triangles += face.triangles;
+    report.plain_triangles += face.plain_triangles;
+    for (const auto& [rule, count] : face.by_rule) report.by_rule[rule] += count;
+    report.faces.push_back(std::move(face));
+  }
+  return report;
+}
+
+// Two CAD faces whose triangles cross, and a point where they do.
+struct CrossingFaces {
+  int a = 0, b = 0;
+  geometry::Vec3 point;
+};
+
+// The pairs of faces with crossing triangles in `mesh` (surface::check), by face pair.
+std::vector<CrossingFaces> crossing_faces(const geometry::SurfaceMesh& mesh) {
+  std::map<std::pair<int, int>, geometry::Vec3> pairs;
+  for (const geometry::SurfaceDefect& d : check(mesh).defects) {
+    if (d.kind != geometry::SurfaceDefectKind::SelfIntersection) continue;
+    const int a = static_cast<int>(mesh.patch[d.triangle]), b = static_cast<int>(mesh.patch[d.other]);
+    const geometry::Triangle& f = mesh.triangles[d.triangle];
+    pairs.try_emplace({std::min(a, b), std::max(a, b)},
+                      (1.0 / 3.0) * (mesh.points[f[0]] + mesh.points[f[1]] + mesh.points[f[2]]));
+  }
+  std::vector<CrossingFaces> out;
+  for (const auto& [ab, p] : pairs) out.push_back({ab.first, ab.second, p});
+  return out;
+}
+
+// "CAD face 13 "name" (cylinder)".
+std::string describe_face(const TopoDS_Shape& shape, const CadInfo& info, int id) {
+  static const char* const types[] = {"plane", "cylinder", "cone", "sphere", "torus", "Bezier surface",
+                                      "B-spline surface", "surface of revolution", "extrusion", "offset surface",
+                                      "surface"};
+  TopTools_IndexedMapOfShape faces;
+  TopExp::MapShapes(shape, TopAbs_FACE, faces);
+  std::string out = "CAD face " + std::to_string(id);
+  if (const auto it = info.face_names.find(id); it != info.face_names.end()) out += " \"" + it->second + "\"";
+  if (id >= 1 && id <= faces.Extent()) {
+    try {
+      const int type = static_cast<int>(BRepAdaptor_Surface(TopoDS::Face(faces(id))).GetType());
+      out += std::string(" (") + types[std::clamp(type, 0, 10)] + ")";
+    } catch (const Standard_Failure&) {
+    }
+  }
+  return out;
+}
+
+std::string describe_crossings(const TopoDS_Shape& shape, const CadInfo& info, const std::vector<CrossingFaces>& crossings) {
+  std::string out = "the triangles of ";
+  for (std::size_t k = 0; k < crossings.size() && k < 3; ++k) {
+    const CrossingFaces& c = crossings[k];
+    char at[96];
+    std::snprintf(at, sizeof at, " near (%g, %g, %g)", c.point.x, c.point.y, c.point.z);
+    out += (k ? "; " : "") + describe_face(shape, info, c.a) +
+           (c.a == c.b ? " cross each other" : " and " + describe_face(shape, info, c.b) + " cross") + at;
+  }
+  if (crossings.size() > 3) out += "; and " + std::to_string(crossings.size() - 3) + " more pairs of faces";
+  return out + ", after remeshing them three times finer (a thin wall or a gap tighter than the deflection?)";
+}
+
 }  // namespace
 
-geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params) {
+geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params,
+                                  TriangulationReport* report) {
   silence_occt();
   const CadInfo& info = model.info();
   const TopoDS_Shape& shape = model.impl().shape;
@@ -442,12 +622,9 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   // its faces by that bound itself; it starts from the coarser BRepMesh (given the finer,
   // it left thinner triangles where the demo bracket's fillet meets its sides tangentially:
   // 20 tets below alpha 0.1 after improvement instead of 4).
-  double deflection = params.deflection > 0 ? params.deflection : size / 10.0;
-  if (params.deflection <= 0 && !params.remesh) {
-    GProp_GProps props;
-    BRepGProp::SurfaceProperties(shape, props);
-    if (props.Mass() > 0.0) deflection = std::min(deflection, 0.008 * info.volume / props.Mass());
-  }
+  // The chord deviation is absolute: the user's, or a tenth of the size (a stated rule,
+  // reported with the sizes it made; never a fraction of the model's V / A).
+  const double deflection = params.deflection > 0 ? params.deflection : size / 10.0;
   for (const auto& [id, h] : params.face_sizes) {
     if (id < 1 || id > info.faces)
       throw Error(ErrorCode::InvalidArgument, info.path + ": face_sizes names CAD face " + std::to_string(id) +
@@ -458,7 +635,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   }
   geometry::SurfaceMesh mesh;
   std::vector<int> owner;  // per triangle: the solid whose shell it belongs to
-  std::map<geometry::Index, std::vector<std::pair<double, double>>> face_radii;  // (radius, area) at nodes
+  std::map<geometry::Index, std::vector<CurvatureNode>> face_nodes;  // BRepMesh nodes on curved faces
   try {
     // BRepMesh keeps a triangulation the faces already hold when it is finer than asked:
     // drop it, so that a model triangulated before (with other options) gives what a fresh
@@ -560,13 +737,14 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         }
         const BRepAdaptor_Surface surface(face);
         BRepLProp_SLProps props(surface, 2, Precision::Confusion());
-        auto& radii = face_radii[fi];
+        auto& nodes = face_nodes[fi];
         for (int i = 1; i <= tri->NbNodes(); ++i) {
           const gp_Pnt2d uv = tri->UVNode(i);
           props.SetParameters(uv.X(), uv.Y());
           if (!props.IsCurvatureDefined()) continue;
           const double k = std::max(std::fabs(props.MaxCurvature()), std::fabs(props.MinCurvature()));
-          if (k > 0.0 && weight[i] > 0.0) radii.push_back({1.0 / k, weight[i]});
+          const gp_Pnt q = tri->Node(i).Transformed(trsf);
+          if (k > 0.0 && weight[i] > 0.0) nodes.push_back({{q.X(), q.Y(), q.Z()}, 1.0 / k, weight[i]});
         }
       }
       const bool reversed = face.Orientation() == TopAbs_REVERSED;
@@ -616,53 +794,56 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     mesh = std::move(sorted);
     owner = std::move(sorted_owner);
   }
-  if (!params.remesh) return mesh;
-  // Curvature limits per CAD face. A chord of length h on a radius R deviates from the
-  // surface by about h^2 / (8 R), so h <= sqrt(8 R deflection), and turns by h / R, so
-  // h <= R angle; the deflection is bounded by 0.008 V / A here (0.3% of the volume).
-  std::map<geometry::Index, double> patch_size;
-  {
-    double area = 0.0;
-    for (const auto& f : mesh.triangles)
-      area += 0.5 * geometry::norm(
-                        geometry::cross(mesh.points[f[1]] - mesh.points[f[0]], mesh.points[f[2]] - mesh.points[f[0]]));
-    const double chord = area > 0.0 ? std::min(deflection, 0.008 * info.volume / area) : deflection;
-    const double angle = params.angle_deg * M_PI / 180.0;
-    for (const auto& [patch, radii] : face_radii) {
-      // A face's size is the one its most curved tenth of area allows (the smallest over
-      // all its nodes would let a tiny tightly curved spot of a B-spline face, a thread's
-      // root, refine the whole face).
-      std::vector<std::pair<double, double>> allowed;  // (size, area)
-      double total = 0.0;
-      for (const auto& [radius, weight] : radii) {
-        allowed.push_back({std::min(std::sqrt(8.0 * radius * chord), radius * angle), weight});
-        total += weight;
-      }
-      std::sort(allowed.begin(), allowed.end());
-      double sum = 0.0;
-      for (const auto& [h, weight] : allowed) {
-        sum += weight;
-        if (sum >= 0.1 * total) {
-          patch_size[patch] = h;
-          break;
-        }
-      }
-    }
+  if (!params.remesh) {
+    if (report) *report = sizing_report(mesh, [&](geometry::Index) { return size; }, {}, params.size_function);
+    return mesh;
   }
-  // Each face's size: its own (face_sizes) or the global one, no coarser than its curvature allows.
-  for (const auto& [id, h] : params.face_sizes) {
-    const double limit = patch_size.count(id) ? patch_size[id] : HUGE_VAL;
-    patch_size[id] = std::min(h, limit);
-  }
-  for (auto& [id, h] : patch_size) {
-    if (!params.face_sizes.count(id)) h = std::min(h, size);
+  // Step 1: each face's target (its face_sizes entry or the size, within min / max size),
+  // and the curvature samples at the BRepMesh nodes of curved faces.
+  const auto face_target = [&](geometry::Index id) {
+    const auto it = params.face_sizes.find(static_cast<int>(id));
+    double h = it != params.face_sizes.end() ? it->second : size;
     if (params.min_size > 0) h = std::max(h, params.min_size);
     if (params.max_size > 0) h = std::min(h, params.max_size);
+    return h;
+  };
+  const double grading = params.grading > 0 ? params.grading : 0.3;
+  std::map<geometry::Index, double> patch_size;
+  for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t) patch_size[mesh.patch[t]] = face_target(mesh.patch[t]);
+  std::vector<SizeSample> samples =
+      curvature_samples(face_nodes, face_target, params.angle_deg * M_PI / 180.0, deflection, params.min_size, patch_size);
+  // Step 2: remesh each face to its target (CGAL), then lower the target of faces whose
+  // thin walls ask for finer over most of their area and remesh again.
+  const bool assembly = [&] {
+    const geometry::SurfaceCheck shells = geometry::check_closed_surface(mesh);
+    return shells.interface_pairs > 0 || shells.shared_edges > 0;
+  }();
+  std::optional<geometry::SurfaceMesh> first;  // the remeshing, when the targets stay
+  if (!assembly) {
+    first = remesh_patches(mesh, size, patch_size);
+    std::vector<SizeSample> walls = thin_wall_samples(*first, [&](geometry::Index p) { return patch_size[p]; });
+    for (SizeSample& w : walls) w.size = std::max(w.size, params.min_size);
+    if (!walls.empty()) {
+      samples.insert(samples.end(), walls.begin(), walls.end());
+      if (lower_targets(*first, GradedSizes(samples, grading), patch_size)) first.reset();
+    }
   }
+  const GradedSizes field(std::move(samples), grading);
+  // Step 3: the size function of the cleanup: the field, and the user's (crack fronts).
+  const auto size_at = [&](const geometry::Vec3& x) {
+    const double h = field.empty() ? HUGE_VAL : field.at(x).first;
+    return params.size_function ? std::min(h, params.size_function(x)) : h;
+  };
+  const SizeFunction cleanup_size = field.empty() && !params.size_function ? SizeFunction{} : SizeFunction(size_at);
   FaceProjector projector(shape);
   const EdgeProjector edges(shape, projector.faces());
-  const auto onto_face = [&](geometry::Index face, const geometry::Vec3& p) {
-    return projector.onto(static_cast<int>(face), p).value_or(p);
+  // A point off the face's domain has no place on it; where OpenCASCADE fails, the point
+  // stays (on the BRepMesh facets, within the deflection).
+  const auto onto_face = [&](geometry::Index face, const geometry::Vec3& p) -> std::optional<geometry::Vec3> {
+    bool outside = false;
+    const auto q = projector.onto(static_cast<int>(face), p, &outside);
+    if (outside) return std::nullopt;
+    return q.value_or(p);
   };
   // Onto the CAD geometry before the cleanup as well as after: a border point can move by
   // the sag of BRepMesh's chords of its CAD edge (0.08 on the rim of a screw's head), more
@@ -670,31 +851,50 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   // cleanup then sees, and mends, what the projection did to their angles. Points the
   // cleanup makes or moves inside a face go onto the face at once, so that its angle
   // decisions see the surface (midpoints of chords across a small cylinder lie far inside it).
-  const auto project_and_clean = [&](geometry::SurfaceMesh& m, const CleanupOptions& options) {
+  const auto project_and_clean = [&](geometry::SurfaceMesh& m, CleanupOptions options) {
+    options.grading = grading;
     project_onto_cad(projector, edges, m);
     clean_up_triangles(m, patch_size, size, onto_face, options);
     project_onto_cad(projector, edges, m);
   };
-  // An assembly (shared faces or edges: no single closed manifold) is remeshed solid by solid.
-  const geometry::SurfaceCheck shells = geometry::check_closed_surface(mesh);
-  if (shells.interface_pairs > 0 || shells.shared_edges > 0)
-    return remesh_assembly(
-        mesh, owner, size, patch_size, [&](geometry::SurfaceMesh& m) { project_onto_cad(projector, edges, m); },
-        [&](geometry::SurfaceMesh& shell, const std::set<geometry::Index>& frozen) {
-          CleanupOptions options;
-          options.frozen = frozen;
-          options.size_at = params.size_function;
-          options.keep_unused_points = true;  // remesh_assembly follows the points by their ids
-          // (No caps snapped onto borders: another solid may have the same border.)
-          project_and_clean(shell, options);
-        });
-  geometry::SurfaceMesh remeshed = remesh_patches(mesh, size, patch_size);
-  CleanupOptions options;
-  options.size_at = params.size_function;
-  options.onto_border = [&](geometry::Index a, geometry::Index b, const geometry::Vec3& p) {
-    return edges.onto({static_cast<int>(a), static_cast<int>(b)}, p);
+  // Step 4: remesh (an assembly, with shared faces or edges and so no single closed
+  // manifold, solid by solid), grade and clean up on the CAD.
+  const auto remesh_and_clean = [&]() {
+    if (assembly)
+      return remesh_assembly(
+          mesh, owner, size, patch_size, [&](geometry::SurfaceMesh& m) { project_onto_cad(projector, edges, m); },
+          [&](geometry::SurfaceMesh& shell, const std::set<geometry::Index>& frozen) {
+            CleanupOptions options;
+            options.frozen = frozen;
+            options.size_at = cleanup_size;
+            options.keep_unused_points = true;  // remesh_assembly follows the points by their ids
+            // (No caps snapped onto borders: another solid may have the same border.)
+            project_and_clean(shell, options);
+          });
+    geometry::SurfaceMesh m = first ? std::move(*first) : remesh_patches(mesh, size, patch_size);
+    first.reset();
+    CleanupOptions options;
+    options.size_at = cleanup_size;
+    options.onto_border = [&](geometry::Index a, geometry::Index b, const geometry::Vec3& p) {
+      return edges.onto({static_cast<int>(a), static_cast<int>(b)}, p);
+    };
+    project_and_clean(m, options);
+    return m;
   };
-  project_and_clean(remeshed, options);
+  // Step 5: no crossing triangles handed on. Where two faces' triangles cross (a thin wall,
+  // a tight gap, a cap over a curved border), both faces are remeshed finer, up to three
+  // times; then the faces are named.
+  geometry::SurfaceMesh remeshed;
+  for (int round = 0;; ++round) {
+    remeshed = remesh_and_clean();
+    const std::vector<CrossingFaces> crossings = crossing_faces(remeshed);
+    if (crossings.empty()) break;
+    if (round == 3) throw Error(ErrorCode::MeshingFailed, info.path + ": " + describe_crossings(shape, info, crossings));
+    std::set<int> finer;
+    for (const CrossingFaces& c : crossings) finer.insert({c.a, c.b});
+    for (const int face : finer) patch_size[face] *= 0.7;
+  }
+  if (report) *report = sizing_report(remeshed, face_target, field, params.size_function);
   return remeshed;
 }
 

@@ -418,7 +418,11 @@ class Cleaner {
       if (!on_edge) return false;
       at = *on_edge;
     } else {
-      at = onto_patch_(m_.patch[t], middle);
+      // (A midpoint off the face's trimmed domain, over a hole that the edge cuts across,
+      // has no place on the face: no split.)
+      const auto on_face = onto_patch_(m_.patch[t], middle);
+      if (!on_face) return false;
+      at = *on_face;
     }
     // On its surface, the midpoint must leave four proper triangles facing as before:
     // t = (a, b, c) becomes (a, m, c) and (m, b, c), u = (b, a, d) becomes (b, m, d), (m, a, d).
@@ -751,8 +755,18 @@ class Cleaner {
             }
         }
     }
-    m_.points[v] = best_at;
-    return best > before + 1e-3;
+    if (!(best > before + 1e-3)) {
+      m_.points[v] = old;
+      return false;
+    }
+    // Onto the face: a place off its trimmed domain (over a hole near the point) is none,
+    // and the triangles must stay as good as before there too.
+    const auto on_face = onto_patch_(patch, best_at);
+    if (!on_face || !(angle_at(*on_face) > before + 1e-3)) {
+      m_.points[v] = old;
+      return false;
+    }
+    return true;
   }
 };
 

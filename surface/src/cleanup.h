@@ -28,11 +28,12 @@ struct CleanupStats {
 // triangles it touches and keep them within ~14 degrees of the triangles they replace.
 // Stops after `passes` rounds or when a round changes nothing.
 // `onto_patch(patch, p)` puts a point made or moved inside a patch onto its surface (the
-// CAD face), or returns p. `onto_border(patch_a, patch_b, p)` (optional) puts a point onto
+// CAD face), or returns nullopt when p has no place on it (off its trimmed domain): the
+// split or move is not made. `onto_border(patch_a, patch_b, p)` (optional) puts a point onto
 // the CAD edge between two patches, or returns nullopt; with it, the apex of a cap (an
 // angle above 120 degrees) over a border edge moves onto that edge, splitting the triangle
 // across it, when that raises the smallest angle.
-using PatchProjection = std::function<geometry::Vec3(geometry::Index, const geometry::Vec3&)>;
+using PatchProjection = std::function<std::optional<geometry::Vec3>(geometry::Index, const geometry::Vec3&)>;
 using BorderProjection =
     std::function<std::optional<geometry::Vec3>(geometry::Index, geometry::Index, const geometry::Vec3&)>;
 using SizeFunction = std::function<double(const geometry::Vec3&)>;

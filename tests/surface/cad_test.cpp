@@ -36,6 +36,19 @@ std::vector<fs::path> corpus_parts() {
   return out;
 }
 
+// The chord deviation that puts a triangulation's volume within 0.5% of the model's: the
+// volume lost between chords and surface is at most about 2/3 of the deviation times the
+// area, so 0.008 V / A gives some 0.3-0.5%. (The default, a tenth of the size, gives what
+// the size asks, not a volume.)
+double volume_deflection(const surface::CadModel& model) {
+  const geometry::SurfaceMesh coarse = surface::triangulate(model);
+  double area = 0.0;
+  for (const auto& f : coarse.triangles)
+    area += 0.5 * geometry::norm(geometry::cross(coarse.points[f[1]] - coarse.points[f[0]],
+                                                 coarse.points[f[2]] - coarse.points[f[0]]));
+  return 0.008 * model.info().volume / area;
+}
+
 }  // namespace
 
 TEST(Cad, CorpusPartsTriangulateWatertight) {
@@ -47,7 +60,9 @@ TEST(Cad, CorpusPartsTriangulateWatertight) {
     const surface::CadInfo& info = model.info();
     EXPECT_GE(info.solids, 1);
     EXPECT_GT(info.volume, 0.0);
-    const geometry::SurfaceMesh mesh = surface::triangulate(model);
+    surface::TriangulationParams params;
+    params.deflection = volume_deflection(model);
+    const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
     const geometry::SurfaceCheck check = surface::check(mesh);
     EXPECT_TRUE(check.ok()) << check.describe();
     EXPECT_NEAR(check.enclosed_volume, info.volume, 0.005 * info.volume);
@@ -193,6 +208,7 @@ TEST(Cad, RemeshedCorpusPartsVolumeMesh) {
     const surface::CadModel model = surface::import_cad(part);
     surface::TriangulationParams params;
     params.remesh = true;
+    params.deflection = volume_deflection(model);
     const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
     const geometry::SurfaceCheck check = surface::check(mesh);
     ASSERT_TRUE(check.ok()) << check.describe();
@@ -365,7 +381,8 @@ TEST(Cad, SizeFunctionRefinesLocally) {
   const geometry::SurfaceMesh mesh = surface::triangulate(model, params);
   const geometry::SurfaceCheck check = surface::check(mesh);
   ASSERT_TRUE(check.ok()) << check.describe();
-  EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.005 * model.info().volume);
+  // (Size 3 on radius 10: 21 chords a turn, their polygon 1.5% short of the circle.)
+  EXPECT_NEAR(check.enclosed_volume, model.info().volume, 0.012 * model.info().volume);
   // Edges near the focus: no longer than 4/3 of the size asked (at their middle), up to
   // the few a split would have spoilt; and many more of them than without the function.
   std::size_t near = 0, near_plain = 0, long_edges = 0;

@@ -10,11 +10,13 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "crackmesh/geometry/mesh.h"
 
@@ -81,15 +83,18 @@ CadModel make_primitive(const Primitive& primitive);
 
 struct TriangulationParams {
   double size = 0.0;        // target edge length (model units); 0: bounding-box diagonal / 25
-  double deflection = 0.0;  // largest chord deviation (model units); 0: size / 10 (without remesh, at most 0.008 V / A)
-  double angle_deg = 20.0;  // largest angle between neighbouring normals on curved faces
+  double deflection = 0.0;  // largest chord deviation (model units, absolute); 0: size / 10
+  double angle_deg = 20.0;  // largest angle an element spans on a curved face (degrees)
+  double grading = 0.3;     // with remesh: largest growth of the size per unit distance
   // With remesh: bounds on every face's size (curvature-limited, per-face or global); 0: none.
   double min_size = 0.0, max_size = 0.0;
-  // Isotropic remeshing to `size` (per face no coarser than the curvature allows: the
-  // radius of curvature at the BRepMesh nodes against angle_deg and a chord deviation of
-  // at most min(deflection, 0.008 V / A)), CAD borders kept, points put back on the CAD
-  // faces and edges. Off by default here (BRepMesh's triangles as they are); the pipeline
-  // and `crackmesh volume` of a CAD model turn it on.
+  // Isotropic remeshing to `size` wherever the geometry does not need finer, and finer only
+  // by these rules, each graded out at `grading` (across faces too): curvature (an element
+  // spans at most angle_deg: h <= R angle, R the smaller principal radius at a point), the
+  // chord deviation (h <= sqrt(8 R deflection)), thin walls (h <= the wall's thickness), the
+  // size function, and the border edges of short CAD edges and small faces. CAD borders
+  // kept, points put back on the CAD faces and edges. Off by default here (BRepMesh's
+  // triangles as they are); the pipeline and `crackmesh volume` of a CAD model turn it on.
   bool remesh = false;
   // With remesh: target edge lengths for single CAD faces (by id), instead of `size`; the
   // curvature limit still applies. Ids that the model does not have are an error.
@@ -100,12 +105,32 @@ struct TriangulationParams {
   std::function<double(const geometry::Vec3&)> size_function;
 };
 
+// What made the triangles of one CAD face: their count against the count its plain
+// target would give (its area over an equilateral triangle's of the target's edge), and
+// the count of triangles each rule made finer than the target. Rules: "size" (at the
+// target), "curvature", "deflection", "feature" (a thin wall), "size_function" (a crack
+// front), "border" (graded from a short CAD edge or a small face).
+struct FaceSizing {
+  int face = 0;         // CAD face id
+  double target = 0.0;  // the face's target edge length (model units)
+  std::int64_t triangles = 0;
+  double plain_triangles = 0.0;
+  std::map<std::string, std::int64_t> by_rule;
+};
+struct TriangulationReport {
+  std::int64_t triangles = 0;
+  double plain_triangles = 0.0;
+  std::map<std::string, std::int64_t> by_rule;  // over all faces
+  std::vector<FaceSizing> faces;                // by face id
+};
+
 // A closed, outward triangulation of all solids of `model`, patch = CAD face id, patch
 // name = the face's name (numbered _1, _2, ... when several faces share it) or face_<id>.
-// Throws geometry::Error{MeshingFailed} naming the face when BRepMesh fails on it, and
-// {InvalidArgument} for a face_sizes id the model does not have or a size that is not
-// positive.
-geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params = {});
+// `report` (optional) receives the sizing summary above. Throws geometry::Error
+// {MeshingFailed} naming the face when BRepMesh fails on it, and {InvalidArgument} for a
+// face_sizes id the model does not have or a size that is not positive.
+geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params = {},
+                                  TriangulationReport* report = nullptr);
 
 // The parameter plane of one CAD face, for meshing a piece of it in two dimensions.
 //   uv(p, near)  the parameters of the surface point nearest p; on a periodic surface the

@@ -1,0 +1,75 @@
+// Thin walls: the inner distance from each surface point to the opposite wall, by ray
+// shooting in CGAL's AABB tree (no OpenCASCADE here: its Handle macro and CGAL's do not mix).
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <cmath>
+#include <vector>
+
+#include "feature_size.h"
+
+namespace crackmesh::surface {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Triangles = std::vector<Kernel::Triangle_3>;
+using Primitive = CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+
+Kernel::Point_3 to_cgal(const geometry::Vec3& p) { return {p.x, p.y, p.z}; }
+
+}  // namespace
+
+std::vector<SizeSample> thin_wall_samples(const geometry::SurfaceMesh& mesh, const std::function<double(Index)>& below) {
+  std::vector<SizeSample> out;
+  if (mesh.triangles.empty()) return out;
+  Triangles triangles;
+  triangles.reserve(mesh.triangles.size());
+  std::vector<geometry::Vec3> normal(mesh.points.size(), geometry::Vec3{});
+  std::vector<std::vector<Index>> around(mesh.points.size());
+  std::vector<double> limit(mesh.points.size(), 0.0);
+  for (Index t = 0; t < mesh.nb_triangles(); ++t) {
+    const geometry::Triangle& f = mesh.triangles[t];
+    triangles.emplace_back(to_cgal(mesh.points[f[0]]), to_cgal(mesh.points[f[1]]), to_cgal(mesh.points[f[2]]));
+    const geometry::Vec3 n =
+        geometry::cross(mesh.points[f[1]] - mesh.points[f[0]], mesh.points[f[2]] - mesh.points[f[0]]);
+    for (Index v : f) {
+      normal[v] = normal[v] + n;  // area-weighted (|n| is twice the area)
+      around[v].push_back(t);
+      limit[v] = std::max(limit[v], below(mesh.patch[t]));
+    }
+  }
+  Tree tree(triangles.begin(), triangles.end());
+  tree.accelerate_distance_queries();
+  for (Index v = 0; v < mesh.nb_points(); ++v) {
+    const double len = geometry::norm(normal[v]);
+    if (around[v].empty() || !(len > 0.0)) continue;
+    const geometry::Vec3 inward = (-1.0 / len) * normal[v];
+    const Kernel::Ray_3 ray(to_cgal(mesh.points[v]), Kernel::Vector_3(inward.x, inward.y, inward.z));
+    // The triangles around the point are not walls of their own.
+    const auto skip = [&](Triangles::const_iterator id) {
+      const Index t = static_cast<Index>(id - triangles.cbegin());
+      for (Index u : around[v])
+        if (u == t) return true;
+      return false;
+    };
+    const auto hit = tree.first_intersection(ray, skip);
+    if (!hit) continue;
+    const Kernel::Point_3* p = boost::get<Kernel::Point_3>(&hit->first);
+    if (!p) continue;  // along a triangle: no wall facing this one
+    const Index t = static_cast<Index>(hit->second - triangles.cbegin());
+    const geometry::Triangle& f = mesh.triangles[t];
+    geometry::Vec3 n = geometry::cross(mesh.points[f[1]] - mesh.points[f[0]], mesh.points[f[2]] - mesh.points[f[0]]);
+    const double nl = geometry::norm(n);
+    if (!(nl > 0.0)) continue;
+    // A wall: the ray leaves the material through a face turned within 60 degrees of it.
+    if (geometry::dot((1.0 / nl) * n, inward) < 0.5) continue;
+    const double d = geometry::distance(mesh.points[v], geometry::Vec3{p->x(), p->y(), p->z()});
+    if (d > 0.0 && d < limit[v]) out.push_back({mesh.points[v], d, SizeRule::Feature});
+  }
+  return out;
+}
+
+}  // namespace crackmesh::surface
