@@ -66,7 +66,8 @@ void add_surface(CLI::App& app, Command& run) {
         opt->params.deflection = opt->curvature * size;
       }
       const auto t1 = std::chrono::steady_clock::now();
-      const geometry::SurfaceMesh mesh = surface::triangulate(model, opt->params);
+      surface::TriangulationReport sizing;
+      const geometry::SurfaceMesh mesh = surface::triangulate(model, opt->params, &sizing);
       const auto t2 = std::chrono::steady_clock::now();
       const geometry::SurfaceCheck check = surface::check(mesh);
       if (!check.ok())
@@ -80,6 +81,8 @@ void add_surface(CLI::App& app, Command& run) {
       std::printf("crackmesh surface: %s -> %s\n  %d faces, %lld triangles, %lld points\n", opt->input.c_str(),
                   opt->output.c_str(), model.info().faces, static_cast<long long>(mesh.triangles.size()),
                   static_cast<long long>(mesh.points.size()));
+      std::printf("  %s\n", describe_sizing(sizing).c_str());
+      print_face_sizing(sizing, 5);
       std::printf("  enclosed volume %.10g (CAD %.10g, %+.3f%%)\n  import %.3f s, triangulation %.3f s\n",
                   check.enclosed_volume, cad_volume, 100.0 * (check.enclosed_volume - cad_volume) / cad_volume,
                   std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "crackmesh/geometry/error.h"
@@ -59,6 +60,23 @@ void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst
   }
 }
 
+void print_face_sizing(const surface::TriangulationReport& report, std::size_t faces) {
+  std::vector<const surface::FaceSizing*> order;
+  for (const surface::FaceSizing& f : report.faces) order.push_back(&f);
+  std::stable_sort(order.begin(), order.end(), [](const auto* a, const auto* b) {
+    return static_cast<double>(a->triangles) - a->plain_triangles > static_cast<double>(b->triangles) - b->plain_triangles;
+  });
+  for (std::size_t k = 0; k < order.size() && k < faces; ++k) {
+    const surface::FaceSizing& f = *order[k];
+    if (static_cast<double>(f.triangles) <= 1.2 * f.plain_triangles) break;
+    std::string rules;
+    for (const auto& [rule, n] : f.by_rule)
+      if (rule != "size" && n > 0) rules += (rules.empty() ? "" : ", ") + rule + " " + std::to_string(n);
+    std::printf("    CAD face %d: %lld triangles, plain size %.0f (target %g); finer by %s\n", f.face,
+                static_cast<long long>(f.triangles), f.plain_triangles, f.target, rules.c_str());
+  }
+}
+
 void print_bad_tets(const geometry::TetMesh& mesh) {
   std::int64_t count = 0;
   const std::vector<LimitedTet> worst = limited_tets(mesh, &count);
@@ -100,6 +118,7 @@ void add_volume(CLI::App& app, Command& run) {
                               opt->output + ": the output must be .msh, .vtu, .inp or .mesh");
       // A CAD model is triangulated first (remeshed to --size, as `crackmesh surface --remesh`).
       geometry::SurfaceMesh surface;
+      std::optional<surface::TriangulationReport> sizing;
       if (surface::is_cad_file(opt->input)) {
         surface::TriangulationParams tp;
         tp.size = opt->size;
@@ -107,7 +126,8 @@ void add_volume(CLI::App& app, Command& run) {
         tp.angle_deg = opt->angle_deg;
         tp.deflection = opt->deflection;
         tp.remesh = true;
-        surface = surface::triangulate(surface::import_cad(opt->input), tp);
+        sizing.emplace();
+        surface = surface::triangulate(surface::import_cad(opt->input), tp, &*sizing);
       } else {
         surface = geometry::read_surface(opt->input);
       }
@@ -142,6 +162,7 @@ void add_volume(CLI::App& app, Command& run) {
       if (!opt->quiet) {
         const geometry::QualityStats q = geometry::quality_stats(mesh);
         std::printf("crackmesh volume: %s -> %s\n", opt->input.c_str(), opt->output.c_str());
+        if (sizing) std::printf("  surface: %s\n", describe_sizing(*sizing).c_str());
         std::printf("  %lld tets, %lld points (%lld inserted), %lld regions\n", static_cast<long long>(stats.tets),
                     static_cast<long long>(mesh.points.size()), static_cast<long long>(stats.inserted_points),
                     static_cast<long long>(

@@ -21,6 +21,8 @@ void print_improve_stats(const char* prefix, const volume::ImproveStats& s);
 // (nothing when there are none).
 void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst);
 void print_bad_tets(const geometry::TetMesh& mesh);
+// The `faces` CAD faces with the most triangles beyond the plain size's count (above 1.2x).
+void print_face_sizing(const surface::TriangulationReport& report, std::size_t faces);
 
 void add_quality(CLI::App& app, Command& run);
 void add_convert(CLI::App& app, Command& run);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -271,8 +272,10 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     tp.face_sizes = s.mesh.face_sizes;
     tp.min_size = s.mesh.min_size;
     tp.max_size = s.mesh.max_size;
-    surface = surface::triangulate(*cad, tp);
-    return fmt("%zu points, %zu triangles (size %g)", surface.points.size(), surface.triangles.size(), s.mesh.size);
+    if (s.mesh.grading > 0) tp.grading = s.mesh.grading;
+    sum.sizing.emplace();
+    surface = surface::triangulate(*cad, tp, &*sum.sizing);
+    return fmt("%zu points, %s (size %g)", surface.points.size(), describe_sizing(*sum.sizing).c_str(), s.mesh.size);
   });
   sum.surface_points = static_cast<std::int64_t>(surface.points.size());
   sum.surface_triangles = static_cast<std::int64_t>(surface.triangles.size());
@@ -430,6 +433,45 @@ std::vector<LimitedTet> limited_tets(const geometry::TetMesh& mesh, std::int64_t
   return out;
 }
 
+std::string describe_sizing(const surface::TriangulationReport& report) {
+  const auto count = [](double n) {
+    std::string digits = std::to_string(static_cast<long long>(std::llround(n))), out;
+    for (std::size_t i = 0; i < digits.size(); ++i) {
+      if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+      out += digits[i];
+    }
+    return out;
+  };
+  std::string out = count(static_cast<double>(report.triangles)) + " triangles";
+  if (report.plain_triangles > 0)
+    out += fmt(", %.2fx the %s of the plain size", static_cast<double>(report.triangles) / report.plain_triangles,
+               count(report.plain_triangles).c_str());
+  std::vector<std::pair<std::int64_t, std::string>> finer;
+  for (const auto& [rule, n] : report.by_rule)
+    if (rule != "size" && n > 0) finer.push_back({n, rule});
+  std::sort(finer.begin(), finer.end(), std::greater<>());
+  for (std::size_t k = 0; k < finer.size(); ++k)
+    out += (k == 0 ? "; finer by " : ", ") + finer[k].second + " " + count(static_cast<double>(finer[k].first));
+  return out;
+}
+
+nlohmann::json sizing_json(const surface::TriangulationReport& report, const std::map<int, std::string>& face_names) {
+  nlohmann::json faces = nlohmann::json::array();
+  for (const surface::FaceSizing& f : report.faces) {
+    const auto it = face_names.find(f.face);
+    faces.push_back({{"face", f.face},
+                     {"name", it != face_names.end() ? it->second : "face_" + std::to_string(f.face)},
+                     {"target", f.target},
+                     {"triangles", f.triangles},
+                     {"plain_size_triangles", f.plain_triangles},
+                     {"by_rule", f.by_rule}});
+  }
+  return {{"triangles", report.triangles},
+          {"plain_size_triangles", report.plain_triangles},
+          {"by_rule", report.by_rule},
+          {"faces", faces}};
+}
+
 std::string summary_json(const RunSummary& s) {
   nlohmann::json j;
   j["scenario"] = s.scenario;
@@ -447,6 +489,11 @@ std::string summary_json(const RunSummary& s) {
   nlohmann::json patches = nlohmann::json::object();
   for (const auto& [id, name] : s.patches) patches[id] = name;
   j["surface"]["patches"] = patches;
+  if (s.sizing) {
+    std::map<int, std::string> names;
+    for (const auto& [id, name] : s.patches) names[std::atoi(id.c_str())] = name;
+    j["surface"]["sizing"] = sizing_json(*s.sizing, names);
+  }
   j["mesh"] = {{"points", s.points},
                {"tets", s.tets},
                {"regions", s.regions},

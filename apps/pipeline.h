@@ -5,12 +5,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "crackmesh/geometry/mesh.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/surface/cad.h"
 #include "scenario.h"
 
 namespace crackmesh::app {
@@ -66,6 +68,7 @@ struct RunSummary {
   std::vector<StageTime> stages;
   std::int64_t cad_faces = 0;  // 0 for a surface-mesh model
   std::int64_t surface_points = 0, surface_triangles = 0;
+  std::optional<surface::TriangulationReport> sizing;  // a CAD model's: triangles against the plain size
   std::int64_t points = 0, tets = 0, regions = 0;
   std::int64_t inserted_points = 0, geometry_tets = 0, topology_tets = 0, backtracking_tets = 0, backtracks = 0;
   geometry::QualityStats generated, improved;  // improved == generated without improvement
@@ -95,5 +98,13 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& options, Run
 
 // The summary as one JSON document.
 std::string summary_json(const RunSummary& summary);
+
+// One line: "6,812 triangles, 2.31x the 2,950 of the plain size; finer by curvature 2,901,
+// border 611" (the rules that made more than the plain size, most first).
+std::string describe_sizing(const surface::TriangulationReport& report);
+
+// The sizing as JSON: triangles, plain_size_triangles, by_rule, and per CAD face (face,
+// name, target, triangles, plain_size_triangles, by_rule).
+nlohmann::json sizing_json(const surface::TriangulationReport& report, const std::map<int, std::string>& face_names);
 
 }  // namespace crackmesh::app

@@ -444,6 +444,36 @@ struct CurvatureNode {
   double radius = 0.0, weight = 0.0;
 };
 
+// Samples the curvature of `face` over its BRepMesh triangles `tri` (with their
+// parameters): at a barycentric grid in each triangle's parameter triangle, fine enough that
+// no two samples are `spacing` apart (BRepMesh covers a cylinder with strips as long as
+// the cylinder, whose corners alone would leave its middle unsampled), up to 32 by 32.
+void sample_curvature(const TopoDS_Face& face, const Poly_Triangulation& tri, double spacing,
+                      std::vector<CurvatureNode>& out) {
+  const BRepAdaptor_Surface surface(face);
+  BRepLProp_SLProps props(surface, 2, Precision::Confusion());
+  for (int t = 1; t <= tri.NbTriangles(); ++t) {
+    int a, b, c;
+    tri.Triangle(t).Get(a, b, c);
+    const gp_Pnt &pa = tri.Node(a), &pb = tri.Node(b), &pc = tri.Node(c);
+    const double area = 0.5 * gp_Vec(pa, pb).Crossed(gp_Vec(pa, pc)).Magnitude();
+    const double longest = std::max({pa.Distance(pb), pb.Distance(pc), pc.Distance(pa)});
+    const int n = std::clamp(static_cast<int>(std::ceil(longest / spacing)), 1, 32);
+    const gp_Pnt2d ua = tri.UVNode(a), ub = tri.UVNode(b), uc = tri.UVNode(c);
+    const double weight = area / ((n + 1) * (n + 2) / 2);
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const double wa = static_cast<double>(n - i - j) / n, wb = static_cast<double>(i) / n, wc = static_cast<double>(j) / n;
+        props.SetParameters(wa * ua.X() + wb * ub.X() + wc * uc.X(), wa * ua.Y() + wb * ub.Y() + wc * uc.Y());
+        if (!props.IsCurvatureDefined()) continue;
+        const double k = std::max(std::fabs(props.MaxCurvature()), std::fabs(props.MinCurvature()));
+        if (!(k > 0.0)) continue;
+        const gp_Pnt q = props.Value().Transformed(face.Location().Transformation());
+        out.push_back({{q.X(), q.Y(), q.Z()}, 1.0 / k, weight});
+      }
+  }
+}
+
 // The size each node's curvature allows, h <= R angle (Curvature) and h <= sqrt(8 R d)
 // (Deflection: a chord of length h sags h^2 / (8 R) from its circle), as samples where it is
 // below the node's face target; and each curved face's remeshing target lowered to the
@@ -633,6 +663,14 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
       throw Error(ErrorCode::InvalidArgument,
                   info.path + ": the size of CAD face " + std::to_string(id) + " must be a positive number");
   }
+  // Each face's target: its face_sizes entry or the size, within min / max size.
+  const auto face_target = [&](geometry::Index id) {
+    const auto it = params.face_sizes.find(static_cast<int>(id));
+    double h = it != params.face_sizes.end() ? it->second : size;
+    if (params.min_size > 0) h = std::max(h, params.min_size);
+    if (params.max_size > 0) h = std::min(h, params.max_size);
+    return h;
+  };
   geometry::SurfaceMesh mesh;
   std::vector<int> owner;  // per triangle: the solid whose shell it belongs to
   std::map<geometry::Index, std::vector<CurvatureNode>> face_nodes;  // BRepMesh nodes on curved faces
@@ -723,30 +761,8 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           local[i] = mesh.nb_points();
           mesh.points.push_back({q.X(), q.Y(), q.Z()});
         }
-      if (params.remesh && tri->HasUVNodes()) {
-        // The radius of curvature at each node (the smaller principal one), weighed by a
-        // third of the area of the triangles around it.
-        std::vector<double> weight(tri->NbNodes() + 1, 0.0);
-        for (int t = 1; t <= tri->NbTriangles(); ++t) {
-          int a, b, c;
-          tri->Triangle(t).Get(a, b, c);
-          const double w = gp_Vec(tri->Node(a), tri->Node(b)).Crossed(gp_Vec(tri->Node(a), tri->Node(c))).Magnitude() / 6.0;
-          weight[a] += w;
-          weight[b] += w;
-          weight[c] += w;
-        }
-        const BRepAdaptor_Surface surface(face);
-        BRepLProp_SLProps props(surface, 2, Precision::Confusion());
-        auto& nodes = face_nodes[fi];
-        for (int i = 1; i <= tri->NbNodes(); ++i) {
-          const gp_Pnt2d uv = tri->UVNode(i);
-          props.SetParameters(uv.X(), uv.Y());
-          if (!props.IsCurvatureDefined()) continue;
-          const double k = std::max(std::fabs(props.MaxCurvature()), std::fabs(props.MinCurvature()));
-          const gp_Pnt q = tri->Node(i).Transformed(trsf);
-          if (k > 0.0 && weight[i] > 0.0) nodes.push_back({{q.X(), q.Y(), q.Z()}, 1.0 / k, weight[i]});
-        }
-      }
+      if (params.remesh && tri->HasUVNodes())
+        sample_curvature(face, *tri, 0.5 * face_target(fi), face_nodes[fi]);
       const bool reversed = face.Orientation() == TopAbs_REVERSED;
       const std::size_t first_triangle = mesh.triangles.size();
       // The solid the triangles as wound here bound (the one that has the face as the map
@@ -798,15 +814,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     if (report) *report = sizing_report(mesh, [&](geometry::Index) { return size; }, {}, params.size_function);
     return mesh;
   }
-  // Step 1: each face's target (its face_sizes entry or the size, within min / max size),
-  // and the curvature samples at the BRepMesh nodes of curved faces.
-  const auto face_target = [&](geometry::Index id) {
-    const auto it = params.face_sizes.find(static_cast<int>(id));
-    double h = it != params.face_sizes.end() ? it->second : size;
-    if (params.min_size > 0) h = std::max(h, params.min_size);
-    if (params.max_size > 0) h = std::min(h, params.max_size);
-    return h;
-  };
+  // Step 1: each face's target, and the curvature samples of curved faces.
   const double grading = params.grading > 0 ? params.grading : 0.3;
   std::map<geometry::Index, double> patch_size;
   for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t) patch_size[mesh.patch[t]] = face_target(mesh.patch[t]);
