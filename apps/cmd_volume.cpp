@@ -89,6 +89,7 @@ void add_volume(CLI::App& app, Command& run) {
     std::string input, output;
     double size = 0.0, max_size = 0.0;
     double angle_deg = surface::TriangulationParams{}.angle_deg, deflection = 0.0;  // CAD input only
+    surface::ImportParams import;
     bool quiet = false;
     bool improve = true;
   };
@@ -108,6 +109,7 @@ void add_volume(CLI::App& app, Command& run) {
   cmd->add_option("--deflection", opt->deflection,
                   "CAD input: largest distance of a triangle from its CAD face (model units; default size / 10)")
       ->check(CLI::PositiveNumber);
+  add_assembly_option(cmd, opt->import);
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress and no summary");
   cmd->add_flag("--improve,!--no-improve", opt->improve,
                 "Smooth, flip and remesh bad tets after generation (default on)");
@@ -127,7 +129,7 @@ void add_volume(CLI::App& app, Command& run) {
         tp.deflection = opt->deflection;
         tp.remesh = true;
         sizing.emplace();
-        surface = surface::triangulate(surface::import_cad(opt->input), tp, &*sizing);
+        surface = surface::triangulate(surface::import_cad(opt->input, opt->import), tp, &*sizing);
       } else {
         surface = geometry::read_surface(opt->input);
       }

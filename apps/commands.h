@@ -22,6 +22,9 @@ void print_improve_stats(const char* prefix, const volume::ImproveStats& s);
 void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst);
 void print_bad_tets(const geometry::TetMesh& mesh);
 // The `faces` CAD faces with the most triangles beyond the plain size's count (above 1.2x).
+// --assembly fragment|separate|fuse (cmd_cad.cpp), and the overlaps import_cad found.
+void add_assembly_option(CLI::App* cmd, surface::ImportParams& params);
+void print_overlaps(const surface::CadInfo& info);
 void print_face_sizing(const surface::TriangulationReport& report, std::size_t faces);
 
 void add_quality(CLI::App& app, Command& run);

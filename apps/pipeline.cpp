@@ -233,7 +233,9 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
       cad = surface::make_primitive(*s.model.primitive);
       sum.model = s.model.primitive_name + " primitive";
     } else if (surface::is_cad_file(s.model.file)) {
-      cad = surface::import_cad(s.model.file);
+      surface::ImportParams ip;
+      ip.assembly = s.mesh.assembly;
+      cad = surface::import_cad(s.model.file, ip);
       sum.model = s.model.file.string();
     } else {
       surface = geometry::read_surface(s.model.file);
@@ -253,8 +255,12 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
                                                     " is in " + info.units +
                                                     " (the scenario's lengths are in the model's units)");
     }
-    return fmt("%s: %d solids, %d faces, %d edges, volume %.6g", sum.model.c_str(), info.solids, info.faces, info.edges,
-               info.volume);
+    sum.overlaps = info.overlaps;
+    std::string overlaps;
+    for (const surface::CadInfo::Overlap& o : info.overlaps)
+      overlaps += fmt("%s solids %d and %d share %.6g", overlaps.empty() ? "; overlaps:" : ",", o.a, o.b, o.volume);
+    return fmt("%s: %d solids, %d faces, %d edges, volume %.6g%s", sum.model.c_str(), info.solids, info.faces,
+               info.edges, info.volume, overlaps.c_str());
   });
 
   stages.run("triangulate", [&] {
@@ -267,7 +273,8 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     }
     surface::TriangulationParams tp;
     tp.size = s.mesh.size;
-    tp.deflection = s.mesh.curvature > 0 ? s.mesh.curvature * s.mesh.size : 0.0;
+    tp.deflection = s.mesh.deflection > 0 ? s.mesh.deflection : (s.mesh.curvature > 0 ? s.mesh.curvature * s.mesh.size : 0.0);
+    if (s.mesh.angle > 0) tp.angle_deg = s.mesh.angle;
     tp.remesh = true;  // the scenario's sizes are edge lengths, which only remeshing controls
     tp.face_sizes = s.mesh.face_sizes;
     tp.min_size = s.mesh.min_size;
@@ -485,6 +492,10 @@ std::string summary_json(const RunSummary& s) {
   }
   j["stages"] = stages;
   j["seconds"] = total;
+  nlohmann::json overlaps = nlohmann::json::array();
+  for (const surface::CadInfo::Overlap& o : s.overlaps)
+    overlaps.push_back({{"solids", {o.a, o.b}}, {"volume", o.volume}});
+  j["overlaps"] = overlaps;
   j["surface"] = {{"points", s.surface_points}, {"triangles", s.surface_triangles}, {"cad_faces", s.cad_faces}};
   nlohmann::json patches = nlohmann::json::object();
   for (const auto& [id, name] : s.patches) patches[id] = name;

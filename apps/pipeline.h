@@ -67,6 +67,7 @@ struct RunSummary {
   std::string units;
   std::vector<StageTime> stages;
   std::int64_t cad_faces = 0;  // 0 for a surface-mesh model
+  std::vector<surface::CadInfo::Overlap> overlaps;  // solids of the file that shared volume
   std::int64_t surface_points = 0, surface_triangles = 0;
   std::optional<surface::TriangulationReport> sizing;  // a CAD model's: triangles against the plain size
   std::int64_t points = 0, tets = 0, regions = 0;

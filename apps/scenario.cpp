@@ -346,7 +346,8 @@ void read_mesh(Checker& c, const YAML::Node& node, MeshSpec& mesh) {
   mesh.where = c.where(node, "mesh");
   if (!c.keys(
           node, "mesh",
-          {"size", "min_size", "max_size", "curvature", "grading", "face_sizes", "improve", "order", "quarter_point"},
+          {"size", "min_size", "max_size", "curvature", "deflection", "angle", "grading", "assembly", "face_sizes",
+           "improve", "order", "quarter_point"},
           {"size"}))
     return;
   if (node["size"]) mesh.size = c.positive(node["size"], "mesh.size");
@@ -354,6 +355,24 @@ void read_mesh(Checker& c, const YAML::Node& node, MeshSpec& mesh) {
   if (node["max_size"]) mesh.max_size = c.positive(node["max_size"], "mesh.max_size");
   if (node["curvature"]) mesh.curvature = c.positive(node["curvature"], "mesh.curvature");
   if (node["grading"]) mesh.grading = c.positive(node["grading"], "mesh.grading");
+  if (node["deflection"]) mesh.deflection = c.positive(node["deflection"], "mesh.deflection");
+  if (node["curvature"] && node["deflection"])
+    c.fail(node["deflection"], "mesh.deflection", "give mesh.curvature or mesh.deflection, not both");
+  if (const YAML::Node a = node["angle"]) {
+    mesh.angle = c.positive(a, "mesh.angle");
+    if (mesh.angle > 90.0) c.fail(a, "mesh.angle", "expected degrees in (0, 90], got \"" + a.Scalar() + "\"");
+  }
+  if (const YAML::Node a = node["assembly"]) {
+    const std::string mode = a.IsScalar() ? a.Scalar() : "";
+    if (mode == "fragment")
+      mesh.assembly = surface::AssemblyMode::Fragment;
+    else if (mode == "separate")
+      mesh.assembly = surface::AssemblyMode::Separate;
+    else if (mode == "fuse")
+      mesh.assembly = surface::AssemblyMode::Fuse;
+    else
+      c.fail(a, "mesh.assembly", "expected fragment, separate or fuse, got " + Checker::describe(a));
+  }
   if (mesh.min_size > 0 && mesh.size > 0 && mesh.min_size > mesh.size)
     c.fail(node["min_size"], "mesh.min_size", "must not exceed mesh.size (" + node["size"].Scalar() + ")");
   if (mesh.max_size > 0 && mesh.size > 0 && mesh.max_size < mesh.size)

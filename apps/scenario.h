@@ -39,7 +39,10 @@ struct MeshSpec {
   double size = 0.0;  // required
   double min_size = 0.0, max_size = 0.0;
   double curvature = 0.0;  // chord deviation / size on curved faces; 0: default (0.1)
+  double deflection = 0.0; // absolute chord deviation (model units); 0: curvature * size
+  double angle = 0.0;      // degrees an element spans on a curved face; 0: default (20)
   double grading = 0.0;    // 0: default
+  surface::AssemblyMode assembly = surface::AssemblyMode::Fragment;
   std::map<int, double> face_sizes;
   bool improve = true;
   int order = 1;

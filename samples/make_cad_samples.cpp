@@ -13,7 +13,8 @@
 //   joint.step    an assembly of four solids in contact, not fused: a plate 60 x 40 x 6, on
 //                 it a block 20 x 20 x 15 and a pin (radius 5, 15 high), and a second block
 //                 10 x 10 x 10 on the plate that touches the first along a vertical edge
-// With --bad OUTDIR it writes instead inputs that must be refused:
+// With --bad OUTDIR it writes instead inputs that must be refused (the first unless
+// fragmented or fused, see surface::AssemblyMode):
 //   overlapping_boxes.step  two boxes sharing a volume
 //   wire_only.step          a closed polygon wire, no face
 //   open_box.step           five faces of a box (an open shell no healing closes)

@@ -2,6 +2,8 @@
 #include "crackmesh/surface/cad.h"
 
 #include <BOPAlgo_Builder.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
@@ -128,10 +130,12 @@ double solid_volume(const TopoDS_Shape& s) {
 // An assembly's solids in contact must share the faces (and edges) where they touch, so
 // that both are triangulated alike and the volume mesh joins them node for node: the
 // general fuse splits the faces in contact and makes their common parts one face of both
-// solids. It runs only when some solids' boxes meet. Solids that overlap (a common volume,
-// not just a contact) are refused: the fuse would cut them into pieces.
-std::vector<TopoDS_Shape> join_touching_solids(const TopTools_IndexedMapOfShape& solids,
-                                               const std::vector<double>& volumes, const std::string& path) {
+// solids. It runs only when some solids' boxes meet. A piece that two solids have is their
+// overlap (a common volume, not just a contact): `mode` keeps it as a solid of its own,
+// refuses it, or unites all solids.
+std::vector<TopoDS_Shape> join_touching_solids(const TopTools_IndexedMapOfShape& solids, AssemblyMode mode,
+                                               CadInfo& info) {
+  const std::string& path = info.path;
   std::vector<TopoDS_Shape> out;
   for (int i = 1; i <= solids.Extent(); ++i) out.push_back(solids(i));
   if (solids.Extent() < 2) return out;
@@ -147,30 +151,64 @@ std::vector<TopoDS_Shape> join_touching_solids(const TopTools_IndexedMapOfShape&
   fuse.Perform();
   if (fuse.HasErrors())
     throw Error(ErrorCode::MeshingFailed, path + ": the solids in contact could not be joined (general fuse failed)");
+  // The pieces of each solid (a solid the fuse did not touch is its own piece), and which
+  // solids have each piece.
   std::vector<std::vector<TopoDS_Shape>> pieces(out.size());
-  for (std::size_t i = 0; i < out.size(); ++i)
+  for (std::size_t i = 0; i < out.size(); ++i) {
     for (const TopoDS_Shape& s : fuse.Modified(out[i]))
       if (s.ShapeType() == TopAbs_SOLID) pieces[i].push_back(s);
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    if (pieces[i].size() == 1 && std::fabs(solid_volume(pieces[i][0]) - volumes[i]) <= 1e-6 * volumes[i]) continue;
-    if (pieces[i].empty()) continue;  // not touched by the fuse
-    // Cut into pieces: name a solid that has one of them too (their common part).
-    std::string other = "another solid";
-    for (std::size_t j = 0; j < out.size(); ++j)
-      for (const TopoDS_Shape& a : pieces[i])
-        for (const TopoDS_Shape& b : pieces[j])
-          if (j != i && a.IsSame(b) && other == "another solid") other = "solid " + std::to_string(j + 1);
-    throw Error(ErrorCode::FileFormat, path + ": solid " + std::to_string(i + 1) + " overlaps " + other +
-                                           " (they share volume, not only faces): an assembly's solids may only touch");
+    if (pieces[i].empty()) pieces[i].push_back(out[i]);
   }
+  TopTools_IndexedMapOfShape all;
+  std::vector<std::vector<int>> owners;
   for (std::size_t i = 0; i < out.size(); ++i)
-    if (pieces[i].size() == 1) out[i] = pieces[i][0];
+    for (const TopoDS_Shape& s : pieces[i]) {
+      const int k = all.Add(s);
+      if (static_cast<int>(owners.size()) < k) owners.resize(k);
+      owners[k - 1].push_back(static_cast<int>(i) + 1);
+    }
+  for (int k = 1; k <= all.Extent(); ++k)
+    if (owners[k - 1].size() >= 2)
+      info.overlaps.push_back({owners[k - 1][0], owners[k - 1][1], solid_volume(all(k))});
+  std::vector<TopoDS_Shape> fragments;  // every piece once, solid by solid
+  for (int k = 1; k <= all.Extent(); ++k) fragments.push_back(all(k));
+  if (info.overlaps.empty()) return fragments;
+  switch (mode) {
+    case AssemblyMode::Separate: {
+      const CadInfo::Overlap& o = info.overlaps.front();
+      throw Error(ErrorCode::FileFormat,
+                  path + ": solid " + std::to_string(o.a) + " overlaps solid " + std::to_string(o.b) +
+                      " (they share volume, not only faces): an assembly's solids may only touch "
+                      "(mesh.assembly: fragment meshes the overlap as a region of its own, fuse unites them)");
+    }
+    case AssemblyMode::Fragment:
+      return fragments;
+    case AssemblyMode::Fuse: {
+      BRepAlgoAPI_Fuse unite;
+      TopTools_ListOfShape first, rest;
+      first.Append(out[0]);
+      for (std::size_t i = 1; i < out.size(); ++i) rest.Append(out[i]);
+      unite.SetArguments(first);
+      unite.SetTools(rest);
+      unite.SetRunParallel(false);
+      unite.Build();
+      if (!unite.IsDone() || unite.HasErrors())
+        throw Error(ErrorCode::MeshingFailed, path + ": the overlapping solids could not be united (fuse failed)");
+      ShapeUpgrade_UnifySameDomain unify(unite.Shape(), true, true, false);
+      unify.Build();
+      TopTools_IndexedMapOfShape united;
+      TopExp::MapShapes(unify.Shape(), TopAbs_SOLID, united);
+      std::vector<TopoDS_Shape> result;
+      for (int k = 1; k <= united.Extent(); ++k) result.push_back(united(k));
+      return result;
+    }
+  }
   return out;
 }
 
 }  // namespace
 
-void adopt_shape(CadModel& model, TopoDS_Shape shape) {
+void adopt_shape(CadModel& model, TopoDS_Shape shape, const ImportParams& params) {
   CadInfo& info = model.impl().info;
   const std::string& p = info.path;
   // Heal; when there is no solid, sew the faces and try to close them into one.
@@ -197,7 +235,6 @@ void adopt_shape(CadModel& model, TopoDS_Shape shape) {
                                            : "its " + std::to_string(faces.Extent()) + " faces do not") +
                       " close into one");
   }
-  std::vector<double> volumes;
   Bnd_Box bounds;
   BRepBndLib::Add(shape, bounds);
   const double diagonal = bounds.IsVoid() ? 0.0 : std::sqrt(bounds.SquareExtent());
@@ -205,10 +242,12 @@ void adopt_shape(CadModel& model, TopoDS_Shape shape) {
     const double v = solid_volume(solids(i));
     if (!(std::fabs(v) > 1e-12 * diagonal * diagonal * diagonal))  // zero, to rounding
       throw Error(ErrorCode::FileFormat, p + ": solid " + std::to_string(i) + " has zero volume");
-    volumes.push_back(std::fabs(v));
-    info.volume += std::fabs(v);
   }
-  const std::vector<TopoDS_Shape> joined = join_touching_solids(solids, volumes, p);
+  info.file_solids = solids.Extent();
+  const std::vector<TopoDS_Shape> joined = join_touching_solids(solids, params.assembly, info);
+  // The volume of what is meshed: overlaps once (fragments), or the union.
+  info.volume = 0.0;
+  for (const TopoDS_Shape& s : joined) info.volume += std::fabs(solid_volume(s));
   TopoDS_Compound compound;
   BRep_Builder builder;
   builder.MakeCompound(compound);
@@ -218,7 +257,7 @@ void adopt_shape(CadModel& model, TopoDS_Shape shape) {
   TopExp::MapShapes(compound, TopAbs_SHELL, shells);
   TopExp::MapShapes(compound, TopAbs_FACE, faces);
   TopExp::MapShapes(compound, TopAbs_EDGE, edges);
-  info.solids = solids.Extent();
+  info.solids = static_cast<int>(joined.size());
   info.shells = shells.Extent();
   info.faces = faces.Extent();
   info.edges = edges.Extent();
@@ -235,7 +274,7 @@ bool is_cad_file(const std::filesystem::path& path) {
   return e == ".step" || e == ".stp" || e == ".igs" || e == ".iges" || e == ".brep";
 }
 
-CadModel import_cad(const std::filesystem::path& path) {
+CadModel import_cad(const std::filesystem::path& path, const ImportParams& params) {
   silence_occt();
   const std::string p = path.string();
   std::error_code ec;
@@ -290,7 +329,7 @@ CadModel import_cad(const std::filesystem::path& path) {
                                                     "\" (expected .step, .stp, .igs, .iges or .brep)");
     }
     if (shape.IsNull()) throw Error(ErrorCode::FileFormat, p + ": the file holds no shape");
-    adopt_shape(model, shape);
+    adopt_shape(model, shape, params);
   } catch (const Standard_Failure& e) {
     throw Error(ErrorCode::FileFormat, p + ": OpenCASCADE failed to read it: " + e.GetMessageString());
   }

@@ -15,6 +15,6 @@ struct CadModel::Impl {
 // Heals `shape`, keeps its solids (sewing its faces into one when it has none) and fills
 // the model's shape and info; info.path must name the source (used in messages).
 // Throws geometry::Error{FileFormat} when no solid results or one has zero volume.
-void adopt_shape(CadModel& model, TopoDS_Shape shape);
+void adopt_shape(CadModel& model, TopoDS_Shape shape, const ImportParams& params = {});
 
 }  // namespace crackmesh::surface

@@ -264,14 +264,76 @@ TEST(Cad, AssemblyMeshesOneRegionPerSolid) {
   }
 }
 
+// Two boxes of 10 that share a cube of 5 (make_cad_samples --bad overlapping_boxes.step):
+// by default fragmented into three solids (box 1 less the cube, the cube, box 2 less the
+// cube), the cube's volume listed as the overlap, meshed as three regions joined node for
+// node; `fuse` gives one solid of the union; `separate` refuses them, naming both.
+TEST(Cad, OverlappingSolidsAreFragmentedFusedOrRefused) {
+  test::TempDir d;
+  ASSERT_EQ(std::system((std::string(CRACKMESH_MAKE_CAD_SAMPLES) + " --bad " + d.path().string() + " > /dev/null").c_str()), 0);
+  const fs::path file = d / "overlapping_boxes.step";
+  const double union_volume = 2 * 1000.0 - 125.0;
+
+  const surface::CadModel fragments = surface::import_cad(file);
+  EXPECT_EQ(fragments.info().file_solids, 2);
+  EXPECT_EQ(fragments.info().solids, 3);
+  ASSERT_EQ(fragments.info().overlaps.size(), 1u);
+  EXPECT_EQ(fragments.info().overlaps[0].a, 1);
+  EXPECT_EQ(fragments.info().overlaps[0].b, 2);
+  EXPECT_NEAR(fragments.info().overlaps[0].volume, 125.0, 1e-6);
+  EXPECT_NEAR(fragments.info().volume, union_volume, 1e-6);
+  surface::TriangulationParams params;
+  params.remesh = true;
+  params.size = 2.0;
+  const geometry::SurfaceMesh mesh = surface::triangulate(fragments, params);
+  const geometry::SurfaceCheck check = surface::check(mesh);
+  ASSERT_TRUE(check.ok()) << check.describe();
+  EXPECT_GT(check.interface_pairs, 0);
+  const geometry::TetMesh tets = volume::generate(mesh);
+  const auto report = volume::validate(tets, mesh);
+  ASSERT_TRUE(report.ok()) << report.describe();
+  std::vector<double> region_volume(3, 0.0);
+  ASSERT_EQ(*std::max_element(tets.region.begin(), tets.region.end()), 2);
+  for (geometry::Index t = 0; t < tets.nb_tets(); ++t) {
+    const auto& k = tets.tets[t];
+    region_volume[tets.region[t]] +=
+        geometry::signed_volume(tets.points[k[0]], tets.points[k[1]], tets.points[k[2]], tets.points[k[3]]);
+  }
+  std::sort(region_volume.begin(), region_volume.end());
+  EXPECT_NEAR(region_volume[0], 125.0, 1e-6);
+  EXPECT_NEAR(region_volume[1], 875.0, 1e-6);
+  EXPECT_NEAR(region_volume[2], 875.0, 1e-6);
+
+  surface::ImportParams fuse;
+  fuse.assembly = surface::AssemblyMode::Fuse;
+  const surface::CadModel united = surface::import_cad(file, fuse);
+  EXPECT_EQ(united.info().solids, 1);
+  EXPECT_EQ(united.info().faces, 12);  // the union's faces, coplanar pieces merged
+  EXPECT_NEAR(united.info().volume, union_volume, 1e-6);
+
+  surface::ImportParams separate;
+  separate.assembly = surface::AssemblyMode::Separate;
+  try {
+    surface::import_cad(file, separate);
+    ADD_FAILURE() << "accepted";
+  } catch (const geometry::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("overlapping_boxes.step: solid 1 overlaps solid 2"), std::string::npos)
+        << e.what();
+  }
+  const fs::path out = d / "refused.msh";
+  const test::CommandResult r = test::run_command(std::string(CRACKMESH_BIN) + " volume " + file.string() + " -o " +
+                                                  out.string() + " --assembly separate");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("solid 1 overlaps solid 2"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // Models that are no solid to mesh (make_cad_samples --bad) are refused with the file and
 // the problem named, by the library and by the command (non-zero exit, no output file).
-// Solids that share a volume are not an assembly: both are named.
 TEST(Cad, BadModelsAreRefused) {
   test::TempDir d;
   ASSERT_EQ(std::system((std::string(CRACKMESH_MAKE_CAD_SAMPLES) + " --bad " + d.path().string() + " > /dev/null").c_str()), 0);
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"overlapping_boxes.step", "overlapping_boxes.step: solid 1 overlaps solid 2"},
       {"wire_only.step", "wire_only.step: the file holds no solid and no face"},
       {"open_box.step", "open_box.step: the file holds no solid, and its 5 faces do not close into one"},
       {"flat_solid.step", "flat_solid.step: solid 1 has zero volume"}};

@@ -31,6 +31,14 @@ struct CadInfo {
   // Names of CAD faces by id (primitives name theirs: x_min, top, load_holes, ...); a face
   // without a name is "face_<id>" in meshes. Several faces may share a name.
   std::map<int, std::string> face_names;
+  // Solids of the file that overlap (share volume), as import_cad found them: the two
+  // solids (1-based, in the file's order) and the volume they share (model units^3).
+  struct Overlap {
+    int a = 0, b = 0;
+    double volume = 0.0;
+  };
+  std::vector<Overlap> overlaps;
+  int file_solids = 0;  // solids in the file; `solids` counts them after fragmenting or fusing
 };
 
 class CadModel {
@@ -53,10 +61,23 @@ class CadModel {
 // True when the extension names a CAD format import_cad reads.
 bool is_cad_file(const std::filesystem::path& path);
 
+// What to do with an assembly's solids that overlap (a pin pressed into a bore, sloppy
+// modelling). Solids that only touch share their faces in every mode.
+//   Fragment  each overlap becomes a solid of its own (OpenCASCADE's general fuse, as Gmsh's
+//             BooleanFragments): the pieces share faces, so the volume mesh joins them node
+//             for node, a region each; CadInfo::overlaps lists the common volumes
+//   Separate  refused: FileFormat naming the two solids
+//   Fuse      all solids united into one (BRepAlgoAPI_Fuse), one region
+enum class AssemblyMode { Fragment, Separate, Fuse };
+struct ImportParams {
+  AssemblyMode assembly = AssemblyMode::Fragment;
+};
+
 // Throws geometry::Error: FileNotFound, UnsupportedFormat (extension), FileFormat (the
 // reader fails, or the file holds no solid and sewing cannot close its faces into one,
-// or a solid has zero volume), naming the file.
-CadModel import_cad(const std::filesystem::path& path);
+// or a solid has zero volume, or with AssemblyMode::Separate two solids overlap), naming
+// the file.
+CadModel import_cad(const std::filesystem::path& path, const ImportParams& params = {});
 
 // A solid built with OpenCASCADE primitives (shared/SCENARIO.md, "model: {primitive: ...}").
 struct Primitive {
