@@ -15,7 +15,8 @@ function(crackmesh_test name)
     CRACKMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CRACKMESH_BIN="$<TARGET_FILE:crackmesh>"
     CRACKMESH_MAKE_SURFACE="$<TARGET_FILE:make_surface>"
-    CRACKMESH_MAKE_CAD_SAMPLES="$<TARGET_FILE:make_cad_samples>")
+    CRACKMESH_MAKE_CAD_SAMPLES="$<TARGET_FILE:make_cad_samples>"
+    CRACKMESH_MAKE_STRESS_PARTS="$<TARGET_FILE:make_stress_parts>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -31,8 +32,8 @@ target_link_libraries(geometry_tests PRIVATE CGAL::CGAL)
 
 crackmesh_test(volume_tests volume/validate_test.cpp volume/mesher_test.cpp volume/improve_test.cpp
   volume/aabb_tree_test.cpp)
-crackmesh_test(surface_tests surface/surface_test.cpp surface/cad_test.cpp)
-add_dependencies(surface_tests make_cad_samples)
+crackmesh_test(surface_tests surface/surface_test.cpp surface/cad_test.cpp surface/stress_parts_test.cpp)
+add_dependencies(surface_tests make_cad_samples make_stress_parts)
 crackmesh_test(cracks_tests cracks/crack_spec_test.cpp cracks/insert_test.cpp)
 crackmesh_test(app_tests apps/cli_test.cpp apps/interop_test.cpp)
 target_link_libraries(app_tests PRIVATE nlohmann_json::nlohmann_json)

@@ -262,7 +262,7 @@ void adopt_shape(CadModel& model, TopoDS_Shape shape, const ImportParams& params
   info.faces = faces.Extent();
   info.edges = edges.Extent();
   Bnd_Box box;
-  BRepBndLib::Add(compound, box);
+  BRepBndLib::AddOptimal(compound, box, false, false);  // exact: B-spline poles and tolerances left out
   double x0, y0, z0, x1, y1, z1;
   box.Get(x0, y0, z0, x1, y1, z1);
   info.box.extend({x0, y0, z0});
