@@ -42,8 +42,8 @@ void print_improve_stats(const char* prefix, const volume::ImproveStats& s) {
       prefix, s.seconds, static_cast<long long>(s.smoothing_moves), static_cast<long long>(s.optimisation_moves),
       static_cast<long long>(s.edge_removals), static_cast<long long>(s.face_flips),
       static_cast<long long>(s.face_removals), static_cast<long long>(s.point_removals),
-      static_cast<long long>(s.cavity_refills),
-      static_cast<long long>(s.front_refills), static_cast<long long>(s.front_refill_attempts));
+      static_cast<long long>(s.cavity_refills), static_cast<long long>(s.front_refills),
+      static_cast<long long>(s.front_refill_attempts));
 }
 
 void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst) {
@@ -55,8 +55,9 @@ void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst
     if (t.boundary_triangle < 0)
       std::printf(": away from the boundary\n");
     else
-      std::printf(": boundary triangle %lld (%s, smallest angle %.1f deg)%s\n", static_cast<long long>(t.boundary_triangle),
-                  t.patch.c_str(), t.triangle_min_angle, t.fixed ? ", all four points on the boundary" : "");
+      std::printf(": boundary triangle %lld (%s, smallest angle %.1f deg)%s\n",
+                  static_cast<long long>(t.boundary_triangle), t.patch.c_str(), t.triangle_min_angle,
+                  t.fixed ? ", all four points on the boundary" : "");
   }
 }
 
@@ -64,7 +65,8 @@ void print_face_sizing(const surface::TriangulationReport& report, std::size_t f
   std::vector<const surface::FaceSizing*> order;
   for (const surface::FaceSizing& f : report.faces) order.push_back(&f);
   std::stable_sort(order.begin(), order.end(), [](const auto* a, const auto* b) {
-    return static_cast<double>(a->triangles) - a->plain_triangles > static_cast<double>(b->triangles) - b->plain_triangles;
+    return static_cast<double>(a->triangles) - a->plain_triangles >
+           static_cast<double>(b->triangles) - b->plain_triangles;
   });
   for (std::size_t k = 0; k < order.size() && k < faces; ++k) {
     const surface::FaceSizing& f = *order[k];

@@ -273,7 +273,8 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     }
     surface::TriangulationParams tp;
     tp.size = s.mesh.size;
-    tp.deflection = s.mesh.deflection > 0 ? s.mesh.deflection : (s.mesh.curvature > 0 ? s.mesh.curvature * s.mesh.size : 0.0);
+    tp.deflection =
+        s.mesh.deflection > 0 ? s.mesh.deflection : (s.mesh.curvature > 0 ? s.mesh.curvature * s.mesh.size : 0.0);
     if (s.mesh.angle > 0) tp.angle_deg = s.mesh.angle;
     tp.remesh = true;  // the scenario's sizes are edge lengths, which only remeshing controls
     tp.face_sizes = s.mesh.face_sizes;

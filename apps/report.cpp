@@ -345,7 +345,8 @@ void sizing_table(std::ostringstream& h, const surface::TriangulationReport& r,
   std::vector<const surface::FaceSizing*> faces;
   for (const surface::FaceSizing& f : r.faces) faces.push_back(&f);
   std::stable_sort(faces.begin(), faces.end(), [](const auto* a, const auto* b) {
-    return static_cast<double>(a->triangles) - a->plain_triangles > static_cast<double>(b->triangles) - b->plain_triangles;
+    return static_cast<double>(a->triangles) - a->plain_triangles >
+           static_cast<double>(b->triangles) - b->plain_triangles;
   });
   if (faces.size() > 12) faces.resize(12);
   h << "<table><tr><th>CAD face</th><th>target</th><th>triangles</th><th>plain size</th><th>finer by</th></tr>";
@@ -357,8 +358,7 @@ void sizing_table(std::ostringstream& h, const surface::TriangulationReport& r,
     for (const auto& [rule, n] : f->by_rule)
       if (rule != "size" && n > 0) rules += (rules.empty() ? "" : ", ") + rule + " " + std::to_string(n);
     h << "<tr><td>" << f->face << " " << escape(name) << "</td><td>" << num(f->target, "%.4g") << "</td><td>"
-      << f->triangles << "</td><td>" << num(f->plain_triangles, "%.0f") << "</td><td>" << escape(rules)
-      << "</td></tr>";
+      << f->triangles << "</td><td>" << num(f->plain_triangles, "%.0f") << "</td><td>" << escape(rules) << "</td></tr>";
   }
   h << "</table>\n";
 }
@@ -393,8 +393,9 @@ std::string html_report(const RunSummary& s, const geometry::TetMesh& mesh) {
       h << "<tr><td>" << num(t.alpha, "%.4f") << "</td><td>(" << num(t.centre.x, "%g") << ", " << num(t.centre.y, "%g")
         << ", " << num(t.centre.z, "%g") << ")</td><td>"
         << (t.boundary_triangle < 0 ? std::string("none") : std::to_string(t.boundary_triangle)) << "</td><td>"
-        << escape(t.patch) << "</td><td>" << (t.boundary_triangle < 0 ? std::string() : num(t.triangle_min_angle, "%.1f"))
-        << "</td><td>" << (t.fixed ? "yes" : "no") << "</td></tr>";
+        << escape(t.patch) << "</td><td>"
+        << (t.boundary_triangle < 0 ? std::string() : num(t.triangle_min_angle, "%.1f")) << "</td><td>"
+        << (t.fixed ? "yes" : "no") << "</td></tr>";
     h << "</table>\n";
   }
   h << "<h2>&alpha; histogram</h2>\n";

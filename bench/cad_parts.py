@@ -69,12 +69,8 @@ def first_error_line(p):
     return text[0][:160] if text else "exit %d" % p.returncode
 
 
-def mesh_crackmesh(part, size, angle, work, build, timeout):
-    out = os.path.join(work, "crackmesh.msh")
-    summary = os.path.join(work, "crackmesh.json")
-    cmd = [os.path.join(build, "apps", "crackmesh"), "volume", part, "-o", out, "--size", "%.6g" % size,
-           "--angle", "%g" % angle, "-q"]
-    p, seconds, err = run(cmd, timeout)
+def measured(p, seconds, err, out):
+    """The row of one tool's run: its status and time, and the mesh's counts and quality."""
     row = {"seconds": seconds}
     if err:
         row["status"] = err
@@ -83,13 +79,6 @@ def mesh_crackmesh(part, size, angle, work, build, timeout):
         row["status"] = first_error_line(p)
         return row
     row["status"] = "ok"
-    try:
-        with open(summary) as f:
-            s = json.load(f)
-        row["triangles"] = s.get("surface", {}).get("triangles")
-        row["plain_triangles"] = s.get("surface", {}).get("plain_size_triangles")
-    except (OSError, ValueError):
-        pass
     q = check(out)
     if q:
         row.update(tets=q.get("tets"), alpha_min=q.get("alpha_min"), alpha_mean=q.get("alpha_mean"),
@@ -97,26 +86,23 @@ def mesh_crackmesh(part, size, angle, work, build, timeout):
     return row
 
 
+def mesh_crackmesh(part, size, angle, work, build, timeout):
+    out = os.path.join(work, "crackmesh.msh")
+    cmd = [os.path.join(build, "apps", "crackmesh"), "volume", part, "-o", out, "--size", "%.6g" % size,
+           "--angle", "%g" % angle, "-q"]
+    return measured(*run(cmd, timeout), out)
+
+
 def mesh_gmsh(part, size, angle, diag, work, timeout):
     out = os.path.join(work, "gmsh.msh")
     cmd = ["/usr/bin/python3", os.path.join(ROOT, "bench", "gmsh_cad.py"), part, out, "%.6g" % size,
            "%g" % (360.0 / angle), "%.9g" % diag]
     p, seconds, err = run(cmd, timeout)
-    row = {"seconds": seconds}
-    if err:
-        row["status"] = err
-        return row
-    if p.returncode != 0:
-        row["status"] = first_error_line(p)
-        return row
-    row["status"] = "ok"
-    for token in p.stdout.split():
-        if token.startswith("triangles="):
-            row["triangles"] = int(token.split("=")[1])
-    q = check(out)
-    if q:
-        row.update(tets=q.get("tets"), alpha_min=q.get("alpha_min"), alpha_mean=q.get("alpha_mean"),
-                   volume=q.get("volume"))
+    row = measured(p, seconds, err, out)
+    if row["status"] == "ok":
+        for token in p.stdout.split():
+            if token.startswith("triangles="):
+                row["triangles"] = int(token.split("=")[1])
     return row
 
 
@@ -138,6 +124,9 @@ def main():
     parts = list(args.parts)
     dirs = args.dir if args.dir else [os.path.join(SHARED, "corpus"), os.path.join(args.build, "stress-parts")]
     if not args.parts:
+        if not args.dir and not os.path.isdir(dirs[1]):
+            subprocess.run([os.path.join(args.build, "samples", "make_stress_parts"), dirs[1]], check=True,
+                           stdout=subprocess.DEVNULL)
         for d in dirs:
             parts += sorted(f for f in glob.glob(os.path.join(d, "*")) if f.lower().endswith(CAD_EXT))
     tools = args.tools.split(",")

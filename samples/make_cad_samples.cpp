@@ -32,7 +32,6 @@
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRep_Builder.hxx>
-#include <TopoDS_Compound.hxx>
 #include <GeomAbs_CurveType.hxx>
 #include <IGESControl_Controller.hxx>
 #include <IGESControl_Writer.hxx>
@@ -45,6 +44,7 @@
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shell.hxx>
@@ -58,7 +58,11 @@
 #include <utility>
 #include <vector>
 
+#include "cad_writer.h"
+
 namespace {
+
+using crackmesh::samples::write_step;
 
 TopoDS_Shape cylinder(double x, double y, double z, double r, double h) {
   return BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, z), gp_Dir(0, 0, 1)), r, h).Shape();
@@ -188,15 +192,8 @@ TopoDS_Shape flat_solid() {
 }
 
 TopoDS_Shape overlapping_boxes() {
-  return compound_of(
-      {BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), 10, 10, 10).Shape(), BRepPrimAPI_MakeBox(gp_Pnt(5, 5, 5), 10, 10, 10).Shape()});
-}
-
-bool write(const TopoDS_Shape& shape, const std::filesystem::path& path, const char* unit = "MM") {
-  STEPControl_Writer writer;
-  Interface_Static::SetCVal("write.step.unit", unit);
-  if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone) return false;
-  return writer.Write(path.string().c_str()) == IFSelect_RetDone;
+  return compound_of({BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), 10, 10, 10).Shape(),
+                      BRepPrimAPI_MakeBox(gp_Pnt(5, 5, 5), 10, 10, 10).Shape()});
 }
 
 }  // namespace
@@ -210,10 +207,7 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path dir = argv[argc - 1];
   std::filesystem::create_directories(dir);
-  // Without OpenCASCADE's transfer banners.
-  const Handle(Message_Messenger)& messenger = Message::DefaultMessenger();
-  Message_SequenceOfPrinters printers = messenger->Printers();
-  for (Message_SequenceOfPrinters::Iterator it(printers); it.More(); it.Next()) messenger->RemovePrinter(it.Value());
+  crackmesh::samples::silence_occt();
   try {
     if (units) {
       const TopoDS_Shape box = BRepPrimAPI_MakeBox(10, 20, 30).Shape();
@@ -221,7 +215,7 @@ int main(int argc, char** argv) {
       IGESControl_Writer iges("IN", 1);
       iges.AddShape(box);
       iges.ComputeModel();
-      if (!write(box, dir / "box_m.step", "M") || !iges.Write((dir / "box_in.igs").string().c_str())) {
+      if (!write_step(box, dir / "box_m.step", "M") || !iges.Write((dir / "box_in.igs").string().c_str())) {
         std::cerr << "make_cad_samples: writing failed\n";
         return 1;
       }
@@ -229,8 +223,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (bad) {
-      if (!write(overlapping_boxes(), dir / "overlapping_boxes.step") || !write(wire_only(), dir / "wire_only.step") ||
-          !write(open_box(), dir / "open_box.step") || !write(flat_solid(), dir / "flat_solid.step")) {
+      if (!write_step(overlapping_boxes(), dir / "overlapping_boxes.step") ||
+          !write_step(wire_only(), dir / "wire_only.step") || !write_step(open_box(), dir / "open_box.step") ||
+          !write_step(flat_solid(), dir / "flat_solid.step")) {
         std::cerr << "make_cad_samples: writing STEP failed\n";
         return 1;
       }
@@ -238,8 +233,9 @@ int main(int argc, char** argv) {
                 << '\n';
       return 0;
     }
-    if (!write(bracket(), dir / "bracket.step") || !write(housing(), dir / "housing.step") ||
-        !write(gear(), dir / "gear.step") || !write(hub(), dir / "hub.step") || !write(joint(), dir / "joint.step")) {
+    if (!write_step(bracket(), dir / "bracket.step") || !write_step(housing(), dir / "housing.step") ||
+        !write_step(gear(), dir / "gear.step") || !write_step(hub(), dir / "hub.step") ||
+        !write_step(joint(), dir / "joint.step")) {
       std::cerr << "make_cad_samples: writing STEP failed\n";
       return 1;
     }

@@ -47,7 +47,11 @@
 #include <utility>
 #include <vector>
 
+#include "cad_writer.h"
+
 namespace {
+
+using crackmesh::samples::write_step;
 
 TopoDS_Shape box(double x, double y, double z, double dx, double dy, double dz) {
   return BRepPrimAPI_MakeBox(gp_Pnt(x, y, z), dx, dy, dz).Shape();
@@ -83,19 +87,13 @@ TopoDS_Shape near_coincident() {
 
 // An L-bracket 40 x 20 x 30 (model units), 5 thick, its inner edge rounded, with a hole.
 TopoDS_Shape bracket(double unit) {
-  const TopoDS_Shape l = BRepAlgoAPI_Fuse(box(0, 0, 0, 40 * unit, 20 * unit, 5 * unit),
-                                          box(0, 0, 0, 5 * unit, 20 * unit, 30 * unit)).Shape();
+  const TopoDS_Shape l =
+      BRepAlgoAPI_Fuse(box(0, 0, 0, 40 * unit, 20 * unit, 5 * unit), box(0, 0, 0, 5 * unit, 20 * unit, 30 * unit))
+          .Shape();
   const TopoDS_Shape hole =
       BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(25 * unit, 10 * unit, -1 * unit), gp_Dir(0, 0, 1)), 4 * unit, 7 * unit)
           .Shape();
   return BRepAlgoAPI_Cut(l, hole).Shape();
-}
-
-bool write_step(const TopoDS_Shape& shape, const std::filesystem::path& path, const char* unit = "MM") {
-  STEPControl_Writer writer;
-  Interface_Static::SetCVal("write.step.unit", unit);
-  if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone) return false;
-  return writer.Write(path.string().c_str()) == IFSelect_RetDone;
 }
 
 }  // namespace
@@ -107,9 +105,7 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path dir = argv[1];
   std::filesystem::create_directories(dir);
-  const Handle(Message_Messenger)& messenger = Message::DefaultMessenger();
-  Message_SequenceOfPrinters printers = messenger->Printers();
-  for (Message_SequenceOfPrinters::Iterator it(printers); it.More(); it.Next()) messenger->RemovePrinter(it.Value());
+  crackmesh::samples::silence_occt();
   try {
     const std::vector<std::pair<std::string, TopoDS_Shape>> parts = {
         {"thin_floor.step", thin_floor()},

@@ -2,9 +2,8 @@
 #include "crackmesh/surface/cad.h"
 
 #include <BOPAlgo_Builder.hxx>
-#include <BRepAlgoAPI_Fuse.hxx>
-#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <BRepAdaptor_Surface.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepGProp.hxx>
@@ -29,6 +28,7 @@
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Reader.hxx>
 #include <ShapeFix_Shape.hxx>
+#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TopExp.hxx>
@@ -54,12 +54,12 @@
 
 #include "cad_impl.h"
 #include "cleanup.h"
-#include "feature_size.h"
-#include "sizing.h"
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/surface_check.h"
 #include "crackmesh/surface/surface.h"
+#include "feature_size.h"
 #include "remesh.h"
+#include "sizing.h"
 
 namespace crackmesh::surface {
 
@@ -88,9 +88,9 @@ void silence_occt() {
 // A length unit's short name and size in mm, by its STEP name (lower case) or IGES unit flag.
 std::optional<std::pair<std::string, double>> step_length_unit(const std::string& name) {
   static const std::map<std::string, std::pair<std::string, double>> units = {
-      {"millimetre", {"mm", 1.0}},   {"centimetre", {"cm", 10.0}},  {"metre", {"m", 1000.0}},
-      {"kilometre", {"km", 1e6}},    {"micrometre", {"um", 1e-3}},  {"inch", {"in", 25.4}},
-      {"foot", {"ft", 304.8}},       {"mile", {"mi", 1609344.0}},   {"mil", {"mil", 0.0254}},
+      {"millimetre", {"mm", 1.0}},    {"centimetre", {"cm", 10.0}}, {"metre", {"m", 1000.0}},
+      {"kilometre", {"km", 1e6}},     {"micrometre", {"um", 1e-3}}, {"inch", {"in", 25.4}},
+      {"foot", {"ft", 304.8}},        {"mile", {"mi", 1609344.0}},  {"mil", {"mil", 0.0254}},
       {"microinch", {"uin", 2.54e-5}}};
   const auto it = units.find(name);
   if (it == units.end()) return std::nullopt;
@@ -98,17 +98,28 @@ std::optional<std::pair<std::string, double>> step_length_unit(const std::string
 }
 std::optional<std::pair<std::string, double>> iges_length_unit(int flag) {
   switch (flag) {
-    case 1: return std::pair<std::string, double>{"in", 25.4};
-    case 2: return std::pair<std::string, double>{"mm", 1.0};
-    case 4: return std::pair<std::string, double>{"ft", 304.8};
-    case 5: return std::pair<std::string, double>{"mi", 1609344.0};
-    case 6: return std::pair<std::string, double>{"m", 1000.0};
-    case 7: return std::pair<std::string, double>{"km", 1e6};
-    case 8: return std::pair<std::string, double>{"mil", 0.0254};
-    case 9: return std::pair<std::string, double>{"um", 1e-3};
-    case 10: return std::pair<std::string, double>{"cm", 10.0};
-    case 11: return std::pair<std::string, double>{"uin", 2.54e-5};
-    default: return std::nullopt;  // 3: named in the file; mm then
+    case 1:
+      return std::pair<std::string, double>{"in", 25.4};
+    case 2:
+      return std::pair<std::string, double>{"mm", 1.0};
+    case 4:
+      return std::pair<std::string, double>{"ft", 304.8};
+    case 5:
+      return std::pair<std::string, double>{"mi", 1609344.0};
+    case 6:
+      return std::pair<std::string, double>{"m", 1000.0};
+    case 7:
+      return std::pair<std::string, double>{"km", 1e6};
+    case 8:
+      return std::pair<std::string, double>{"mil", 0.0254};
+    case 9:
+      return std::pair<std::string, double>{"um", 1e-3};
+    case 10:
+      return std::pair<std::string, double>{"cm", 10.0};
+    case 11:
+      return std::pair<std::string, double>{"uin", 2.54e-5};
+    default:
+      return std::nullopt;  // 3: named in the file; mm then
   }
 }
 
@@ -168,8 +179,7 @@ std::vector<TopoDS_Shape> join_touching_solids(const TopTools_IndexedMapOfShape&
       owners[k - 1].push_back(static_cast<int>(i) + 1);
     }
   for (int k = 1; k <= all.Extent(); ++k)
-    if (owners[k - 1].size() >= 2)
-      info.overlaps.push_back({owners[k - 1][0], owners[k - 1][1], solid_volume(all(k))});
+    if (owners[k - 1].size() >= 2) info.overlaps.push_back({owners[k - 1][0], owners[k - 1][1], solid_volume(all(k))});
   std::vector<TopoDS_Shape> fragments;  // every piece once, solid by solid
   for (int k = 1; k <= all.Extent(); ++k) fragments.push_back(all(k));
   if (info.overlaps.empty()) return fragments;
@@ -416,7 +426,8 @@ class EdgeProjector {
     TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
     for (int i = 1; i <= edge_faces.Extent(); ++i) {
       std::set<int> ids;
-      for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next()) ids.insert(faces.FindIndex(it.Value()));
+      for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next())
+        ids.insert(faces.FindIndex(it.Value()));
       for (auto a = ids.begin(); a != ids.end(); ++a)
         for (auto b = std::next(a); b != ids.end(); ++b)
           by_pair_[{*a, *b}].push_back({TopoDS::Edge(edge_faces.FindKey(i)), ids});
@@ -502,7 +513,8 @@ void sample_curvature(const TopoDS_Face& face, const Poly_Triangulation& tri, do
     const double weight = area / ((n + 1) * (n + 2) / 2);
     for (int i = 0; i <= n; ++i)
       for (int j = 0; i + j <= n; ++j) {
-        const double wa = static_cast<double>(n - i - j) / n, wb = static_cast<double>(i) / n, wc = static_cast<double>(j) / n;
+        const double wa = static_cast<double>(n - i - j) / n, wb = static_cast<double>(i) / n,
+                     wc = static_cast<double>(j) / n;
         props.SetParameters(wa * ua.X() + wb * ub.X() + wc * uc.X(), wa * ua.Y() + wb * ub.Y() + wc * uc.Y());
         if (!props.IsCurvatureDefined()) continue;
         const double k = std::max(std::fabs(props.MaxCurvature()), std::fabs(props.MinCurvature()));
@@ -533,7 +545,8 @@ std::vector<SizeSample> curvature_samples(const std::map<geometry::Index, std::v
       const double h = std::max(std::min(by_angle, by_chord), min_size);
       allowed.push_back({std::min(h, target), n.weight});
       total += n.weight;
-      if (h < target) samples.push_back({n.point, h, by_angle <= by_chord ? SizeRule::Curvature : SizeRule::Deflection});
+      if (h < target)
+        samples.push_back({n.point, h, by_angle <= by_chord ? SizeRule::Curvature : SizeRule::Deflection});
     }
     std::sort(allowed.begin(), allowed.end());
     double sum = 0.0;
@@ -585,8 +598,9 @@ bool lower_targets(const geometry::SurfaceMesh& remeshed, const GradedSizes& fie
 // the field's rule (or the size function's) where they ask for less than 3/4 of the target
 // at its centroid, else Border where the triangle is finer than 3/4 of what is asked (graded
 // from short CAD edges and small faces), else Size.
-TriangulationReport sizing_report(const geometry::SurfaceMesh& mesh, const std::function<double(geometry::Index)>& face_target,
-                                  const GradedSizes& field, const std::function<double(const geometry::Vec3&)>& size_function) {
+TriangulationReport sizing_report(const geometry::SurfaceMesh& mesh,
+                                  const std::function<double(geometry::Index)>& face_target, const GradedSizes& field,
+                                  const std::function<double(const geometry::Vec3&)>& size_function) {
   TriangulationReport report;
   std::map<geometry::Index, FaceSizing> faces;
   for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t) {
@@ -596,15 +610,15 @@ TriangulationReport sizing_report(const geometry::SurfaceMesh& mesh, const std::
     const double target = face_target(mesh.patch[t]);
     const double area = 0.5 * geometry::norm(geometry::cross(b - a, c - a));
     const double edge = (geometry::distance(a, b) + geometry::distance(b, c) + geometry::distance(c, a)) / 3.0;
-    std::pair<double, SizeRule> asked = field.empty() ? std::pair<double, SizeRule>{HUGE_VAL, SizeRule::Size} : field.at(centre);
+    std::pair<double, SizeRule> asked =
+        field.empty() ? std::pair<double, SizeRule>{HUGE_VAL, SizeRule::Size} : field.at(centre);
     if (size_function) {
       const double h = size_function(centre);
       if (h < asked.first) asked = {h, SizeRule::SizeFunction};
     }
     SizeRule rule = SizeRule::Size;
     const double wanted = std::min(asked.first, target);
-    if (asked.first < 0.75 * target)
-      rule = asked.second;
+    if (asked.first < 0.75 * target) rule = asked.second;
     if (edge < 0.75 * wanted) rule = SizeRule::Border;
     FaceSizing& face = faces[mesh.patch[t]];
     face.face = static_cast<int>(mesh.patch[t]);
@@ -645,8 +659,16 @@ std::vector<CrossingFaces> crossing_faces(const geometry::SurfaceMesh& mesh) {
 
 // "CAD face 13 "name" (cylinder)".
 std::string describe_face(const TopoDS_Shape& shape, const CadInfo& info, int id) {
-  static const char* const types[] = {"plane", "cylinder", "cone", "sphere", "torus", "Bezier surface",
-                                      "B-spline surface", "surface of revolution", "extrusion", "offset surface",
+  static const char* const types[] = {"plane",
+                                      "cylinder",
+                                      "cone",
+                                      "sphere",
+                                      "torus",
+                                      "Bezier surface",
+                                      "B-spline surface",
+                                      "surface of revolution",
+                                      "extrusion",
+                                      "offset surface",
                                       "surface"};
   TopTools_IndexedMapOfShape faces;
   TopExp::MapShapes(shape, TopAbs_FACE, faces);
@@ -662,7 +684,8 @@ std::string describe_face(const TopoDS_Shape& shape, const CadInfo& info, int id
   return out;
 }
 
-std::string describe_crossings(const TopoDS_Shape& shape, const CadInfo& info, const std::vector<CrossingFaces>& crossings) {
+std::string describe_crossings(const TopoDS_Shape& shape, const CadInfo& info,
+                               const std::vector<CrossingFaces>& crossings) {
   std::string out = "the triangles of ";
   for (std::size_t k = 0; k < crossings.size() && k < 3; ++k) {
     const CrossingFaces& c = crossings[k];
@@ -800,14 +823,14 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           local[i] = mesh.nb_points();
           mesh.points.push_back({q.X(), q.Y(), q.Z()});
         }
-      if (params.remesh && tri->HasUVNodes())
-        sample_curvature(face, *tri, 0.5 * face_target(fi), face_nodes[fi]);
+      if (params.remesh && tri->HasUVNodes()) sample_curvature(face, *tri, 0.5 * face_target(fi), face_nodes[fi]);
       const bool reversed = face.Orientation() == TopAbs_REVERSED;
       const std::size_t first_triangle = mesh.triangles.size();
       // The solid the triangles as wound here bound (the one that has the face as the map
       // does), and the other one, for the reversed copy.
       const auto& of = solids_of_face[fi];
-      const int own_solid = of.empty() ? 0 : (of.size() == 2 && of[1].second == face.Orientation() ? of[1].first : of[0].first);
+      const int own_solid =
+          of.empty() ? 0 : (of.size() == 2 && of[1].second == face.Orientation() ? of[1].first : of[0].first);
       const int other_solid = of.size() == 2 ? (own_solid == of[0].first ? of[1].first : of[0].first) : own_solid;
       for (int t = 1; t <= tri->NbTriangles(); ++t) {
         int a, b, c;
@@ -850,15 +873,17 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     owner = std::move(sorted_owner);
   }
   if (!params.remesh) {
-    if (report) *report = sizing_report(mesh, [&](geometry::Index) { return size; }, {}, params.size_function);
+    if (report)
+      *report = sizing_report(
+          mesh, [&](geometry::Index) { return size; }, {}, params.size_function);
     return mesh;
   }
   // Step 1: each face's target, and the curvature samples of curved faces.
   const double grading = params.grading > 0 ? params.grading : 0.3;
   std::map<geometry::Index, double> patch_size;
   for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t) patch_size[mesh.patch[t]] = face_target(mesh.patch[t]);
-  std::vector<SizeSample> samples =
-      curvature_samples(face_nodes, face_target, params.angle_deg * M_PI / 180.0, deflection, params.min_size, patch_size);
+  std::vector<SizeSample> samples = curvature_samples(face_nodes, face_target, params.angle_deg * M_PI / 180.0,
+                                                      deflection, params.min_size, patch_size);
   // Step 2: remesh each face to its target (CGAL), then lower the target of faces whose
   // thin walls ask for finer over most of their area and remesh again.
   const bool assembly = [&] {
@@ -936,7 +961,8 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     remeshed = remesh_and_clean();
     const std::vector<CrossingFaces> crossings = crossing_faces(remeshed);
     if (crossings.empty()) break;
-    if (round == 3) throw Error(ErrorCode::MeshingFailed, info.path + ": " + describe_crossings(shape, info, crossings));
+    if (round == 3)
+      throw Error(ErrorCode::MeshingFailed, info.path + ": " + describe_crossings(shape, info, crossings));
     std::set<int> finer;
     for (const CrossingFaces& c : crossings) finer.insert({c.a, c.b});
     for (const int face : finer) patch_size[face] *= 0.7;

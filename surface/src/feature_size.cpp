@@ -1,5 +1,7 @@
 // Thin walls: the inner distance from each surface point to the opposite wall, by ray
 // shooting in CGAL's AABB tree (no OpenCASCADE here: its Handle macro and CGAL's do not mix).
+#include "feature_size.h"
+
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -7,8 +9,6 @@
 
 #include <cmath>
 #include <vector>
-
-#include "feature_size.h"
 
 namespace crackmesh::surface {
 namespace {
@@ -22,7 +22,8 @@ Kernel::Point_3 to_cgal(const geometry::Vec3& p) { return {p.x, p.y, p.z}; }
 
 }  // namespace
 
-std::vector<SizeSample> thin_wall_samples(const geometry::SurfaceMesh& mesh, const std::function<double(Index)>& below) {
+std::vector<SizeSample> thin_wall_samples(const geometry::SurfaceMesh& mesh,
+                                          const std::function<double(Index)>& below) {
   std::vector<SizeSample> out;
   if (mesh.triangles.empty()) return out;
   Triangles triangles;

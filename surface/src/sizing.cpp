@@ -8,12 +8,18 @@ namespace crackmesh::surface {
 
 const char* size_rule_name(SizeRule rule) {
   switch (rule) {
-    case SizeRule::Size: return "size";
-    case SizeRule::Curvature: return "curvature";
-    case SizeRule::Deflection: return "deflection";
-    case SizeRule::Feature: return "feature";
-    case SizeRule::SizeFunction: return "size_function";
-    case SizeRule::Border: return "border";
+    case SizeRule::Size:
+      return "size";
+    case SizeRule::Curvature:
+      return "curvature";
+    case SizeRule::Deflection:
+      return "deflection";
+    case SizeRule::Feature:
+      return "feature";
+    case SizeRule::SizeFunction:
+      return "size_function";
+    case SizeRule::Border:
+      return "border";
   }
   return "size";
 }

@@ -50,7 +50,7 @@ class GradedSizes {
   struct Node {
     geometry::Box3 box;
     double min_size = 0.0;
-    std::int32_t first = 0, count = 0;  // samples [first, first + count) under the node
+    std::int32_t first = 0, count = 0;   // samples [first, first + count) under the node
     std::int32_t left = -1, right = -1;  // children (-1: a leaf)
   };
   std::int32_t build(std::int32_t first, std::int32_t count);

@@ -49,6 +49,18 @@ double volume_deflection(const surface::CadModel& model) {
   return 0.008 * model.info().volume / area;
 }
 
+// The volume of each region of `tets`, by region id.
+std::vector<double> region_volumes(const geometry::TetMesh& tets) {
+  std::vector<double> out;
+  for (geometry::Index t = 0; t < tets.nb_tets(); ++t) {
+    const auto& k = tets.tets[t];
+    if (static_cast<std::size_t>(tets.region[t]) >= out.size()) out.resize(tets.region[t] + 1, 0.0);
+    out[tets.region[t]] +=
+        geometry::signed_volume(tets.points[k[0]], tets.points[k[1]], tets.points[k[2]], tets.points[k[3]]);
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST(Cad, CorpusPartsTriangulateWatertight) {
@@ -248,13 +260,8 @@ TEST(Cad, AssemblyMeshesOneRegionPerSolid) {
     const geometry::TetMesh tets = volume::generate(mesh);
     const auto report = volume::validate(tets, mesh);
     ASSERT_TRUE(report.ok()) << report.describe();
-    std::vector<double> region_volume(4, 0.0);
     ASSERT_EQ(*std::max_element(tets.region.begin(), tets.region.end()), 3);
-    for (geometry::Index t = 0; t < tets.nb_tets(); ++t) {
-      const auto& k = tets.tets[t];
-      region_volume[tets.region[t]] +=
-          geometry::signed_volume(tets.points[k[0]], tets.points[k[1]], tets.points[k[2]], tets.points[k[3]]);
-    }
+    const std::vector<double> region_volume = region_volumes(tets);
     // Region r is solid r (the plate, the block, the pin, the small block).
     for (int r = 0; r < 4; ++r) EXPECT_NEAR(region_volume[r], volumes[r], 0.01 * volumes[r]) << r;
     if (remesh) {
@@ -292,13 +299,8 @@ TEST(Cad, OverlappingSolidsAreFragmentedFusedOrRefused) {
   const geometry::TetMesh tets = volume::generate(mesh);
   const auto report = volume::validate(tets, mesh);
   ASSERT_TRUE(report.ok()) << report.describe();
-  std::vector<double> region_volume(3, 0.0);
   ASSERT_EQ(*std::max_element(tets.region.begin(), tets.region.end()), 2);
-  for (geometry::Index t = 0; t < tets.nb_tets(); ++t) {
-    const auto& k = tets.tets[t];
-    region_volume[tets.region[t]] +=
-        geometry::signed_volume(tets.points[k[0]], tets.points[k[1]], tets.points[k[2]], tets.points[k[3]]);
-  }
+  std::vector<double> region_volume = region_volumes(tets);
   std::sort(region_volume.begin(), region_volume.end());
   EXPECT_NEAR(region_volume[0], 125.0, 1e-6);
   EXPECT_NEAR(region_volume[1], 875.0, 1e-6);

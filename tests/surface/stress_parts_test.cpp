@@ -38,8 +38,9 @@ class StressParts : public ::testing::TestWithParam<StressCase> {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    ASSERT_EQ(std::system((std::string(CRACKMESH_MAKE_STRESS_PARTS) + " " + dir_->path().string() + " > /dev/null").c_str()),
-              0);
+    ASSERT_EQ(
+        std::system((std::string(CRACKMESH_MAKE_STRESS_PARTS) + " " + dir_->path().string() + " > /dev/null").c_str()),
+        0);
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -82,27 +83,23 @@ TEST_P(StressParts, MeshesSoundAtTheSizeAsked) {
               q.alpha_min, q.alpha_mean, 100.0 * (sum - volume) / volume);
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, StressParts,
-                         // Measured (default angle 20 degrees): alpha min 0.22, 0.023 (the step
-                         // 1/100 of the size pins slivers on its sides), 0.39, 0.50, 0.40, 0.12,
-                         // 0.46, 0.000 (faces 1e-4 apart), 0.44, 0.39; volume off by 0, 0,
-                         // 0.09%, 0.46%, 0.62%, 0.47%, 1.07%, 0, 0.03%, 0.06%; surfaces 49x
-                         // (the floor sized to its 0.1), 1.1x, 6.1x (fillets of radius 2), 1.4x,
-                         // 1.2x, 1.5x, 3.1x, 1.4x, 1.6x, 1.5x the plain size's count.
-                         ::testing::Values(StressCase{"thin_floor.step", 0.1, 0.001, 60.0},
-                                           StressCase{"tiny_step.step", 0.02, 0.001, 2.0},
-                                           StressCase{"fillet_chain.step", 0.1, 0.005, 8.0},
-                                           StressCase{"loft.step", 0.1, 0.012, 3.0},
-                                           StressCase{"sphere.step", 0.1, 0.01, 2.0},
-                                           StressCase{"cone.step", 0.1, 0.008, 2.5},
-                                           StressCase{"torus.step", 0.1, 0.015, 5.0},
-                                           StressCase{"near_coincident.step", 0.0, 0.001, 2.0},
-                                           StressCase{"bracket_m.step", 0.1, 0.002, 2.5},
-                                           StressCase{"bracket_in.igs", 0.1, 0.002, 2.5}),
-                         [](const ::testing::TestParamInfo<StressCase>& info) {
-                           std::string name = fs::path(info.param.file).stem().string();
-                           return name + (fs::path(info.param.file).extension() == ".igs" ? "_iges" : "");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, StressParts,
+    // Measured (default angle 20 degrees): alpha min 0.22, 0.023 (the step
+    // 1/100 of the size pins slivers on its sides), 0.39, 0.50, 0.40, 0.12,
+    // 0.46, 0.000 (faces 1e-4 apart), 0.44, 0.39; volume off by 0, 0,
+    // 0.09%, 0.46%, 0.62%, 0.47%, 1.07%, 0, 0.03%, 0.06%; surfaces 49x
+    // (the floor sized to its 0.1), 1.1x, 6.1x (fillets of radius 2), 1.4x,
+    // 1.2x, 1.5x, 3.1x, 1.4x, 1.6x, 1.5x the plain size's count.
+    ::testing::Values(StressCase{"thin_floor.step", 0.1, 0.001, 60.0}, StressCase{"tiny_step.step", 0.02, 0.001, 2.0},
+                      StressCase{"fillet_chain.step", 0.1, 0.005, 8.0}, StressCase{"loft.step", 0.1, 0.012, 3.0},
+                      StressCase{"sphere.step", 0.1, 0.01, 2.0}, StressCase{"cone.step", 0.1, 0.008, 2.5},
+                      StressCase{"torus.step", 0.1, 0.015, 5.0}, StressCase{"near_coincident.step", 0.0, 0.001, 2.0},
+                      StressCase{"bracket_m.step", 0.1, 0.002, 2.5}, StressCase{"bracket_in.igs", 0.1, 0.002, 2.5}),
+    [](const ::testing::TestParamInfo<StressCase>& info) {
+      std::string name = fs::path(info.param.file).stem().string();
+      return name + (fs::path(info.param.file).extension() == ".igs" ? "_iges" : "");
+    });
 
 }  // namespace
 }  // namespace crackmesh
