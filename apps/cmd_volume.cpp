@@ -62,20 +62,12 @@ void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst
 }
 
 void print_face_sizing(const surface::TriangulationReport& report, std::size_t faces) {
-  std::vector<const surface::FaceSizing*> order;
-  for (const surface::FaceSizing& f : report.faces) order.push_back(&f);
-  std::stable_sort(order.begin(), order.end(), [](const auto* a, const auto* b) {
-    return static_cast<double>(a->triangles) - a->plain_triangles >
-           static_cast<double>(b->triangles) - b->plain_triangles;
-  });
+  const std::vector<const surface::FaceSizing*> order = faces_by_excess(report);
   for (std::size_t k = 0; k < order.size() && k < faces; ++k) {
     const surface::FaceSizing& f = *order[k];
     if (static_cast<double>(f.triangles) <= 1.2 * f.plain_triangles) break;
-    std::string rules;
-    for (const auto& [rule, n] : f.by_rule)
-      if (rule != "size" && n > 0) rules += (rules.empty() ? "" : ", ") + rule + " " + std::to_string(n);
     std::printf("    CAD face %d: %lld triangles, plain size %.0f (target %g); finer by %s\n", f.face,
-                static_cast<long long>(f.triangles), f.plain_triangles, f.target, rules.c_str());
+                static_cast<long long>(f.triangles), f.plain_triangles, f.target, finer_rules(f.by_rule).c_str());
   }
 }
 

@@ -463,6 +463,23 @@ std::string describe_sizing(const surface::TriangulationReport& report) {
   return out;
 }
 
+std::vector<const surface::FaceSizing*> faces_by_excess(const surface::TriangulationReport& report) {
+  std::vector<const surface::FaceSizing*> order;
+  for (const surface::FaceSizing& f : report.faces) order.push_back(&f);
+  std::stable_sort(order.begin(), order.end(), [](const auto* a, const auto* b) {
+    return static_cast<double>(a->triangles) - a->plain_triangles >
+           static_cast<double>(b->triangles) - b->plain_triangles;
+  });
+  return order;
+}
+
+std::string finer_rules(const std::map<std::string, std::int64_t>& by_rule) {
+  std::string rules;
+  for (const auto& [rule, n] : by_rule)
+    if (rule != "size" && n > 0) rules += (rules.empty() ? "" : ", ") + rule + " " + std::to_string(n);
+  return rules;
+}
+
 nlohmann::json sizing_json(const surface::TriangulationReport& report, const std::map<int, std::string>& face_names) {
   nlohmann::json faces = nlohmann::json::array();
   for (const surface::FaceSizing& f : report.faces) {

@@ -104,6 +104,11 @@ std::string summary_json(const RunSummary& summary);
 // border 611" (the rules that made more than the plain size, most first).
 std::string describe_sizing(const surface::TriangulationReport& report);
 
+// The CAD faces by how many triangles they have beyond the plain size's count, most first;
+// and "curvature 120, border 30": the counts of the rules other than "size".
+std::vector<const surface::FaceSizing*> faces_by_excess(const surface::TriangulationReport& report);
+std::string finer_rules(const std::map<std::string, std::int64_t>& by_rule);
+
 // The sizing as JSON: triangles, plain_size_triangles, by_rule, and per CAD face (face,
 // name, target, triangles, plain_size_triangles, by_rule).
 nlohmann::json sizing_json(const surface::TriangulationReport& report, const std::map<int, std::string>& face_names);

@@ -342,23 +342,16 @@ void sif_section(std::ostringstream& h, const RunSummary& s) {
 void sizing_table(std::ostringstream& h, const surface::TriangulationReport& r,
                   const std::vector<std::pair<std::string, std::string>>& patches) {
   h << "<h2>Surface sizes</h2>\n<p>" << escape(describe_sizing(r)) << ".</p>\n";
-  std::vector<const surface::FaceSizing*> faces;
-  for (const surface::FaceSizing& f : r.faces) faces.push_back(&f);
-  std::stable_sort(faces.begin(), faces.end(), [](const auto* a, const auto* b) {
-    return static_cast<double>(a->triangles) - a->plain_triangles >
-           static_cast<double>(b->triangles) - b->plain_triangles;
-  });
+  std::vector<const surface::FaceSizing*> faces = faces_by_excess(r);
   if (faces.size() > 12) faces.resize(12);
   h << "<table><tr><th>CAD face</th><th>target</th><th>triangles</th><th>plain size</th><th>finer by</th></tr>";
   for (const surface::FaceSizing* f : faces) {
     std::string name = "face_" + std::to_string(f->face);
     for (const auto& [id, n] : patches)
       if (id == std::to_string(f->face)) name = n;
-    std::string rules;
-    for (const auto& [rule, n] : f->by_rule)
-      if (rule != "size" && n > 0) rules += (rules.empty() ? "" : ", ") + rule + " " + std::to_string(n);
     h << "<tr><td>" << f->face << " " << escape(name) << "</td><td>" << num(f->target, "%.4g") << "</td><td>"
-      << f->triangles << "</td><td>" << num(f->plain_triangles, "%.0f") << "</td><td>" << escape(rules) << "</td></tr>";
+      << f->triangles << "</td><td>" << num(f->plain_triangles, "%.0f") << "</td><td>"
+      << escape(finer_rules(f->by_rule)) << "</td></tr>";
   }
   h << "</table>\n";
 }

@@ -88,9 +88,9 @@ void silence_occt() {
 // A length unit's short name and size in mm, by its STEP name (lower case) or IGES unit flag.
 std::optional<std::pair<std::string, double>> step_length_unit(const std::string& name) {
   static const std::map<std::string, std::pair<std::string, double>> units = {
-      {"millimetre", {"mm", 1.0}},    {"centimetre", {"cm", 10.0}}, {"metre", {"m", 1000.0}},
-      {"kilometre", {"km", 1e6}},     {"micrometre", {"um", 1e-3}}, {"inch", {"in", 25.4}},
-      {"foot", {"ft", 304.8}},        {"mile", {"mi", 1609344.0}},  {"mil", {"mil", 0.0254}},
+      {"millimetre", {"mm", 1.0}},   {"centimetre", {"cm", 10.0}},  {"metre", {"m", 1000.0}},
+      {"kilometre", {"km", 1e6}},    {"micrometre", {"um", 1e-3}},  {"inch", {"in", 25.4}},
+      {"foot", {"ft", 304.8}},       {"mile", {"mi", 1609344.0}},   {"mil", {"mil", 0.0254}},
       {"microinch", {"uin", 2.54e-5}}};
   const auto it = units.find(name);
   if (it == units.end()) return std::nullopt;
@@ -98,28 +98,17 @@ std::optional<std::pair<std::string, double>> step_length_unit(const std::string
 }
 std::optional<std::pair<std::string, double>> iges_length_unit(int flag) {
   switch (flag) {
-    case 1:
-      return std::pair<std::string, double>{"in", 25.4};
-    case 2:
-      return std::pair<std::string, double>{"mm", 1.0};
-    case 4:
-      return std::pair<std::string, double>{"ft", 304.8};
-    case 5:
-      return std::pair<std::string, double>{"mi", 1609344.0};
-    case 6:
-      return std::pair<std::string, double>{"m", 1000.0};
-    case 7:
-      return std::pair<std::string, double>{"km", 1e6};
-    case 8:
-      return std::pair<std::string, double>{"mil", 0.0254};
-    case 9:
-      return std::pair<std::string, double>{"um", 1e-3};
-    case 10:
-      return std::pair<std::string, double>{"cm", 10.0};
-    case 11:
-      return std::pair<std::string, double>{"uin", 2.54e-5};
-    default:
-      return std::nullopt;  // 3: named in the file; mm then
+    case 1: return std::pair<std::string, double>{"in", 25.4};
+    case 2: return std::pair<std::string, double>{"mm", 1.0};
+    case 4: return std::pair<std::string, double>{"ft", 304.8};
+    case 5: return std::pair<std::string, double>{"mi", 1609344.0};
+    case 6: return std::pair<std::string, double>{"m", 1000.0};
+    case 7: return std::pair<std::string, double>{"km", 1e6};
+    case 8: return std::pair<std::string, double>{"mil", 0.0254};
+    case 9: return std::pair<std::string, double>{"um", 1e-3};
+    case 10: return std::pair<std::string, double>{"cm", 10.0};
+    case 11: return std::pair<std::string, double>{"uin", 2.54e-5};
+    default: return std::nullopt;  // 3: named in the file; mm then
   }
 }
 
@@ -426,8 +415,7 @@ class EdgeProjector {
     TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
     for (int i = 1; i <= edge_faces.Extent(); ++i) {
       std::set<int> ids;
-      for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next())
-        ids.insert(faces.FindIndex(it.Value()));
+      for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next()) ids.insert(faces.FindIndex(it.Value()));
       for (auto a = ids.begin(); a != ids.end(); ++a)
         for (auto b = std::next(a); b != ids.end(); ++b)
           by_pair_[{*a, *b}].push_back({TopoDS::Edge(edge_faces.FindKey(i)), ids});
