@@ -19,6 +19,7 @@
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/quadratic.h"
+#include "crackmesh/volume/zone.h"
 #include "report.h"
 
 namespace crackmesh::app {
@@ -516,59 +517,7 @@ SifResult run_sif(const Scenario& scenario, const RunOptions& options, const Sif
 }
 
 geometry::CrackedSurface cracks_of_mesh(const geometry::TetMesh& mesh, const std::string& name) {
-  geometry::CrackedSurface c;
-  c.surface.points = mesh.points;
-  c.surface.triangles = mesh.boundary;
-  c.surface.patch = mesh.boundary_patch;
-  c.surface.patch_names = mesh.patch_names;
-  const std::size_t np = mesh.points.size(), nt = mesh.boundary.size();
-  c.twin.assign(np, NO_INDEX);
-  c.point_side.assign(np, 0);
-  c.side.assign(nt, 0);
-  c.crack.assign(nt, NO_INDEX);
-  const std::string suffix = "_front";
-  for (const geometry::PolyLine& line : mesh.lines) {
-    if (line.name.size() <= suffix.size() || line.name.compare(line.name.size() - suffix.size(), suffix.size(), suffix))
-      continue;
-    const std::string crack = line.name.substr(0, line.name.size() - suffix.size());
-    Index upper = NO_INDEX, lower = NO_INDEX;
-    for (const auto& [id, patch] : mesh.patch_names) {
-      if (patch == crack + "_upper") upper = id;
-      if (patch == crack + "_lower") lower = id;
-    }
-    if (upper == NO_INDEX || lower == NO_INDEX) continue;
-    // Upper points off the front and the lower points at the same place.
-    std::map<std::tuple<double, double, double>, Index> lower_at;
-    std::set<Index> upper_points;
-    const std::set<Index> front(line.points.begin(), line.points.end());
-    for (std::size_t b = 0; b < nt; ++b)
-      for (Index v : mesh.boundary[b]) {
-        if (front.count(v)) continue;
-        const Vec3& p = mesh.points[v];
-        if (mesh.boundary_patch[b] == lower) lower_at[{p.x, p.y, p.z}] = v;
-        if (mesh.boundary_patch[b] == upper) upper_points.insert(v);
-      }
-    std::size_t pairs = 0;
-    for (Index v : upper_points) {
-      const Vec3& p = mesh.points[v];
-      const auto it = lower_at.find({p.x, p.y, p.z});
-      if (it == lower_at.end() || it->second == v) continue;
-      c.twin[v] = it->second;
-      c.twin[it->second] = v;
-      c.point_side[v] = 1;
-      c.point_side[it->second] = -1;
-      ++pairs;
-    }
-    if (pairs == 0) continue;  // glued: its faces share their points
-    const Index k = static_cast<Index>(c.crack_names.size());
-    for (std::size_t b = 0; b < nt; ++b)
-      if (mesh.boundary_patch[b] == upper || mesh.boundary_patch[b] == lower) {
-        c.side[b] = mesh.boundary_patch[b] == upper ? 1 : -1;
-        c.crack[b] = k;
-      }
-    c.crack_names.push_back(crack);
-    c.fronts.push_back({line.points, line.closed});
-  }
+  geometry::CrackedSurface c = volume::crack_state(mesh);
   if (c.crack_names.empty())
     throw Error(ErrorCode::InvalidArgument,
                 name +

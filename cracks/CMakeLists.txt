@@ -5,5 +5,6 @@ crackmesh_library(cracks
   src/breaking.cpp
   src/surface_crack.cpp
   src/surface_chart.cpp
+  src/extend.cpp
 )
 target_link_libraries(cracks PUBLIC geometry surface PRIVATE CGAL::CGAL)

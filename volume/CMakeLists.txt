@@ -13,5 +13,6 @@ crackmesh_library(volume
   src/edge_removal.cpp
   src/cavity_refill.cpp
   src/point_removal.cpp
+  src/zone.cpp
 )
 target_link_libraries(volume PUBLIC geometry)

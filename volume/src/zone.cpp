@@ -1,0 +1,542 @@
+// Remeshing a zone of a tet mesh (zone.h): the zone chosen and cleaned, its cavity's
+// boundary gathered, refilled by the advancing front, improved alone, and merged back.
+#include "crackmesh/volume/zone.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "aabb_tree.h"
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/intersect.h"
+#include "crackmesh/volume/validate.h"
+
+namespace crackmesh::volume {
+namespace {
+
+using detail::Aabb;
+using geometry::CrackedSurface;
+using geometry::Error;
+using geometry::ErrorCode;
+using geometry::Index;
+using geometry::NO_INDEX;
+using geometry::Tet;
+using geometry::TetMesh;
+using geometry::Triangle;
+using geometry::Vec3;
+using Key = std::array<Index, 3>;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Key sorted_key(const Triangle& t) {
+  Key k = t;
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+Triangle tet_face(const Tet& t, int i) {
+  const auto& f = geometry::TET_FACES[i];
+  return {t[f[0]], t[f[1]], t[f[2]]};
+}
+
+// The faces of the tets, matched: per tet face 4 t + i, the tet face on its other side
+// (NO_INDEX on the boundary); and the boundary faces by their sorted ids.
+struct FaceAdjacency {
+  std::vector<Index> across;
+  std::vector<std::pair<Key, Index>> outer;  // sorted
+
+  Index owner(const Triangle& t) const {
+    const Key k = sorted_key(t);
+    const auto it = std::lower_bound(outer.begin(), outer.end(), std::pair<Key, Index>{k, -1});
+    return it != outer.end() && it->first == k ? it->second / 4 : NO_INDEX;
+  }
+};
+
+FaceAdjacency face_adjacency(const TetMesh& mesh) {
+  std::vector<std::pair<Key, Index>> faces;
+  faces.reserve(4 * mesh.tets.size());
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    for (int i = 0; i < 4; ++i)
+      faces.push_back({sorted_key(tet_face(mesh.tets[t], i)), static_cast<Index>(4 * t + i)});
+  std::sort(faces.begin(), faces.end());
+  FaceAdjacency adj;
+  adj.across.assign(faces.size(), NO_INDEX);
+  for (std::size_t i = 0; i < faces.size();) {
+    std::size_t j = i + 1;
+    while (j < faces.size() && faces[j].first == faces[i].first) ++j;
+    if (j - i == 2) {
+      adj.across[faces[i].second] = faces[i + 1].second;
+      adj.across[faces[i + 1].second] = faces[i].second;
+    } else if (j - i == 1) {
+      adj.outer.push_back(faces[i]);
+    }
+    i = j;
+  }
+  return adj;
+}
+
+Aabb box_of(const std::array<Vec3, 3>& t, double margin) {
+  Aabb b = Aabb::of(t[0]);
+  b.extend(t[1]);
+  b.extend(t[2]);
+  const Vec3 m{margin, margin, margin};
+  return {b.lo - m, b.hi + m};
+}
+
+bool degenerate(const std::array<Vec3, 3>& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+
+// Whether the closed tet `p` and the near triangle (or segment) `t` meet.
+bool tet_meets(const std::array<Vec3, 4>& p, const std::array<Vec3, 3>& t) {
+  for (const Vec3& q : t)
+    if (geometry::locate_in_tet(q, p[0], p[1], p[2], p[3]) != geometry::TetLocation::Outside) return true;
+  for (const auto& f : geometry::TET_FACES) {
+    const Vec3 &a = p[f[0]], &b = p[f[1]], &c = p[f[2]];
+    if (degenerate(t)) {
+      const Vec3& q = t[0] == t[1] ? t[2] : t[1];
+      if (geometry::segment_triangle_intersect(t[0], q, a, b, c)) return true;
+    } else if (geometry::triangle_triangle_intersect(a, b, c, t[0], t[1], t[2])) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Step 1: the tets within `radius` of the near triangles, or meeting one.
+void select_near(const TetMesh& mesh, const std::vector<std::array<Vec3, 3>>& near, double radius,
+                 std::vector<char>& zone) {
+  std::vector<Aabb> boxes;
+  boxes.reserve(near.size());
+  for (const auto& t : near) boxes.push_back(box_of(t, radius));
+  detail::AabbTree tree;
+  tree.assign(boxes);
+  const double r2 = radius * radius;
+  for (std::size_t k = 0; k < mesh.tets.size(); ++k) {
+    const Tet& t = mesh.tets[k];
+    const std::array<Vec3, 4> p = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]};
+    Aabb box = Aabb::of(p[0]);
+    for (int i = 1; i < 4; ++i) box.extend(p[i]);
+    tree.query(box, [&](std::int32_t id) {
+      const auto& n = near[id];
+      for (const Vec3& q : p)
+        if (geometry::squared_distance_to_triangle(q, n[0], n[1], n[2]) < r2) return !(zone[k] = 1);
+      if (tet_meets(p, n)) return !(zone[k] = 1);
+      return true;
+    });
+  }
+}
+
+// The crack faces' pairs: per upper crack triangle, its lower twin (by the twins of its
+// points, the front's own), as boundary triangle indices.
+std::vector<std::pair<Index, Index>> crack_face_pairs(const CrackedSurface& cracks) {
+  std::map<Key, Index> lower;
+  const auto& tris = cracks.surface.triangles;
+  for (std::size_t b = 0; b < tris.size(); ++b)
+    if (cracks.side[b] < 0) lower[sorted_key(tris[b])] = static_cast<Index>(b);
+  std::vector<std::pair<Index, Index>> pairs;
+  for (std::size_t b = 0; b < tris.size(); ++b) {
+    if (cracks.side[b] <= 0) continue;
+    Triangle t = tris[b];
+    for (Index& v : t)
+      if (cracks.twin[v] != NO_INDEX) v = cracks.twin[v];
+    const auto it = lower.find(sorted_key(t));
+    if (it != lower.end()) pairs.push_back({static_cast<Index>(b), it->second});
+  }
+  return pairs;
+}
+
+// The zone's boundary faces (as 4 t + i): faces of zone tets whose other side is not in it.
+std::vector<Index> zone_faces(const std::vector<char>& zone, const FaceAdjacency& adj) {
+  std::vector<Index> faces;
+  for (std::size_t f = 0; f < adj.across.size(); ++f) {
+    if (!zone[f / 4]) continue;
+    const Index o = adj.across[f];
+    if (o == NO_INDEX || !zone[o / 4]) faces.push_back(static_cast<Index>(f));
+  }
+  return faces;
+}
+
+// The points where the zone's boundary is not a 2-manifold: edges with other than two of
+// its faces, and points whose faces form more than one fan.
+std::vector<Index> non_manifold_points(const TetMesh& mesh, const std::vector<Index>& faces) {
+  std::map<std::pair<Index, Index>, int> edge_count;
+  std::map<Index, std::vector<std::pair<Index, Index>>> fan;  // point -> the edges opposite it
+  for (Index f : faces) {
+    const Triangle t = tet_face(mesh.tets[f / 4], f % 4);
+    for (int i = 0; i < 3; ++i) {
+      const Index a = t[i], b = t[(i + 1) % 3];
+      ++edge_count[{std::min(a, b), std::max(a, b)}];
+      fan[t[(i + 2) % 3]].push_back({a, b});
+    }
+  }
+  std::set<Index> bad;
+  for (const auto& [e, n] : edge_count)
+    if (n != 2) bad.insert(e.first), bad.insert(e.second);
+  for (const auto& [v, edges] : fan) {
+    if (bad.count(v)) continue;
+    // The fan is one cycle when walking from an edge's end to the edge that starts there
+    // comes back after visiting them all.
+    std::map<Index, Index> next;
+    for (const auto& [a, b] : edges) next[a] = b;
+    std::size_t steps = 0;
+    Index at = edges.front().first;
+    do {
+      const auto it = next.find(at);
+      if (it == next.end()) break;
+      at = it->second;
+      ++steps;
+    } while (at != edges.front().first && steps <= edges.size());
+    if (steps != edges.size() || next.size() != edges.size()) bad.insert(v);
+  }
+  return {bad.begin(), bad.end()};
+}
+
+// Step 2: grows the zone until it splits no crack face from its twin and its boundary is
+// a 2-manifold (tets at a bad point join it).
+void grow_to_clean_cavity(const TetMesh& mesh, const CrackedSurface& cracks, const FaceAdjacency& adj,
+                          std::vector<char>& zone) {
+  const auto pairs = crack_face_pairs(cracks);
+  std::vector<std::vector<Index>> tets_at(mesh.points.size());
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    for (Index v : mesh.tets[t]) tets_at[v].push_back(static_cast<Index>(t));
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& [up, low] : pairs) {
+      const Index a = adj.owner(cracks.surface.triangles[up]), b = adj.owner(cracks.surface.triangles[low]);
+      if (a == NO_INDEX || b == NO_INDEX || zone[a] == zone[b]) continue;
+      zone[a] = zone[b] = 1;
+      changed = true;
+    }
+    for (Index v : non_manifold_points(mesh, zone_faces(zone, adj)))
+      for (Index t : tets_at[v])
+        if (!zone[t]) zone[t] = 1, changed = true;
+  }
+}
+
+}  // namespace
+
+geometry::CrackedSurface crack_state(const TetMesh& mesh) {
+  CrackedSurface c;
+  c.surface.points = mesh.points;
+  c.surface.triangles = mesh.boundary;
+  c.surface.patch = mesh.boundary_patch;
+  c.surface.patch_names = mesh.patch_names;
+  const std::size_t np = mesh.points.size(), nt = mesh.boundary.size();
+  c.twin.assign(np, NO_INDEX);
+  c.point_side.assign(np, 0);
+  c.side.assign(nt, 0);
+  c.crack.assign(nt, NO_INDEX);
+  const std::string suffix = "_front";
+  for (const geometry::PolyLine& line : mesh.lines) {
+    if (line.name.size() <= suffix.size() || line.name.compare(line.name.size() - suffix.size(), suffix.size(), suffix))
+      continue;
+    const std::string crack = line.name.substr(0, line.name.size() - suffix.size());
+    Index upper = NO_INDEX, lower = NO_INDEX;
+    for (const auto& [id, patch] : mesh.patch_names) {
+      if (patch == crack + "_upper") upper = id;
+      if (patch == crack + "_lower") lower = id;
+    }
+    if (upper == NO_INDEX || lower == NO_INDEX) continue;
+    // Upper points off the front and the lower points at the same place.
+    std::map<std::tuple<double, double, double>, Index> lower_at;
+    std::set<Index> upper_points;
+    const std::set<Index> front(line.points.begin(), line.points.end());
+    for (std::size_t b = 0; b < nt; ++b)
+      for (Index v : mesh.boundary[b]) {
+        if (front.count(v)) continue;
+        const Vec3& p = mesh.points[v];
+        if (mesh.boundary_patch[b] == lower) lower_at[{p.x, p.y, p.z}] = v;
+        if (mesh.boundary_patch[b] == upper) upper_points.insert(v);
+      }
+    std::size_t pairs = 0;
+    for (Index v : upper_points) {
+      const Vec3& p = mesh.points[v];
+      const auto it = lower_at.find({p.x, p.y, p.z});
+      if (it == lower_at.end() || it->second == v) continue;
+      c.twin[v] = it->second;
+      c.twin[it->second] = v;
+      c.point_side[v] = 1;
+      c.point_side[it->second] = -1;
+      ++pairs;
+    }
+    if (pairs == 0) continue;  // glued: its faces share their points
+    const Index k = static_cast<Index>(c.crack_names.size());
+    for (std::size_t b = 0; b < nt; ++b)
+      if (mesh.boundary_patch[b] == upper || mesh.boundary_patch[b] == lower) {
+        c.side[b] = mesh.boundary_patch[b] == upper ? 1 : -1;
+        c.crack[b] = k;
+      }
+    c.crack_names.push_back(crack);
+    c.fronts.push_back({line.points, line.closed});
+  }
+  return c;
+}
+
+std::vector<char> zone_tets(const TetMesh& mesh, const CrackedSurface& cracks,
+                            const std::vector<std::array<Vec3, 3>>& near, double radius) {
+  std::vector<char> zone(mesh.tets.size(), 0);
+  select_near(mesh, near, radius, zone);
+  grow_to_clean_cavity(mesh, cracks, face_adjacency(mesh), zone);
+  return zone;
+}
+
+namespace {
+
+// The cavity: its boundary as a cracked surface on local ids, and what it came from.
+struct Cavity {
+  CrackedSurface surface;
+  std::vector<Index> global;       // local point -> id in the new boundary's numbering
+  std::vector<Index> wall_region;  // per local triangle: the region of the deleted tet behind it, or NO_INDEX
+};
+
+// Step 3: the cavity's boundary: the deleted tets' faces against kept tets, and the new
+// boundary's triangles that no kept tet has as a face.
+Cavity gather_cavity(const TetMesh& mesh, const std::vector<char>& zone, const CrackedSurface& boundary,
+                     const FaceAdjacency& adj) {
+  std::vector<std::pair<Key, Index>> kept_faces;  // kept tets' faces, by sorted ids -> 4 t + i
+  for (std::size_t f = 0; f < adj.across.size(); ++f)
+    if (!zone[f / 4]) kept_faces.push_back({sorted_key(tet_face(mesh.tets[f / 4], f % 4)), static_cast<Index>(f)});
+  std::sort(kept_faces.begin(), kept_faces.end());
+  auto kept_face = [&](const Triangle& t) {
+    const Key k = sorted_key(t);
+    const auto it = std::lower_bound(kept_faces.begin(), kept_faces.end(), std::pair<Key, Index>{k, -1});
+    return it != kept_faces.end() && it->first == k;
+  };
+
+  // The kept tets' outer faces must all be in the new boundary.
+  std::set<Key> new_boundary;
+  for (const Triangle& t : boundary.surface.triangles) new_boundary.insert(sorted_key(t));
+  for (const auto& [key, f] : adj.outer)
+    if (!zone[f / 4] && !new_boundary.count(key))
+      throw Error(ErrorCode::InvalidArgument, "zone remesh: the new boundary drops the face (" +
+                                                  std::to_string(key[0]) + ", " + std::to_string(key[1]) + ", " +
+                                                  std::to_string(key[2]) + ") of a kept tet");
+
+  std::vector<Triangle> tris;
+  std::vector<Index> patch, region;
+  std::vector<std::int8_t> side;
+  std::vector<Index> crack;
+  const Index wall_patch = 0;
+  for (std::size_t f = 0; f < adj.across.size(); ++f) {
+    if (!zone[f / 4]) continue;
+    const Index o = adj.across[f];
+    if (o == NO_INDEX || zone[o / 4]) continue;
+    tris.push_back(tet_face(mesh.tets[f / 4], f % 4));
+    patch.push_back(wall_patch);
+    region.push_back(mesh.region.empty() ? 0 : mesh.region[f / 4]);
+    side.push_back(0);
+    crack.push_back(NO_INDEX);
+  }
+  for (std::size_t b = 0; b < boundary.surface.triangles.size(); ++b) {
+    const Triangle& t = boundary.surface.triangles[b];
+    if (kept_face(t)) continue;
+    tris.push_back(t);
+    patch.push_back(boundary.surface.patch[b]);
+    const Index owner = adj.owner(t);  // a face of a deleted tet, or a new one
+    region.push_back(owner != NO_INDEX && !mesh.region.empty() ? mesh.region[owner] : NO_INDEX);
+    side.push_back(boundary.side[b]);
+    crack.push_back(boundary.crack[b]);
+  }
+
+  Cavity cav;
+  std::vector<Index> local(boundary.surface.points.size(), NO_INDEX);
+  for (const Triangle& t : tris)
+    for (Index v : t) local[v] = 0;
+  for (std::size_t v = 0; v < local.size(); ++v)
+    if (local[v] == 0) {
+      local[v] = static_cast<Index>(cav.global.size());
+      cav.global.push_back(static_cast<Index>(v));
+    }
+  CrackedSurface& c = cav.surface;
+  for (Index g : cav.global) c.surface.points.push_back(boundary.surface.points[g]);
+  for (Triangle t : tris) {
+    for (Index& v : t) v = local[v];
+    c.surface.triangles.push_back(t);
+  }
+  c.surface.patch = patch;
+  c.side = side;
+  c.crack = crack;
+  c.crack_names = boundary.crack_names;
+  c.twin.assign(cav.global.size(), NO_INDEX);
+  c.point_side.assign(cav.global.size(), 0);
+  for (std::size_t v = 0; v < cav.global.size(); ++v) {
+    const Index g = cav.global[v], w = boundary.twin[g];
+    if (w == NO_INDEX || local[w] == NO_INDEX) continue;  // its other side is not in the cavity
+    c.twin[v] = local[w];
+    c.point_side[v] = boundary.point_side[g];
+  }
+  for (const geometry::CrackFront& f : boundary.fronts) {
+    geometry::CrackFront lf{{}, f.closed};
+    for (Index v : f.points)
+      if (local[v] != NO_INDEX) lf.points.push_back(local[v]);
+    c.fronts.push_back(lf);
+  }
+  cav.wall_region = region;
+  return cav;
+}
+
+// The region of each tet of the refill: that of the deleted tets behind the faces of its
+// connected part.
+std::vector<Index> refill_regions(const TetMesh& fill, const Cavity& cav) {
+  std::map<Key, Index> region_of_face;
+  for (std::size_t b = 0; b < cav.surface.surface.triangles.size(); ++b)
+    if (cav.wall_region[b] != NO_INDEX) region_of_face[sorted_key(cav.surface.surface.triangles[b])] = cav.wall_region[b];
+  const Index parts = fill.region.empty() ? 0 : *std::max_element(fill.region.begin(), fill.region.end()) + 1;
+  std::vector<Index> of_part(static_cast<std::size_t>(parts), NO_INDEX);
+  for (std::size_t t = 0; t < fill.tets.size(); ++t) {
+    Index& r = of_part[fill.region[t]];
+    if (r != NO_INDEX) continue;
+    for (int i = 0; i < 4 && r == NO_INDEX; ++i) {
+      const auto it = region_of_face.find(sorted_key(tet_face(fill.tets[t], i)));
+      if (it != region_of_face.end()) r = it->second;
+    }
+  }
+  std::vector<Index> region(fill.tets.size());
+  for (std::size_t t = 0; t < fill.tets.size(); ++t) region[t] = std::max<Index>(0, of_part[fill.region[t]]);
+  return region;
+}
+
+// The crack data of `boundary` on the merged mesh's points.
+CrackedSurface renumbered_cracks(const TetMesh& m, const CrackedSurface& boundary, const std::vector<Index>& renumbered) {
+  CrackedSurface c;
+  c.surface.points = m.points;
+  c.surface.triangles = m.boundary;
+  c.surface.patch = m.boundary_patch;
+  c.surface.patch_names = m.patch_names;
+  c.twin.assign(m.points.size(), NO_INDEX);
+  c.point_side.assign(m.points.size(), 0);
+  for (std::size_t g = 0; g < renumbered.size(); ++g) {
+    const Index v = renumbered[g];
+    if (v == NO_INDEX) continue;
+    c.point_side[v] = boundary.point_side[g];
+    if (boundary.twin[g] != NO_INDEX) c.twin[v] = renumbered[boundary.twin[g]];
+  }
+  c.side = boundary.side;
+  c.crack = boundary.crack;
+  c.crack_names = boundary.crack_names;
+  for (const geometry::CrackFront& f : boundary.fronts) {
+    geometry::CrackFront nf{{}, f.closed};
+    for (Index v : f.points) nf.points.push_back(renumbered[v]);
+    c.fronts.push_back(std::move(nf));
+  }
+  return c;
+}
+
+// Step 5: the kept tets and the refill in one mesh on the new boundary, points no tet uses
+// dropped.
+ZoneRemesh merge(const TetMesh& mesh, const std::vector<char>& zone, const CrackedSurface& boundary,
+                 const Cavity& cav, const TetMesh& fill) {
+  std::vector<Vec3> points = boundary.surface.points;
+  std::vector<Index> to_global(fill.points.size());
+  for (std::size_t v = 0; v < fill.points.size(); ++v) {
+    if (v < cav.global.size()) {
+      to_global[v] = cav.global[v];
+    } else {
+      to_global[v] = static_cast<Index>(points.size());
+      points.push_back(fill.points[v]);
+    }
+  }
+  std::vector<Tet> tets;
+  std::vector<Index> region;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    if (!zone[t]) {
+      tets.push_back(mesh.tets[t]);
+      region.push_back(mesh.region.empty() ? 0 : mesh.region[t]);
+    }
+  const std::vector<Index> fill_region = refill_regions(fill, cav);
+  for (std::size_t t = 0; t < fill.tets.size(); ++t) {
+    Tet k = fill.tets[t];
+    for (Index& v : k) v = to_global[v];
+    tets.push_back(k);
+    region.push_back(fill_region[t]);
+  }
+
+  ZoneRemesh out;
+  std::vector<Index> renumber(points.size(), NO_INDEX);
+  for (const Tet& t : tets)
+    for (Index v : t) renumber[v] = 0;
+  for (const Triangle& t : boundary.surface.triangles)
+    for (Index v : t) renumber[v] = 0;
+  TetMesh& m = out.mesh;
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    if (renumber[v] == NO_INDEX) continue;
+    renumber[v] = static_cast<Index>(m.points.size());
+    m.points.push_back(points[v]);
+    out.previous.push_back(v < mesh.points.size() ? static_cast<Index>(v) : NO_INDEX);
+  }
+  for (Tet& t : tets)
+    for (Index& v : t) v = renumber[v];
+  m.tets = std::move(tets);
+  m.region = std::move(region);
+  for (Triangle t : boundary.surface.triangles) {
+    for (Index& v : t) v = renumber[v];
+    m.boundary.push_back(t);
+  }
+  m.boundary_patch = boundary.surface.patch;
+  m.patch_names = boundary.surface.patch_names;
+  m.region_names = mesh.region_names;
+  for (std::size_t k = 0; k < boundary.fronts.size(); ++k) {
+    geometry::PolyLine line{boundary.crack_names[k] + "_front", {}, boundary.fronts[k].closed};
+    for (Index v : boundary.fronts[k].points) line.points.push_back(renumber[v]);
+    m.lines.push_back(std::move(line));
+  }
+  out.renumbered.assign(renumber.begin(), renumber.begin() + static_cast<std::ptrdiff_t>(boundary.surface.points.size()));
+  out.cracks = renumbered_cracks(m, boundary, out.renumbered);
+  return out;
+}
+
+}  // namespace
+
+ZoneRemesh remesh_zone(const TetMesh& mesh, const std::vector<char>& zone, const CrackedSurface& boundary,
+                       const ZoneParams& params) {
+  if (zone.size() != mesh.tets.size())
+    throw Error(ErrorCode::InvalidArgument, "zone remesh: the zone needs one flag per tet");
+  if (std::none_of(zone.begin(), zone.end(), [](char z) { return z != 0; }))
+    throw Error(ErrorCode::InvalidArgument, "zone remesh: the zone is empty");
+  if (boundary.surface.points.size() < mesh.points.size() ||
+      !std::equal(mesh.points.begin(), mesh.points.end(), boundary.surface.points.begin()))
+    throw Error(ErrorCode::InvalidArgument,
+                "zone remesh: the new boundary's points must start with the mesh's points, unchanged");
+
+  const FaceAdjacency adj = face_adjacency(mesh);
+  const Cavity cav = gather_cavity(mesh, zone, boundary, adj);
+
+  ZoneStats st;
+  st.zone_tets = std::count(zone.begin(), zone.end(), 1);
+  st.kept_tets = static_cast<std::int64_t>(mesh.tets.size()) - st.zone_tets;
+  st.cavity_triangles = cav.surface.surface.nb_triangles();
+
+  auto start = std::chrono::steady_clock::now();
+  TetMesh fill;
+  try {
+    fill = generate(cav.surface, params.mesher, &st.mesher);
+  } catch (const Error& e) {
+    throw Error(e.code(), std::string("zone remesh: the cavity of ") + std::to_string(st.zone_tets) +
+                              " tets could not be refilled: " + e.what());
+  }
+  st.seconds_refill = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  if (params.improve) {
+    ImproveParams ip = params.improver;
+    ip.point_side = cav.surface.point_side;
+    improve(fill, ip, &st.improver);
+  }
+  st.seconds_improve = seconds_since(start);
+  st.quality = geometry::quality_stats(fill);
+  st.new_tets = fill.nb_tets();
+
+  ZoneRemesh out = merge(mesh, zone, boundary, cav, fill);
+  start = std::chrono::steady_clock::now();
+  const ValidationReport report = validate(out.mesh, out.cracks);
+  st.seconds_validate = seconds_since(start);
+  if (!report.ok())
+    throw Error(ErrorCode::MeshingFailed, "zone remesh: the remeshed mesh fails validation:\n" + report.describe());
+  out.stats = st;
+  return out;
+}
+
+}  // namespace crackmesh::volume
