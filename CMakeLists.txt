@@ -46,7 +46,7 @@ add_subdirectory(samples)
 # another project can find_package(crackmesh) and link crackmesh::volume alone.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS geometry surface cracks volume EXPORT crackmeshTargets
+install(TARGETS geometry surface cracks fracture volume EXPORT crackmeshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(lib geometry surface cracks volume)

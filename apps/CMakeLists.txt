@@ -5,7 +5,7 @@ find_package(yaml-cpp REQUIRED)
 # The pipeline and scenario files, a library so that tests drive them directly.
 add_library(crackmesh_app STATIC scenario.cpp pipeline.cpp report.cpp json_out.cpp sif.cpp)
 target_include_directories(crackmesh_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(crackmesh_app PUBLIC geometry surface cracks volume nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+target_link_libraries(crackmesh_app PUBLIC geometry surface cracks fracture volume nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 add_executable(crackmesh

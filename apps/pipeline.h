@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "crackmesh/fracture/sif.h"
 #include "crackmesh/geometry/mesh.h"
 #include "crackmesh/geometry/quality.h"
 #include "crackmesh/surface/cad.h"
@@ -84,12 +85,9 @@ struct RunSummary {
   std::vector<SifCurve> sif;  // filled by crackmesh sif
 };
 
-// What a run made, for the stages that go on from it (crackmesh sif).
-struct RunResult {
-  geometry::TetMesh mesh;             // as written
-  geometry::CrackedSurface cracked;   // the boundary with its cracks (no cracks: empty)
-  std::map<int, std::string> face_names;  // CAD face names by id (primitives name theirs)
-};
+// What a run made, for the stages that go on from it (crackmesh sif): the mesh as written,
+// the boundary with its cracks (no cracks: empty) and the CAD face names by id.
+using RunResult = fracture::Model;
 
 // Runs `scenario` end to end. Every output is written only after the mesh validated, each
 // through a temporary file renamed at the end (parent folders are made). Throws

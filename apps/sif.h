@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "crackmesh/fracture/sif.h"
 #include "pipeline.h"
 
 namespace crackmesh::app {
@@ -17,23 +18,8 @@ struct SifOptions {
   std::string ccx = "ccx";         // the CalculiX solver
 };
 
-struct FrontPointSif {
-  geometry::Index point = geometry::NO_INDEX;
-  geometry::Vec3 at;
-  double s = 0.0;  // arc length along the front from its first point
-  double k1 = 0.0, k2 = 0.0, k3 = 0.0;
-  int edges = 0;  // crack-face node pairs the value is extrapolated from
-  // At the free-surface ends of an open front: K extrapolated along the front from the
-  // interior (see displacement_correlation); raw_k* keep the point's own values.
-  bool extrapolated = false;
-  double raw_k1 = 0.0, raw_k2 = 0.0, raw_k3 = 0.0;
-};
-
-struct FrontSif {
-  std::string crack;
-  bool closed = true;
-  std::vector<FrontPointSif> points;
-};
+using fracture::FrontPointSif;
+using fracture::FrontSif;
 
 struct SifResult {
   RunSummary run;
@@ -42,29 +28,9 @@ struct SifResult {
   std::filesystem::path deck, csv, json;
 };
 
-// The CalculiX deck of a quadratic cracked mesh: C3D10 elements, the material, the loads
-// of `analysis` as consistent nodal forces on the named faces' 6-node triangles (face
-// names or CAD face ids as in the scenario), its supports (or, when it has none, the six
-// rigid-body constraints on three far-apart boundary points), and the displacements of
-// the crack faces' nodes printed. Throws geometry::Error{InvalidArgument} for a mesh that
-// is not quadratic or a face that names nothing.
-std::string calculix_deck(const RunResult& run, const AnalysisSpec& analysis);
-
-// K_I, K_II, K_III at every front point by displacement correlation (extrapolation): for
-// each pair of crack-face nodes (corners and edge points, upper and lower copies) in a band
-// behind the point (r, the distance to the front, from 1.5 to 6 front edge lengths; within
-// one edge length of the point along the front), the apparent values K_I = E / (8 (1 - nu^2)) sqrt(2 pi / r) d_n,
-// K_II likewise from the sliding d_b and K_III = E / (8 (1 + nu)) sqrt(2 pi / r) d_t, where
-// d is the upper minus the lower node's displacement in the front's frame (n the crack
-// normal, b ahead of the front in the crack plane, t along it); then a least-squares line
-// in r extrapolated to r = 0. `u` holds the displacement of every mesh point (NaN where
-// unknown); a point without samples gets NaN. An open front ends on the free surface, where
-// the crack tip's sqrt(r) field gives way to the surface's vertex singularity within about
-// a front edge: the points closer to an end than 1.5 front edges take the value of the least-
-// squares line through the next four front edge lengths of points, along the front
-// (`extrapolated`, their own values in raw_k*).
-std::vector<FrontSif> displacement_correlation(const RunResult& run, const std::vector<geometry::Vec3>& u, double young,
-                                               double poisson);
+// The scenario's analysis as the fracture stage takes it (each entry labelled with where
+// it was given).
+fracture::Analysis fe_analysis(const AnalysisSpec& spec);
 
 // Runs the scenario (order 2, quarter points unless told otherwise), writes the deck to
 // work_dir/<scenario>.inp, runs CalculiX there, reads the crack faces' displacements and

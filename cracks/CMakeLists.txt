@@ -8,3 +8,11 @@ crackmesh_library(cracks
   src/extend.cpp
 )
 target_link_libraries(cracks PUBLIC geometry surface PRIVATE CGAL::CGAL)
+
+# crackmesh::fracture: stress-intensity factors (CalculiX, displacement correlation) and
+# crack growth laws, on geometry types only.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+crackmesh_library(fracture
+  src/fracture/sif.cpp
+)
+target_link_libraries(fracture PUBLIC geometry PRIVATE Eigen3::Eigen)

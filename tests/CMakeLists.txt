@@ -9,7 +9,7 @@ get_filename_component(CRACKMESH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" AB
 function(crackmesh_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(${name} PRIVATE GTest::gtest_main geometry surface cracks volume crackmesh_samples)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main geometry surface cracks fracture volume crackmesh_samples)
   target_compile_definitions(${name} PRIVATE
     CRACKMESH_SHARED_DIR="${CRACKMESH_SHARED_DIR}"
     CRACKMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
