@@ -3,7 +3,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 # The pipeline and scenario files, a library so that tests drive them directly.
-add_library(crackmesh_app STATIC scenario.cpp pipeline.cpp report.cpp json_out.cpp sif.cpp)
+add_library(crackmesh_app STATIC scenario.cpp pipeline.cpp report.cpp json_out.cpp sif.cpp grow.cpp grow_report.cpp)
 target_include_directories(crackmesh_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(crackmesh_app PUBLIC geometry surface cracks fracture volume nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 
@@ -18,6 +18,8 @@ add_executable(crackmesh
   cmd_cad.cpp
   cmd_run.cpp
   cmd_sif.cpp
+  cmd_grow.cpp
+  cmd_remesh.cpp
 )
 target_include_directories(crackmesh PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(crackmesh PRIVATE crackmesh_app CLI11::CLI11)

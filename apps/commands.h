@@ -36,5 +36,7 @@ void add_info(CLI::App& app, Command& run);
 void add_surface(CLI::App& app, Command& run);
 void add_run(CLI::App& app, Command& run);
 void add_sif(CLI::App& app, Command& run);
+void add_grow(CLI::App& app, Command& run);
+void add_remesh(CLI::App& app, Command& run);
 
 }  // namespace crackmesh::app

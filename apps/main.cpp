@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   crackmesh::app::Command run;
   crackmesh::app::add_run(app, run);
   crackmesh::app::add_sif(app, run);
+  crackmesh::app::add_grow(app, run);
+  crackmesh::app::add_remesh(app, run);
   crackmesh::app::add_quality(app, run);
   crackmesh::app::add_convert(app, run);
   crackmesh::app::add_validate(app, run);

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <type_traits>
+#include <variant>
 #include <set>
 #include <sstream>
 
@@ -585,6 +588,93 @@ void read_analysis(Checker& c, const YAML::Node& node, AnalysisSpec& a) {
   }
 }
 
+void read_growth(Checker& c, const YAML::Node& node, GrowthSpec& g) {
+  g.where = c.where(node, "growth");
+  if (!c.keys(node, "growth", {"steps", "da_max", "law", "load_ratio", "direction", "zone", "K_c"},
+              {"steps", "da_max", "law"}))
+    return;
+  if (const YAML::Node n = node["steps"]) {
+    const std::optional<double> v = c.number(n, "growth.steps", "a whole number >= 1");
+    if (v && !(*v >= 1 && *v == std::floor(*v) && *v <= 10000))
+      c.fail(n, "growth.steps", "expected a whole number from 1 to 10000, got \"" + n.Scalar() + "\"");
+    else if (v)
+      g.steps = static_cast<int>(*v);
+  }
+  if (const YAML::Node n = node["da_max"]) {
+    g.da_max = c.positive(n, "growth.da_max");
+    g.da_where = c.where(n, "growth.da_max");
+  }
+  if (const YAML::Node law = node["law"]) {
+    if (c.keys(law, "growth.law", {"paris"}, {"paris"}) && law["paris"]) {
+      const YAML::Node p = law["paris"];
+      if (c.keys(p, "growth.law.paris", {"C", "m"}, {"C", "m"})) {
+        if (p["C"]) g.paris_c = c.positive(p["C"], "growth.law.paris.C");
+        if (p["m"]) g.paris_m = c.positive(p["m"], "growth.law.paris.m");
+      }
+    }
+  }
+  if (const YAML::Node n = node["load_ratio"]) {
+    const std::optional<double> v = c.number(n, "growth.load_ratio", "a load ratio in [0, 1)");
+    if (v && !(*v >= 0 && *v < 1))
+      c.fail(n, "growth.load_ratio", "expected a load ratio in [0, 1), got \"" + n.Scalar() + "\"");
+    else if (v)
+      g.load_ratio = *v;
+  }
+  if (const YAML::Node n = node["direction"]) {
+    const std::string d = n.IsScalar() ? n.Scalar() : "";
+    if (d == "mts" || d == "plane")
+      g.plane = d == "plane";
+    else
+      c.fail(n, "growth.direction", "expected mts or plane, got " + Checker::describe(n));
+  }
+  if (const YAML::Node n = node["zone"]) {
+    const double z = c.positive(n, "growth.zone");
+    if (z > 0 && z < 1)
+      c.fail(n, "growth.zone", "expected at least 1 (front sizes around the fronts), got \"" + n.Scalar() + "\"");
+    else if (z > 0)
+      g.zone = z;
+  }
+  if (const YAML::Node n = node["K_c"]) g.k_c = c.positive(n, "growth.K_c");
+}
+
+std::string fmt_number(double v) {
+  char tmp[32];
+  std::snprintf(tmp, sizeof tmp, "%g", v);
+  return tmp;
+}
+
+// A crack's largest dimension as specified (0 for a surface from a file).
+double crack_extent(const cracks::CrackSpec& k) {
+  return std::visit(
+      [](const auto& shape) -> double {
+        using T = std::decay_t<decltype(shape)>;
+        if constexpr (std::is_same_v<T, cracks::PennyCrack>) return shape.radius;
+        else if constexpr (std::is_same_v<T, cracks::ThroughCrack>) return shape.length;
+        else if constexpr (std::is_same_v<T, cracks::SurfaceCrack>) return 0.0;
+        else return std::max(shape.a, shape.c);
+      },
+      k.shape);
+}
+
+// growth: needs analysis: and cracks:, and a da_max from a tenth of each crack's front size
+// to its size.
+void check_growth(Checker& c, const YAML::Node& node, const Scenario& s) {
+  const GrowthSpec& g = *s.growth;
+  if (!s.analysis) c.fail(node, "growth", "needs an analysis: section (K along the fronts drives the growth)");
+  if (s.cracks.empty()) c.fail(node, "growth", "needs a crack to grow (cracks: is empty)");
+  if (!(g.da_max > 0)) return;
+  for (const cracks::CrackSpec& k : s.cracks) {
+    if (g.da_max < 0.1 * k.front_size)
+      c.fail(node["da_max"], "growth.da_max",
+             "expected at least a tenth of crack " + k.name + "'s front_size " + fmt_number(k.front_size) + ", got " +
+                 fmt_number(g.da_max));
+    const double extent = crack_extent(k);
+    if (extent > 0 && g.da_max > extent)
+      c.fail(node["da_max"], "growth.da_max",
+             "expected at most crack " + k.name + "'s size " + fmt_number(extent) + ", got " + fmt_number(g.da_max));
+  }
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
@@ -609,7 +699,8 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   Scenario s;
   s.file = file;
   Checker c(label, file.parent_path(), overridden);
-  c.keys(root, "", {"model", "units", "mesh", "cracks", "analysis", "outputs", "report"}, {"model", "mesh", "outputs"});
+  c.keys(root, "", {"model", "units", "mesh", "cracks", "analysis", "growth", "outputs", "report"},
+         {"model", "mesh", "outputs"});
   if (root["model"]) read_model(c, root["model"], s.model);
   if (root["units"]) {
     s.units = c.text(root["units"], "units");
@@ -621,6 +712,12 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     AnalysisSpec spec;
     read_analysis(c, a, spec);
     s.analysis = spec;
+  }
+  if (const YAML::Node g = root["growth"]; g && !g.IsNull()) {
+    GrowthSpec spec;
+    read_growth(c, g, spec);
+    s.growth = spec;
+    check_growth(c, g, s);
   }
   if (const YAML::Node out = root["outputs"]) {
     if (!out.IsSequence() || out.size() == 0) {

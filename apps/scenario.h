@@ -68,6 +68,18 @@ struct AnalysisSpec {
   std::vector<SupportSpec> supports;
 };
 
+// growth: (crackmesh grow). Every point of a front advances da_max (dK / dK_max)^m a step.
+struct GrowthSpec {
+  int steps = 0;                // required, >= 1
+  double da_max = 0.0;          // required, > 0
+  double paris_c = 0.0, paris_m = 0.0;  // law: {paris: {C, m}}, required
+  double load_ratio = 0.0;      // R in [0, 1)
+  bool plane = false;           // direction: plane (else mts)
+  double zone = 3.0;            // front sizes around the old and new fronts
+  double k_c = 0.0;             // 0: no stop by K
+  Where where, da_where;
+};
+
 struct Scenario {
   std::filesystem::path file;
   ModelSpec model;
@@ -77,6 +89,7 @@ struct Scenario {
   std::vector<cracks::CrackSpec> cracks;
   std::vector<Where> crack_where;  // one per crack
   std::optional<AnalysisSpec> analysis;
+  std::optional<GrowthSpec> growth;
   std::vector<std::filesystem::path> outputs;  // resolved against the scenario's folder
   std::optional<std::filesystem::path> report;
 };

@@ -14,5 +14,6 @@ target_link_libraries(cracks PUBLIC geometry surface PRIVATE CGAL::CGAL)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 crackmesh_library(fracture
   src/fracture/sif.cpp
+  src/fracture/growth.cpp
 )
 target_link_libraries(fracture PUBLIC geometry PRIVATE Eigen3::Eigen)

@@ -39,7 +39,7 @@ crackmesh_test(app_tests apps/cli_test.cpp apps/interop_test.cpp)
 target_link_libraries(app_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(app_tests crackmesh make_surface)
 
-crackmesh_test(scenario_tests apps/scenario_test.cpp apps/sif_test.cpp)
+crackmesh_test(scenario_tests apps/scenario_test.cpp apps/sif_test.cpp apps/grow_test.cpp)
 target_link_libraries(scenario_tests PRIVATE crackmesh_app nlohmann_json::nlohmann_json)
 add_dependencies(scenario_tests crackmesh)
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 
@@ -20,9 +21,13 @@ using geometry::NO_INDEX;
 using geometry::Triangle;
 using geometry::Vec3;
 
-// The closest point to p on the closed polyline `loop`.
-Vec3 closest_on_loop(const std::vector<Vec3>& loop, const Vec3& p) {
-  Vec3 best = loop.front();
+// The closest point to p on the closed polyline `loop`, and the segment it lies on.
+struct Foot {
+  Vec3 at;
+  std::size_t segment = 0;
+};
+Foot closest_on_loop(const std::vector<Vec3>& loop, const Vec3& p) {
+  Foot best{loop.front(), 0};
   double best_d2 = HUGE_VAL;
   for (std::size_t i = 0; i < loop.size(); ++i) {
     const Vec3 &a = loop[i], &b = loop[(i + 1) % loop.size()];
@@ -31,9 +36,36 @@ Vec3 closest_on_loop(const std::vector<Vec3>& loop, const Vec3& p) {
     const double t = l2 > 0 ? std::clamp(geometry::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
     const Vec3 q = a + t * ab;
     const double d2 = geometry::squared_distance(p, q);
-    if (d2 < best_d2) best_d2 = d2, best = q;
+    if (d2 < best_d2) best_d2 = d2, best = {q, i};
   }
   return best;
+}
+
+// Per segment (a_i, a_i+1) of the old front: the direction ahead of it, away from the
+// crack (from the third point of the upper crack triangle on the segment, across it).
+std::vector<Vec3> ahead_of_segments(const CrackedSurface& s, Index k, const std::vector<Index>& front) {
+  std::map<std::pair<Index, Index>, Index> third;
+  for (std::size_t t = 0; t < s.surface.triangles.size(); ++t) {
+    if (s.crack[t] != k || s.side[t] <= 0) continue;
+    const Triangle& tri = s.surface.triangles[t];
+    for (int i = 0; i < 3; ++i) {
+      const Index a = tri[i], b = tri[(i + 1) % 3];
+      third[{std::min(a, b), std::max(a, b)}] = tri[(i + 2) % 3];
+    }
+  }
+  const auto& P = s.surface.points;
+  std::vector<Vec3> ahead;
+  for (std::size_t i = 0; i < front.size(); ++i) {
+    const Index a = front[i], b = front[(i + 1) % front.size()];
+    const auto it = third.find({std::min(a, b), std::max(a, b)});
+    if (it == third.end()) {
+      ahead.push_back({0, 0, 0});
+      continue;
+    }
+    const Vec3 e = geometry::normalized(P[b] - P[a]), inward = P[it->second] - P[a];
+    ahead.push_back(-(inward - geometry::dot(inward, e) * e));
+  }
+  return ahead;
 }
 
 // `front` turned to start nearest `start` and to run the way `along` points there.
@@ -112,14 +144,22 @@ void extend_one(CrackedSurface& out, Index k, const FrontExtension& e, CrackExte
   for (Index v : old_ids) old_front.push_back(out.surface.points[v]);
   const std::vector<Vec3> front = aligned(e.front, old_front[0], old_front[1] - old_front[0]);
 
-  // The new front's points, their feet on the old front, and the rows between.
+  // The new front's points, their feet on the old front (each ahead of it), and the rows between.
+  const std::vector<Vec3> ahead = ahead_of_segments(out, k, old_ids);
   std::vector<Vec3> feet;
   double widest = 0.0;
   for (const Vec3& q : front) {
-    feet.push_back(closest_on_loop(old_front, q));
-    const double d = geometry::distance(q, feet.back());
+    const Foot foot = closest_on_loop(old_front, q);
+    feet.push_back(foot.at);
+    const double d = geometry::distance(q, foot.at);
+    auto where = [&] {
+      return " (" + std::to_string(q.x) + ", " + std::to_string(q.y) + ", " + std::to_string(q.z) + ")";
+    };
     if (d < 1e-3 * e.front_size)
-      throw Error(ErrorCode::InvalidArgument, name + ": a point of the new front has not moved off the old front");
+      throw Error(ErrorCode::InvalidArgument, name + ": the new front's point" + where() + " has not moved off the old front");
+    if (!(geometry::dot(q - foot.at, ahead[foot.segment]) > 0))
+      throw Error(ErrorCode::InvalidArgument,
+                  name + ": the new front's point" + where() + " is not ahead of the old front (it lies over the crack)");
     widest = std::max(widest, d);
   }
   const int layers = std::max(1, static_cast<int>(std::lround(widest / e.front_size)));

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <memory>
 #include <map>
 #include <set>
 #include <tuple>
@@ -119,13 +121,50 @@ void select_near(const TetMesh& mesh, const std::vector<std::array<Vec3, 3>>& ne
     const std::array<Vec3, 4> p = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]};
     Aabb box = Aabb::of(p[0]);
     for (int i = 1; i < 4; ++i) box.extend(p[i]);
-    tree.query(box, [&](std::int32_t id) {
+    tree.query(box, [&](std::int32_t id) {  // (returns whether to go on)
       const auto& n = near[id];
-      for (const Vec3& q : p)
-        if (geometry::squared_distance_to_triangle(q, n[0], n[1], n[2]) < r2) return !(zone[k] = 1);
-      if (tet_meets(p, n)) return !(zone[k] = 1);
-      return true;
+      bool hit = false;
+      for (const Vec3& q : p) hit = hit || geometry::squared_distance_to_triangle(q, n[0], n[1], n[2]) < r2;
+      hit = hit || tet_meets(p, n);
+      if (hit) zone[k] = 1;
+      return !hit;
     });
+  }
+}
+
+// Step 1b: the kept tets next to the zone that are too coarse for a mesh graded from
+// `near`, layer by layer.
+void take_coarse_neighbours(const TetMesh& mesh, const FaceAdjacency& adj, const std::vector<std::array<Vec3, 3>>& near,
+                            const ZoneGrading& g, std::vector<char>& zone) {
+  if (near.empty() || !(g.size > 0)) return;
+  const double reach = g.reach > 0 ? g.reach : 20.0 * g.size;
+  auto distance_to_near = [&](const Vec3& p) {
+    double d2 = HUGE_VAL;
+    for (const auto& n : near) d2 = std::min(d2, geometry::squared_distance_to_triangle(p, n[0], n[1], n[2]));
+    return std::sqrt(d2);
+  };
+  std::vector<char> judged(mesh.tets.size(), 0);  // kept tets found fine enough stay so
+  for (bool grew = true; grew;) {
+    grew = false;
+    std::vector<Index> layer;
+    for (std::size_t f = 0; f < adj.across.size(); ++f) {
+      const Index o = adj.across[f];
+      if (!zone[f / 4] || o == NO_INDEX || zone[o / 4] || judged[o / 4]) continue;
+      judged[o / 4] = 1;
+      layer.push_back(o / 4);
+    }
+    for (Index t : layer) {
+      const Tet& k = mesh.tets[t];
+      Vec3 c{0, 0, 0};
+      double edge = 0.0;
+      for (Index v : k) c += 0.25 * mesh.points[v];
+      for (const auto& e : geometry::TET_EDGES) edge += geometry::distance(mesh.points[k[e[0]]], mesh.points[k[e[1]]]) / 6.0;
+      const double d = distance_to_near(c);
+      if (d < reach && edge > g.factor * (g.size + g.grading * d)) {
+        zone[t] = 1;
+        grew = true;
+      }
+    }
   }
 }
 
@@ -276,10 +315,12 @@ geometry::CrackedSurface crack_state(const TetMesh& mesh) {
 }
 
 std::vector<char> zone_tets(const TetMesh& mesh, const CrackedSurface& cracks,
-                            const std::vector<std::array<Vec3, 3>>& near, double radius) {
+                            const std::vector<std::array<Vec3, 3>>& near, double radius, const ZoneGrading* grading) {
   std::vector<char> zone(mesh.tets.size(), 0);
   select_near(mesh, near, radius, zone);
-  grow_to_clean_cavity(mesh, cracks, face_adjacency(mesh), zone);
+  const FaceAdjacency adj = face_adjacency(mesh);
+  if (grading) take_coarse_neighbours(mesh, adj, near, *grading, zone);
+  grow_to_clean_cavity(mesh, cracks, adj, zone);
   return zone;
 }
 
@@ -488,6 +529,46 @@ ZoneRemesh merge(const TetMesh& mesh, const std::vector<char>& zone, const Crack
   return out;
 }
 
+// The size the fronts ask for at a point: min over fronts of (mean edge + grading x distance).
+struct FrontSizes {
+  struct Front {
+    std::vector<Vec3> points;
+    bool closed = true;
+    double size = 0.0;
+  };
+  std::vector<Front> fronts;
+  double grading = 0.3;
+
+  FrontSizes(const CrackedSurface& b, double g) : grading(g) {
+    for (const geometry::CrackFront& f : b.fronts) {
+      if (f.points.size() < 2) continue;
+      Front fr;
+      fr.closed = f.closed;
+      for (Index v : f.points) fr.points.push_back(b.surface.points[v]);
+      const std::size_t n = fr.points.size(), segs = f.closed ? n : n - 1;
+      for (std::size_t i = 0; i < segs; ++i) fr.size += geometry::distance(fr.points[i], fr.points[(i + 1) % n]);
+      fr.size /= static_cast<double>(segs);
+      fronts.push_back(std::move(fr));
+    }
+  }
+  double operator()(const Vec3& p) const {
+    double h = HUGE_VAL;
+    for (const Front& f : fronts) {
+      const std::size_t n = f.points.size(), segs = f.closed ? n : n - 1;
+      double d2 = HUGE_VAL;
+      for (std::size_t i = 0; i < segs; ++i) {
+        const Vec3 &a = f.points[i], &b = f.points[(i + 1) % n];
+        const Vec3 ab = b - a;
+        const double l2 = geometry::dot(ab, ab);
+        const double t = l2 > 0 ? std::clamp(geometry::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+        d2 = std::min(d2, geometry::squared_distance(p, a + t * ab));
+      }
+      h = std::min(h, f.size + grading * std::sqrt(d2));
+    }
+    return h;
+  }
+};
+
 }  // namespace
 
 ZoneRemesh remesh_zone(const TetMesh& mesh, const std::vector<char>& zone, const CrackedSurface& boundary,
@@ -512,7 +593,13 @@ ZoneRemesh remesh_zone(const TetMesh& mesh, const std::vector<char>& zone, const
   auto start = std::chrono::steady_clock::now();
   TetMesh fill;
   try {
-    fill = generate(cav.surface, params.mesher, &st.mesher);
+    MesherParams mp = params.mesher;
+    if (params.front_grading > 0 && !boundary.fronts.empty()) {
+      auto sizes = std::make_shared<FrontSizes>(boundary, params.front_grading);
+      const auto given = mp.size_function;
+      mp.size_function = [sizes, given](const Vec3& p) { return std::min((*sizes)(p), given ? given(p) : HUGE_VAL); };
+    }
+    fill = generate(cav.surface, mp, &st.mesher);
   } catch (const Error& e) {
     throw Error(e.code(), std::string("zone remesh: the cavity of ") + std::to_string(st.zone_tets) +
                               " tets could not be refilled: " + e.what());

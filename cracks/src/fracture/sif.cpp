@@ -337,6 +337,9 @@ std::vector<FrontSif> displacement_correlation(const Model& run, const std::vect
         k2 = sk.y / cnt;
         k3 = sk.z / cnt;
       }
+      fp.normal = nn;
+      fp.ahead = ahead;
+      fp.tangent = t;
       fp.edges = static_cast<int>(samples.size());
       fp.k1 = fp.raw_k1 = k1;
       fp.k2 = fp.raw_k2 = k2;

@@ -43,6 +43,9 @@ struct FrontPointSif {
   geometry::Index point = geometry::NO_INDEX;
   geometry::Vec3 at;
   double s = 0.0;  // arc length along the front from its first point
+  // The point's frame: the crack's normal (toward its upper side), the direction ahead of
+  // the front in the crack's plane, and the tangent along the front (ahead = normal x tangent).
+  geometry::Vec3 normal, ahead, tangent;
   double k1 = 0.0, k2 = 0.0, k3 = 0.0;
   int edges = 0;  // crack-face node pairs the value is extrapolated from
   // At the free-surface ends of an open front: K extrapolated along the front from the

@@ -34,9 +34,21 @@ geometry::CrackedSurface crack_state(const geometry::TetMesh& mesh);
 //     together, so the zone never splits a crack face from its twin;
 //   * the zone's boundary is a closed 2-manifold: no kept tet touches the zone at an
 //     edge or a point only (such tets join the zone).
+// With `grading`, the zone also takes, layer by layer, the kept tets next to it that are
+// too coarse for a mesh graded from `near`: mean edge above factor x (size + grading x
+// distance to `near`), within `reach` of it. A front that grows into a region graded from
+// where the front was would otherwise meet walls several times coarser than its own
+// grading allows, and the refill's tets between would be poor.
 // Returns one flag per tet.
+struct ZoneGrading {
+  double size = 0.0;     // the size at `near` (the front size)
+  double grading = 0.3;  // growth of the size per unit distance
+  double factor = 1.5;   // how much coarser than that a kept tet may be
+  double reach = 0.0;    // how far from `near` the zone may grow so (0: 20 x size)
+};
 std::vector<char> zone_tets(const geometry::TetMesh& mesh, const geometry::CrackedSurface& cracks,
-                            const std::vector<std::array<geometry::Vec3, 3>>& near, double radius);
+                            const std::vector<std::array<geometry::Vec3, 3>>& near, double radius,
+                            const ZoneGrading* grading = nullptr);
 
 struct ZoneStats {
   std::int64_t zone_tets = 0;      // deleted
@@ -64,6 +76,10 @@ struct ZoneRemesh {
 
 struct ZoneParams {
   MesherParams mesher;    // for the refill (its size field comes from the cavity's faces)
+  // The refill's size is at most each front's mean edge length plus `front_grading` times
+  // the distance to that front (of the new boundary), as the crack insertion grades it;
+  // the octree alone would quantise it to a power of two of the cavity's box. 0: off.
+  double front_grading = 0.3;
   bool improve = true;    // improve the refill alone (the cavity's boundary stays fixed)
   ImproveParams improver;  // its point_side is set from the boundary
 };

@@ -1,0 +1,246 @@
+// crackmesh grow: a penny crack grown in its plane against the closed form, step by step,
+// and the growth section's bad input.
+#include "grow.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/io.h"
+#include "crackmesh/volume/validate.h"
+#include "crackmesh/volume/zone.h"
+#include "scenario.h"
+#include "test_support.h"
+
+using namespace crackmesh;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Steps grown in the test (the scenario asks for eight).
+constexpr int STEPS = 8;
+
+bool have_ccx() { return std::system("command -v ccx > /dev/null 2>&1") == 0; }
+
+// A penny of radius 1 in a cube of side 20, uniform tension 100, grown 0.1 a step in its plane.
+const char* PENNY =
+    "model: {primitive: box, size: [20, 20, 20]}\n"
+    "mesh: {size: 2.0}\n"
+    "cracks:\n"
+    "  - {name: penny, type: penny, center: [10, 10, 10], normal: [0, 0, 1], radius: 1.0, front_size: 0.1}\n"
+    "analysis:\n"
+    "  material: {E: 210000, nu: 0.3}\n"
+    "  loads:\n"
+    "    - {faces: [z_max], traction: [0, 0, 100]}\n"
+    "    - {faces: [z_min], traction: [0, 0, -100]}\n"
+    "growth:\n"
+    "  steps: 8\n"
+    "  da_max: 0.1\n"
+    "  law: {paris: {C: 1.0e-12, m: 3.0}}\n"
+    "  direction: plane\n"
+    "outputs: [out/penny.msh]\n";
+
+std::vector<long> read_map(const fs::path& file) {
+  std::istringstream in(test::read_text(file));
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<long> previous;
+  while (std::getline(in, line)) previous.push_back(std::stol(line.substr(line.find(',') + 1)));
+  return previous;
+}
+
+std::string load_error(const std::string& yaml) {
+  test::TempDir dir;
+  test::write_text(dir / "s.yaml", yaml);
+  try {
+    app::load_scenario(dir / "s.yaml");
+  } catch (const geometry::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Grow, PennyInItsPlaneStaysACircleWithKAsTheClosedForm) {
+  if (!have_ccx()) GTEST_SKIP() << "CalculiX (ccx) is not installed";
+  test::TempDir dir;
+  test::write_text(dir / "penny.yaml", PENNY);
+  app::GrowOptions go;
+  go.out_dir = dir / "growth";
+  go.steps = STEPS;
+  const app::GrowthResult r = app::run_growth(app::load_scenario(dir / "penny.yaml"), app::RunOptions{false, true}, go);
+  ASSERT_FALSE(r.failed) << r.stop;
+  EXPECT_EQ(r.stop, "steps");
+  ASSERT_EQ(r.steps.size(), static_cast<std::size_t>(STEPS + 1));  // step 0 and those grown
+
+  geometry::TetMesh before;
+  for (const app::GrowthStep& st : r.steps) {
+    SCOPED_TRACE("step " + std::to_string(st.step));
+    ASSERT_EQ(st.cracks.size(), 1u);
+    // The front: a circle about the axis, every radius within 1 % of the mean.
+    double mean = 0.0;
+    for (const app::GrowthPoint& p : st.cracks[0].points) mean += std::hypot(p.at.x - 10, p.at.y - 10);
+    mean /= static_cast<double>(st.cracks[0].points.size());
+    EXPECT_NEAR(mean, 1.0 + 0.1 * st.step, 0.01);
+    for (const app::GrowthPoint& p : st.cracks[0].points) {
+      EXPECT_NEAR(std::hypot(p.at.x - 10, p.at.y - 10) / mean, 1.0, 0.01);
+      EXPECT_NEAR(p.at.z, 10.0, 1e-12);
+    }
+    // K_I = 2 sigma sqrt(a / pi), raised by the cube's finite size: 1.008 at a / L = 0.1
+    // (as in the sif test), scaling with (a / L)^3.
+    const double a_over_l = mean / 20.0;
+    const double exact = 2.0 * 100.0 * std::sqrt(mean / M_PI) * (1.0 + 8.0 * std::pow(a_over_l, 3));
+    for (const app::GrowthPoint& p : st.cracks[0].points) EXPECT_NEAR(p.k1 / exact, 1.0, 0.015);
+
+    // The step's mesh, read back: valid, its crack open; its kept tets those of the step
+    // before, in order, on the same points, bit for bit.
+    const geometry::TetMesh mesh = geometry::read_volume(dir / ("growth/penny_step00" + std::to_string(st.step) + ".msh"));
+    const geometry::CrackedSurface state = volume::crack_state(mesh);
+    const volume::ValidationReport report = volume::validate(mesh, state);
+    EXPECT_TRUE(report.ok()) << report.describe();
+    EXPECT_EQ(mesh.nb_tets(), st.tets);
+    if (st.step > 0) {
+      const std::vector<long> previous =
+          read_map(dir / ("growth/penny_step00" + std::to_string(st.step) + "_points.csv"));
+      ASSERT_EQ(previous.size(), mesh.points.size());
+      const std::int64_t kept = before.nb_tets() - st.zone_tets;
+      EXPECT_GT(kept, 0);
+      EXPECT_LT(st.zone_share, 0.5);
+      std::size_t j = 0;
+      for (std::int64_t t = 0; t < kept; ++t) {
+        geometry::Tet old{};
+        for (int i = 0; i < 4; ++i) {
+          ASSERT_GE(previous[mesh.tets[t][i]], 0) << "kept tet " << t << " has a new point";
+          old[i] = static_cast<geometry::Index>(previous[mesh.tets[t][i]]);
+          ASSERT_EQ(mesh.points[mesh.tets[t][i]], before.points[old[i]]);
+        }
+        while (j < before.tets.size() && before.tets[j] != old) ++j;
+        ASSERT_LT(j, before.tets.size()) << "kept tet " << t << " is not a tet of the step before (in order)";
+        ++j;
+      }
+      EXPECT_GT(st.zone_quality.alpha_min, 0.1);
+      EXPECT_GT(st.cycles, r.steps[st.step - 1].cycles);
+    }
+    before = mesh;
+  }
+  // The growth table: one row per front point and step, keys as documented.
+  const nlohmann::json j = nlohmann::json::parse(test::read_text(r.json));
+  EXPECT_EQ(j["stop"], "steps");
+  ASSERT_EQ(j["steps"].size(), static_cast<std::size_t>(STEPS + 1));
+  for (const char* key : {"step", "cycles", "tets", "zone_tets", "zone_share", "seconds", "cracks"})
+    EXPECT_TRUE(j["steps"][1].contains(key)) << key;
+  EXPECT_TRUE(j["steps"][1]["cracks"][0]["points"][0].contains("dK_eff"));
+}
+
+TEST(Grow, BadGrowthSectionsAreRefusedWithTheirPlace) {
+  const std::string base =
+      "model: {primitive: box, size: [10, 10, 10]}\n"
+      "mesh: {size: 1.0}\n"
+      "cracks:\n"
+      "  - {name: penny, type: penny, center: [5, 5, 5], normal: [0, 0, 1], radius: 1.0, front_size: 0.1}\n";
+  const std::string analysis =
+      "analysis:\n"
+      "  material: {E: 210000, nu: 0.3}\n"
+      "  loads: [{faces: [z_max], traction: [0, 0, 100]}]\n";
+  auto growth = [](const std::string& da, const std::string& extra = "") {
+    return "growth:\n  steps: 4\n  da_max: " + da + "\n  law: {paris: {C: 1.0e-12, m: 3.0}}\n" + extra;
+  };
+  const std::string out = "outputs: [out/p.msh]\n";
+  // No analysis.
+  std::string e = load_error(base + growth("0.2") + out);
+  EXPECT_NE(e.find("s.yaml:6:3: growth: needs an analysis: section"), std::string::npos) << e;
+  // da_max below a tenth of the front size, and above the crack's size.
+  e = load_error(base + analysis + growth("0.005") + out);
+  EXPECT_NE(e.find("s.yaml:10:11: growth.da_max: expected at least a tenth of crack penny's front_size 0.1"),
+            std::string::npos)
+      << e;
+  e = load_error(base + analysis + growth("2") + out);
+  EXPECT_NE(e.find("growth.da_max: expected at most crack penny's size 1, got 2"), std::string::npos) << e;
+  // A direction, a ratio and a law that do not exist.
+  e = load_error(base + analysis + growth("0.2", "  direction: sideways\n  load_ratio: 1\n") + out);
+  EXPECT_NE(e.find("growth.direction: expected mts or plane"), std::string::npos) << e;
+  EXPECT_NE(e.find("growth.load_ratio: expected a load ratio in [0, 1)"), std::string::npos) << e;
+  e = load_error(base + analysis + "growth: {steps: 0, da_max: 0.2, law: {forman: {C: 1}}}\n" + out);
+  EXPECT_NE(e.find("growth.steps: expected a whole number from 1 to 10000"), std::string::npos) << e;
+  EXPECT_NE(e.find("growth.law.forman: unknown key"), std::string::npos) << e;
+}
+
+TEST(Grow, WithoutAGrowthSectionNothingIsWritten) {
+  test::TempDir dir;
+  test::write_text(dir / "p.yaml",
+                   "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: 1.0}\n"
+                   "cracks:\n  - {name: p, type: penny, center: [5, 5, 5], normal: [0, 0, 1], radius: 1, "
+                   "front_size: 0.1}\noutputs: [out/p.msh]\n");
+  const test::CommandResult r =
+      test::run_command(std::string(CRACKMESH_BIN) + " grow " + (dir / "p.yaml").string() + " -o " +
+                        (dir / "g").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("no growth: section"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "g"));
+}
+
+namespace {
+
+// A circle of new front points as a CSV (crack,x,y,z), about `h` apart.
+std::string circle_csv(const std::string& crack, double r, double h, double z = 5.0) {
+  std::string csv = "crack,x,y,z\n";
+  const int n = static_cast<int>(std::ceil(2 * M_PI * r / h));
+  for (int i = 0; i < n; ++i) {
+    const double phi = 2 * M_PI * i / n;
+    csv += crack + "," + std::to_string(5 + r * std::cos(phi)) + "," + std::to_string(5 + r * std::sin(phi)) + "," +
+           std::to_string(z) + "\n";
+  }
+  return csv;
+}
+
+}  // namespace
+
+TEST(Remesh, ANewFrontFromAFileGrowsTheCrackOfAMeshFile) {
+  test::TempDir dir;
+  test::write_text(dir / "p.yaml",
+                   "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: 1.5}\n"
+                   "cracks:\n  - {name: penny, type: penny, center: [5, 5, 5], normal: [0, 0, 1], radius: 1, "
+                   "front_size: 0.15}\noutputs: [p.msh]\n");
+  app::run_scenario(app::load_scenario(dir / "p.yaml"), app::RunOptions{false, true});
+  const geometry::TetMesh before = geometry::read_volume(dir / "p.msh");
+  test::write_text(dir / "fronts.csv", circle_csv("penny", 1.3, 0.15));
+  const std::string bin = CRACKMESH_BIN;
+  const test::CommandResult r = test::run_command(bin + " remesh " + (dir / "p.msh").string() + " --fronts " +
+                                                  (dir / "fronts.csv").string() + " -o " + (dir / "grown.msh").string() +
+                                                  " --map " + (dir / "map.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const geometry::TetMesh after = geometry::read_volume(dir / "grown.msh");
+  const geometry::CrackedSurface state = volume::crack_state(after);
+  const volume::ValidationReport report = volume::validate(after, state);
+  EXPECT_TRUE(report.ok()) << report.describe();
+  ASSERT_EQ(state.fronts.size(), 1u);
+  for (geometry::Index v : state.fronts[0].points)
+    EXPECT_NEAR(std::hypot(after.points[v].x - 5, after.points[v].y - 5), 1.3, 1e-6);
+  EXPECT_GT(after.nb_tets(), before.nb_tets() / 2);
+  const std::vector<long> previous = read_map(dir / "map.csv");
+  ASSERT_EQ(previous.size(), after.points.size());
+  for (std::size_t v = 0; v < previous.size(); ++v)
+    if (previous[v] >= 0) {
+      ASSERT_EQ(after.points[v], before.points[previous[v]]);
+    }
+
+  // A crack the mesh lacks, a point that is not a number, and a front behind the old one:
+  // an error naming the file (and row), and nothing written.
+  for (const auto& [csv, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"crack,x,y,z\nellipse,1,2,3\n", "fronts.csv:2: the mesh has no crack \"ellipse\" (its cracks: penny)"},
+           {"crack,x,y,z\npenny,1,abc,3\n", "fronts.csv:2: y: expected a number, got \"abc\""},
+           {"crack,x\npenny,1\n", "fronts.csv:1: the header has no column \"y\""},
+           {circle_csv("penny", 0.7, 0.15), "is not ahead of the old front"}}) {
+    test::write_text(dir / "fronts.csv", csv);
+    const test::CommandResult bad = test::run_command(bin + " remesh " + (dir / "p.msh").string() + " --fronts " +
+                                                      (dir / "fronts.csv").string() + " -o " +
+                                                      (dir / "bad.msh").string());
+    EXPECT_NE(bad.exit_code, 0);
+    EXPECT_NE(bad.output.find(expected), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "bad.msh"));
+  }
+}
