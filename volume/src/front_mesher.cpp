@@ -763,23 +763,52 @@ bool FrontMesher::on_crack_sides(const Index (&tv)[4]) const {
   for (Index v : tv) sides |= side(v) > 0 ? 1 : (side(v) < 0 ? 2 : 0);
   if (sides == 3) return false;  // points of both sides of a crack
   if (sides == 0) return true;
+  // Each crack point's other points must lie on its side of the crack. Points on the crack
+  // itself are not tested: rounding leaves an inclined crack's points a little off each
+  // other's planes.
   for (Index v : tv) {
     if (side(v) == 0) continue;
-    for (Index k = crack_adjacency_start_[v]; k < crack_adjacency_start_[v + 1]; ++k) {
-      const Triangle& t = crack_adjacency_[k];
-      const Triangle ct = canon(t);
-      // The material lies on the negative side of an input (outward) crack face. Points on
-      // the crack itself are not tested: rounding leaves an inclined crack's points a
-      // little off each other's planes.
-      for (Index w : tv) {
-        const Index cw = canon(w);
-        if (cw == ct[0] || cw == ct[1] || cw == ct[2]) continue;
-        if (w < static_cast<Index>(on_crack_.size()) && on_crack_[w]) continue;
-        if (geometry::orient3d(points_[t[0]], points_[t[1]], points_[t[2]], points_[w]) > 0) return false;
-      }
-    }
+    for (Index w : tv)
+      if (w != v && canon(w) != canon(v) && !on_crack(w) && !on_material_side(v, w)) return false;
   }
   return true;
+}
+
+// Whether w lies on the material side of the crack faces of crack point v's side around v
+// (the material lies on the negative side of an input, outward, crack face). Where the
+// faces around v are convex toward the material, that is the negative side of every one
+// of them; where the crack bends (a kinked or curved crack), the material side is concave
+// on one of its sides and w may be on the positive side of a face it does not face: then
+// the face whose sector, seen along the faces' mean normal, holds w's direction decides.
+bool FrontMesher::on_material_side(Index v, Index w) const {
+  const Vec3& p = points_[v];
+  const Vec3& q = points_[w];
+  const Index begin = crack_adjacency_start_[v], end = crack_adjacency_start_[v + 1];
+  bool all_negative = true;
+  for (Index k = begin; k < end && all_negative; ++k) {
+    const Triangle& t = crack_adjacency_[k];
+    all_negative = geometry::orient3d(points_[t[0]], points_[t[1]], points_[t[2]], q) <= 0;
+  }
+  if (all_negative) return true;
+  Vec3 n{0, 0, 0};
+  for (Index k = begin; k < end; ++k) {
+    const Triangle& t = crack_adjacency_[k];
+    n += geometry::cross(points_[t[1]] - points_[t[0]], points_[t[2]] - points_[t[0]]);
+  }
+  if (!(geometry::norm(n) > 0)) return false;
+  n = geometry::normalized(n);
+  auto flat = [&](const Vec3& d) { return d - geometry::dot(d, n) * n; };
+  const Vec3 d = flat(q - p);
+  if (!(geometry::norm(d) > 1e-12 * geometry::norm(q - p))) return geometry::dot(q - p, n) < 0;
+  for (Index k = begin; k < end; ++k) {
+    const Triangle& t = crack_adjacency_[k];
+    const int i = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    const Vec3 ea = flat(points_[t[(i + 1) % 3]] - p), eb = flat(points_[t[(i + 2) % 3]] - p);
+    if (geometry::dot(geometry::cross(ea, d), n) >= 0 && geometry::dot(geometry::cross(d, eb), n) >= 0 &&
+        geometry::dot(geometry::cross(ea, eb), n) > 0)
+      return geometry::orient3d(points_[t[0]], points_[t[1]], points_[t[2]], q) <= 0;
+  }
+  return false;
 }
 
 // ---- Result ---------------------------------------------------------------------------

@@ -131,6 +131,7 @@ class FrontMesher {
   // Cracks: a tet may not have points of both sides, and it must lie on the material side
   // of the crack faces around each of its crack points (the paper's side test, exact).
   bool on_crack_sides(const Index (&tv)[4]) const;
+  bool on_material_side(Index v, Index w) const;
   // The id that stands for a point and its twin (the smaller), for the tests that decide
   // what two simplices share: coincident crack points share their position.
   Index canon(Index v) const { return v < static_cast<Index>(canon_.size()) ? canon_[v] : v; }
