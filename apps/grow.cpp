@@ -135,7 +135,7 @@ struct Grown {
 
 // One step's mesh part: the fronts advanced, the cracks extended, the zone remeshed.
 Grown grow_step(const geometry::TetMesh& mesh, const std::vector<fracture::FrontSif>& fronts, const Scenario& s,
-                GrowthStep& st, GrowthStep& next) {
+                const std::filesystem::path& fronts_file, GrowthStep& st, GrowthStep& next) {
   const geometry::CrackedSurface state = volume::crack_state(mesh);
   const fracture::GrowthLaw law = law_of(s);
   std::vector<cracks::FrontExtension> ext(state.crack_names.size());
@@ -154,6 +154,19 @@ Grown grow_step(const geometry::TetMesh& mesh, const std::vector<fracture::Front
           c.points[i].kink = adv.points[i].kink;
         }
   }
+  // The new fronts, before the remesh (crackmesh remesh takes them, to redo a step that failed).
+  std::ostringstream csv;
+  csv << "crack,index,x,y,z\n";
+  for (std::size_t k = 0; k < ext.size(); ++k)
+    for (std::size_t i = 0; i < ext[k].front.size(); ++i) {
+      char row[256];
+      const Vec3& p = ext[k].front[i];
+      std::snprintf(row, sizeof row, "%s,%zu,%.17g,%.17g,%.17g\n", state.crack_names[k].c_str(), i, p.x, p.y, p.z);
+      csv << row;
+    }
+  geometry::write_text(fronts_file, csv.str());
+  st.files.push_back(fronts_file.string());
+
   RemeshParams rp;
   rp.zone = s.growth->zone;
   rp.zone_params.mesher.min_size = s.mesh.min_size;
@@ -328,7 +341,9 @@ GrowthResult run_growth(const Scenario& scenario, const RunOptions& options, con
       result.stop = "K_c";
     } else {
       try {
-        Grown g = grow_step(mesh, fronts, scenario, st, next);
+        const std::filesystem::path fronts_file =
+            dir / (scenario.file.stem().string() + step_tag(step) + "_fronts.csv");
+        Grown g = grow_step(mesh, fronts, scenario, fronts_file, st, next);
         mesh = std::move(g.mesh);
         previous = std::move(g.previous);
         cycles += g.cycles;

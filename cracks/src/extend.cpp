@@ -9,6 +9,7 @@
 #include <string>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/intersect.h"
 
 namespace crackmesh::cracks {
 namespace {
@@ -127,6 +128,42 @@ bool upper_runs(const CrackedSurface& s, Index k, Index a, Index b) {
   return false;
 }
 
+// A new front must stay inside the body: no point within half a front size of the body's
+// surface (its faces off the cracks), and no segment from the old front to it crossing the
+// surface. Breaking through (an embedded crack becoming a surface crack) is not supported
+// yet, so such a front is refused, naming the point.
+void check_inside(const CrackedSurface& s, std::size_t k, const FrontExtension& e, const std::vector<Vec3>& feet) {
+  const auto& P = s.surface.points;
+  const double reach = 0.5 * e.front_size;
+  std::vector<std::pair<Vec3, Vec3>> boxes;  // of the body's faces (empty for crack faces)
+  for (std::size_t t = 0; t < s.surface.triangles.size(); ++t) {
+    const Triangle& tri = s.surface.triangles[t];
+    Vec3 lo = P[tri[0]], hi = P[tri[0]];
+    for (Index v : tri)
+      for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], P[v][d]), hi[d] = std::max(hi[d], P[v][d]);
+    boxes.push_back({lo, hi});
+  }
+  for (std::size_t i = 0; i < e.front.size(); ++i) {
+    const Vec3& q = e.front[i];
+    Vec3 lo = q, hi = q;
+    for (int d = 0; d < 3; ++d)
+      lo[d] = std::min(q[d], feet[i][d]) - reach, hi[d] = std::max(q[d], feet[i][d]) + reach;
+    for (std::size_t t = 0; t < s.surface.triangles.size(); ++t) {
+      if (s.crack[t] != NO_INDEX) continue;
+      const auto& [blo, bhi] = boxes[t];
+      if (blo.x > hi.x || blo.y > hi.y || blo.z > hi.z || bhi.x < lo.x || bhi.y < lo.y || bhi.z < lo.z) continue;
+      const Triangle& tri = s.surface.triangles[t];
+      const Vec3 &a = P[tri[0]], &b = P[tri[1]], &c = P[tri[2]];
+      if (geometry::squared_distance_to_triangle(q, a, b, c) < reach * reach ||
+          geometry::segment_triangle_intersect(feet[i], q, a, b, c))
+        throw Error(ErrorCode::InvalidArgument,
+                    "crack " + s.crack_names[k] + ": the new front reaches the body's surface at (" +
+                        std::to_string(q.x) + ", " + std::to_string(q.y) + ", " + std::to_string(q.z) +
+                        "): an embedded crack breaking through is not supported yet");
+    }
+  }
+}
+
 void check_extension(const CrackedSurface& s, std::size_t k, const FrontExtension& e) {
   const std::string name = "crack " + s.crack_names[k];
   if (!s.fronts[k].closed)
@@ -162,6 +199,7 @@ void extend_one(CrackedSurface& out, Index k, const FrontExtension& e, CrackExte
                   name + ": the new front's point" + where() + " is not ahead of the old front (it lies over the crack)");
     widest = std::max(widest, d);
   }
+  check_inside(out, k, FrontExtension{front, e.front_size}, feet);
   const int layers = std::max(1, static_cast<int>(std::lround(widest / e.front_size)));
   auto& P = out.surface.points;
   auto add_point = [&](const Vec3& p, std::int8_t side) {

@@ -234,7 +234,8 @@ TEST(Remesh, ANewFrontFromAFileGrowsTheCrackOfAMeshFile) {
            {"crack,x,y,z\nellipse,1,2,3\n", "fronts.csv:2: the mesh has no crack \"ellipse\" (its cracks: penny)"},
            {"crack,x,y,z\npenny,1,abc,3\n", "fronts.csv:2: y: expected a number, got \"abc\""},
            {"crack,x\npenny,1\n", "fronts.csv:1: the header has no column \"y\""},
-           {circle_csv("penny", 0.7, 0.15), "is not ahead of the old front"}}) {
+           {circle_csv("penny", 0.7, 0.15), "is not ahead of the old front"},
+           {circle_csv("penny", 4.95, 0.15), "the new front reaches the body's surface at"}}) {
     test::write_text(dir / "fronts.csv", csv);
     const test::CommandResult bad = test::run_command(bin + " remesh " + (dir / "p.msh").string() + " --fronts " +
                                                       (dir / "fronts.csv").string() + " -o " +
@@ -243,4 +244,64 @@ TEST(Remesh, ANewFrontFromAFileGrowsTheCrackOfAMeshFile) {
     EXPECT_NE(bad.output.find(expected), std::string::npos) << bad.output;
     EXPECT_FALSE(fs::exists(dir / "bad.msh"));
   }
+}
+
+TEST(Grow, InclinedPennyKinksByTheMtsAngleAndTurnsNormalToTheLoad) {
+  if (!have_ccx()) GTEST_SKIP() << "CalculiX (ccx) is not installed";
+  test::TempDir dir;
+  // The penny's normal at 45 degrees to the load (z): mixed mode I and II along the front.
+  test::write_text(dir / "incl.yaml",
+                   "model: {primitive: box, size: [20, 20, 20]}\nmesh: {size: 2.0}\n"
+                   "cracks:\n  - {name: penny, type: penny, center: [10, 10, 10], normal: [0, 1, 1], radius: 1.0, "
+                   "front_size: 0.1}\n"
+                   "analysis:\n  material: {E: 210000, nu: 0.3}\n  loads:\n"
+                   "    - {faces: [z_max], traction: [0, 0, 100]}\n    - {faces: [z_min], traction: [0, 0, -100]}\n"
+                   "growth: {steps: 6, da_max: 0.1, law: {paris: {C: 1.0e-12, m: 3.0}}, direction: mts}\n"
+                   "outputs: [out/incl.msh]\n");
+  app::GrowOptions go;
+  go.out_dir = dir / "growth";
+  const app::GrowthResult r = app::run_growth(app::load_scenario(dir / "incl.yaml"), app::RunOptions{false, true}, go);
+  ASSERT_FALSE(r.failed) << r.stop;
+  ASSERT_EQ(r.steps.size(), 7u);
+
+  // Step 0: at the points of largest K_II, the kink the front took is the maximum
+  // tangential stress criterion's for their K_II / K_I: 2 atan((1 - sqrt(1 + 8 r^2)) / 4 r).
+  const auto& first = r.steps[0].cracks[0].points;
+  std::vector<std::size_t> order(first.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return std::fabs(first[a].k2) > std::fabs(first[b].k2); });
+  for (std::size_t j = 0; j < 4; ++j) {
+    const app::GrowthPoint& p = first[order[j]];
+    const double ratio = p.k2 / p.k1;
+    const double mts = 2.0 * std::atan((1.0 - std::sqrt(1.0 + 8.0 * ratio * ratio)) / (4.0 * ratio));
+    EXPECT_NEAR(p.kink * 180 / M_PI, mts * 180 / M_PI, 2.0) << "K_II / K_I = " << ratio;
+    EXPECT_GT(std::fabs(mts) * 180 / M_PI, 45.0);  // a real kink: K_II / K_I about 1.2 there
+  }
+  // Where K_II was largest (the front's points in the plane x = 10, the load's plane), each
+  // band grows closer to the plane normal to the load than the crack's 45 degrees, and the
+  // last nearly in it; mode II has all but gone.
+  for (std::size_t s = 1; s < r.steps.size(); ++s) {
+    const auto& before = r.steps[s - 1].cracks[0].points;
+    const auto& now = r.steps[s].cracks[0].points;
+    for (int upper = 0; upper < 2; ++upper) {
+      const app::GrowthPoint* q = nullptr;
+      for (const app::GrowthPoint& p : now)
+        if ((p.at.y > 10) == (upper == 1) && (!q || std::fabs(p.at.x - 10) < std::fabs(q->at.x - 10))) q = &p;
+      ASSERT_NE(q, nullptr);
+      const app::GrowthPoint* from = &before[0];
+      for (const app::GrowthPoint& p : before)
+        if (geometry::distance(p.at, q->at) < geometry::distance(from->at, q->at)) from = &p;
+      const geometry::Vec3 d = q->at - from->at;
+      const double slope = std::asin(std::fabs(d.z) / geometry::norm(d)) * 180 / M_PI;
+      SCOPED_TRACE("step " + std::to_string(s) + (upper ? ", y > 10" : ", y < 10"));
+      EXPECT_LT(slope, 30.0);
+      if (s + 1 == r.steps.size()) {
+        EXPECT_LT(slope, 10.0);
+      }
+    }
+  }
+  double mode_two = 0.0;
+  for (const app::GrowthPoint& p : r.steps.back().cracks[0].points) mode_two += std::fabs(p.k2 / p.k1);
+  EXPECT_LT(mode_two / static_cast<double>(r.steps.back().cracks[0].points.size()), 0.1);  // 0.75 at step 0
 }

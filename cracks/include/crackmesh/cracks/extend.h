@@ -39,7 +39,9 @@ struct CrackExtension {
 // Throws geometry::Error{InvalidArgument} naming the crack for a new front of fewer than
 // three points, with a non-positive front_size, whose closure differs from the old
 // front's, or with a point that has not moved off the old front (closer to it than a
-// thousandth of the front size) or that lies over the crack rather than ahead of its front;
+// thousandth of the front size) or that lies over the crack rather than ahead of its front,
+// or that reaches the body's surface (a point within half a front size of a face off the
+// cracks, or crossing one from the old front: breaking through is not supported yet);
 // {UnsupportedFormat} for an open (surface-breaking) front, which this version cannot
 // extend yet.
 CrackExtension extend_cracks(const geometry::CrackedSurface& state, const std::vector<FrontExtension>& extensions);
