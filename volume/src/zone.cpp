@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "aabb_tree.h"
+#include "face_table.h"
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/intersect.h"
 #include "crackmesh/volume/validate.h"
@@ -46,38 +47,39 @@ Triangle tet_face(const Tet& t, int i) {
 }
 
 // The faces of the tets, matched: per tet face 4 t + i, the tet face on its other side
-// (NO_INDEX on the boundary); and the boundary faces by their sorted ids.
+// (NO_INDEX on the boundary); and every tet face by its winding (a hash, not a sort: on a
+// 170k-tet mesh the sorts of face keys took a third of a zone remesh).
 struct FaceAdjacency {
   std::vector<Index> across;
-  std::vector<std::pair<Key, Index>> outer;  // sorted
+  detail::FaceTable faces{16};
 
+  // The tet face (4 t + i) that is the triangle t, in either winding, or NO_INDEX.
+  Index face(const Triangle& t) const {
+    const Index f = faces.find(detail::key_of(t[0], t[1], t[2]));
+    return f != detail::FaceTable::NONE ? f : faces.find(detail::key_of(t[0], t[2], t[1]));
+  }
+  // The tet whose face the boundary triangle t is, or NO_INDEX.
   Index owner(const Triangle& t) const {
-    const Key k = sorted_key(t);
-    const auto it = std::lower_bound(outer.begin(), outer.end(), std::pair<Key, Index>{k, -1});
-    return it != outer.end() && it->first == k ? it->second / 4 : NO_INDEX;
+    const Index f = face(t);
+    return f == detail::FaceTable::NONE ? NO_INDEX : f / 4;
   }
 };
 
 FaceAdjacency face_adjacency(const TetMesh& mesh) {
-  std::vector<std::pair<Key, Index>> faces;
-  faces.reserve(4 * mesh.tets.size());
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-    for (int i = 0; i < 4; ++i)
-      faces.push_back({sorted_key(tet_face(mesh.tets[t], i)), static_cast<Index>(4 * t + i)});
-  std::sort(faces.begin(), faces.end());
   FaceAdjacency adj;
-  adj.across.assign(faces.size(), NO_INDEX);
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j].first == faces[i].first) ++j;
-    if (j - i == 2) {
-      adj.across[faces[i].second] = faces[i + 1].second;
-      adj.across[faces[i + 1].second] = faces[i].second;
-    } else if (j - i == 1) {
-      adj.outer.push_back(faces[i]);
+  adj.faces = detail::FaceTable(4 * mesh.tets.size());
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    for (int i = 0; i < 4; ++i) {
+      const Triangle f = tet_face(mesh.tets[t], i);
+      adj.faces.insert(detail::key_of(f[0], f[1], f[2]), static_cast<Index>(4 * t + i));
     }
-    i = j;
-  }
+  adj.across.assign(4 * mesh.tets.size(), NO_INDEX);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    for (int i = 0; i < 4; ++i) {
+      const Triangle f = tet_face(mesh.tets[t], i);
+      const Index o = adj.faces.find(detail::key_of(f[0], f[2], f[1]));  // the same face, wound the other way
+      if (o != detail::FaceTable::NONE) adj.across[4 * t + i] = o;
+    }
   return adj;
 }
 
@@ -337,24 +339,26 @@ struct Cavity {
 // boundary's triangles that no kept tet has as a face.
 Cavity gather_cavity(const TetMesh& mesh, const std::vector<char>& zone, const CrackedSurface& boundary,
                      const FaceAdjacency& adj) {
-  std::vector<std::pair<Key, Index>> kept_faces;  // kept tets' faces, by sorted ids -> 4 t + i
-  for (std::size_t f = 0; f < adj.across.size(); ++f)
-    if (!zone[f / 4]) kept_faces.push_back({sorted_key(tet_face(mesh.tets[f / 4], f % 4)), static_cast<Index>(f)});
-  std::sort(kept_faces.begin(), kept_faces.end());
   auto kept_face = [&](const Triangle& t) {
-    const Key k = sorted_key(t);
-    const auto it = std::lower_bound(kept_faces.begin(), kept_faces.end(), std::pair<Key, Index>{k, -1});
-    return it != kept_faces.end() && it->first == k;
+    const Index f = adj.face(t);
+    return f != NO_INDEX && !zone[f / 4];
   };
 
   // The kept tets' outer faces must all be in the new boundary.
-  std::set<Key> new_boundary;
-  for (const Triangle& t : boundary.surface.triangles) new_boundary.insert(sorted_key(t));
-  for (const auto& [key, f] : adj.outer)
-    if (!zone[f / 4] && !new_boundary.count(key))
-      throw Error(ErrorCode::InvalidArgument, "zone remesh: the new boundary drops the face (" +
-                                                  std::to_string(key[0]) + ", " + std::to_string(key[1]) + ", " +
-                                                  std::to_string(key[2]) + ") of a kept tet");
+  detail::FaceTable new_boundary(boundary.surface.triangles.size());
+  for (std::size_t b = 0; b < boundary.surface.triangles.size(); ++b) {
+    const Triangle& t = boundary.surface.triangles[b];
+    new_boundary.insert(detail::key_of(t[0], t[1], t[2]), static_cast<Index>(b));
+  }
+  for (std::size_t f = 0; f < adj.across.size(); ++f) {
+    if (zone[f / 4] || adj.across[f] != NO_INDEX) continue;
+    const Triangle t = tet_face(mesh.tets[f / 4], f % 4);
+    if (new_boundary.find(detail::key_of(t[0], t[1], t[2])) == detail::FaceTable::NONE &&
+        new_boundary.find(detail::key_of(t[0], t[2], t[1])) == detail::FaceTable::NONE)
+      throw Error(ErrorCode::InvalidArgument, "zone remesh: the new boundary drops the face (" + std::to_string(t[0]) +
+                                                  ", " + std::to_string(t[1]) + ", " + std::to_string(t[2]) +
+                                                  ") of a kept tet");
+  }
 
   std::vector<Triangle> tris;
   std::vector<Index> patch, region;
