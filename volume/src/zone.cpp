@@ -8,6 +8,7 @@
 #include <memory>
 #include <map>
 #include <set>
+#include <span>
 #include <tuple>
 
 #include "aabb_tree.h"
@@ -46,42 +47,61 @@ Triangle tet_face(const Tet& t, int i) {
   return {t[f[0]], t[f[1]], t[f[2]]};
 }
 
-// The faces of the tets, matched: per tet face 4 t + i, the tet face on its other side
-// (NO_INDEX on the boundary); and every tet face by its winding (a hash, not a sort: on a
-// 170k-tet mesh the sorts of face keys took a third of a zone remesh).
-struct FaceAdjacency {
-  std::vector<Index> across;
-  detail::FaceTable faces{16};
-
-  // The tet face (4 t + i) that is the triangle t, in either winding, or NO_INDEX.
-  Index face(const Triangle& t) const {
-    const Index f = faces.find(detail::key_of(t[0], t[1], t[2]));
-    return f != detail::FaceTable::NONE ? f : faces.find(detail::key_of(t[0], t[2], t[1]));
+// The tets at each point (compressed rows), and through them the faces of the tets matched
+// on demand: only the zone's faces are ever asked for, so a zone remesh touches the rest of
+// the mesh only to count and list its tets by point.
+class FaceAdjacency {
+ public:
+  explicit FaceAdjacency(const TetMesh& mesh) : mesh_(mesh), start_(mesh.points.size() + 1, 0) {
+    for (const Tet& t : mesh.tets)
+      for (Index v : t) ++start_[v + 1];
+    for (std::size_t v = 0; v < mesh.points.size(); ++v) start_[v + 1] += start_[v];
+    tets_.resize(start_.back());
+    std::vector<Index> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+      for (Index v : mesh.tets[t]) tets_[fill[v]++] = static_cast<Index>(t);
   }
+
+  std::span<const Index> tets_at(Index v) const {
+    return {tets_.data() + start_[v], static_cast<std::size_t>(start_[v + 1] - start_[v])};
+  }
+
+  // The tet face (4 u + j) of a tet other than `not_tet` with the points of t, the one
+  // wound like t if there is one, or NO_INDEX.
+  Index face(const Triangle& t, Index not_tet = NO_INDEX) const {
+    const Index n = static_cast<Index>(mesh_.points.size());
+    if (t[0] >= n || t[1] >= n || t[2] >= n) return NO_INDEX;  // a new point: no tet has it yet
+    Index other = NO_INDEX;
+    for (Index u : tets_at(t[0])) {
+      if (u == not_tet) continue;
+      const Tet& k = mesh_.tets[u];
+      int j = -1, found = 0;
+      for (int i = 0; i < 4; ++i) {
+        if (k[i] == t[0] || k[i] == t[1] || k[i] == t[2])
+          ++found;
+        else
+          j = i;
+      }
+      if (found != 3 || j < 0) continue;
+      const Triangle f = tet_face(k, j);
+      const bool same = (f[0] == t[0] && f[1] == t[1]) || (f[1] == t[0] && f[2] == t[1]) || (f[2] == t[0] && f[0] == t[1]);
+      if (same) return 4 * u + j;
+      other = 4 * u + j;
+    }
+    return other;
+  }
+  // The tet face on the other side of tet face f (4 t + i), or NO_INDEX on the boundary.
+  Index across(Index f) const { return face(tet_face(mesh_.tets[f / 4], f % 4), f / 4); }
   // The tet whose face the boundary triangle t is, or NO_INDEX.
   Index owner(const Triangle& t) const {
     const Index f = face(t);
-    return f == detail::FaceTable::NONE ? NO_INDEX : f / 4;
+    return f == NO_INDEX ? NO_INDEX : f / 4;
   }
-};
 
-FaceAdjacency face_adjacency(const TetMesh& mesh) {
-  FaceAdjacency adj;
-  adj.faces = detail::FaceTable(4 * mesh.tets.size());
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-    for (int i = 0; i < 4; ++i) {
-      const Triangle f = tet_face(mesh.tets[t], i);
-      adj.faces.insert(detail::key_of(f[0], f[1], f[2]), static_cast<Index>(4 * t + i));
-    }
-  adj.across.assign(4 * mesh.tets.size(), NO_INDEX);
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-    for (int i = 0; i < 4; ++i) {
-      const Triangle f = tet_face(mesh.tets[t], i);
-      const Index o = adj.faces.find(detail::key_of(f[0], f[2], f[1]));  // the same face, wound the other way
-      if (o != detail::FaceTable::NONE) adj.across[4 * t + i] = o;
-    }
-  return adj;
-}
+ private:
+  const TetMesh& mesh_;
+  std::vector<Index> start_, tets_;
+};
 
 Aabb box_of(const std::array<Vec3, 3>& t, double margin) {
   Aabb b = Aabb::of(t[0]);
@@ -118,11 +138,15 @@ void select_near(const TetMesh& mesh, const std::vector<std::array<Vec3, 3>>& ne
   detail::AabbTree tree;
   tree.assign(boxes);
   const double r2 = radius * radius;
+  if (boxes.empty()) return;
+  Aabb all = boxes.front();
+  for (const Aabb& b : boxes) all = Aabb::merge(all, b);
   for (std::size_t k = 0; k < mesh.tets.size(); ++k) {
     const Tet& t = mesh.tets[k];
     const std::array<Vec3, 4> p = {mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]};
     Aabb box = Aabb::of(p[0]);
     for (int i = 1; i < 4; ++i) box.extend(p[i]);
+    if (!box.overlaps(all)) continue;
     tree.query(box, [&](std::int32_t id) {  // (returns whether to go on)
       const auto& n = near[id];
       bool hit = false;
@@ -146,15 +170,19 @@ void take_coarse_neighbours(const TetMesh& mesh, const FaceAdjacency& adj, const
     return std::sqrt(d2);
   };
   std::vector<char> judged(mesh.tets.size(), 0);  // kept tets found fine enough stay so
-  for (bool grew = true; grew;) {
-    grew = false;
+  std::vector<Index> fresh;                        // zone tets whose neighbours are not judged yet
+  for (std::size_t t = 0; t < zone.size(); ++t)
+    if (zone[t]) fresh.push_back(static_cast<Index>(t));
+  while (!fresh.empty()) {
     std::vector<Index> layer;
-    for (std::size_t f = 0; f < adj.across.size(); ++f) {
-      const Index o = adj.across[f];
-      if (!zone[f / 4] || o == NO_INDEX || zone[o / 4] || judged[o / 4]) continue;
-      judged[o / 4] = 1;
-      layer.push_back(o / 4);
-    }
+    for (Index t : fresh)
+      for (int i = 0; i < 4; ++i) {
+        const Index o = adj.across(4 * t + i);
+        if (o == NO_INDEX || zone[o / 4] || judged[o / 4]) continue;
+        judged[o / 4] = 1;
+        layer.push_back(o / 4);
+      }
+    fresh.clear();
     for (Index t : layer) {
       const Tet& k = mesh.tets[t];
       Vec3 c{0, 0, 0};
@@ -164,7 +192,7 @@ void take_coarse_neighbours(const TetMesh& mesh, const FaceAdjacency& adj, const
       const double d = distance_to_near(c);
       if (d < reach && edge > g.factor * (g.size + g.grading * d)) {
         zone[t] = 1;
-        grew = true;
+        fresh.push_back(t);
       }
     }
   }
@@ -192,10 +220,12 @@ std::vector<std::pair<Index, Index>> crack_face_pairs(const CrackedSurface& crac
 // The zone's boundary faces (as 4 t + i): faces of zone tets whose other side is not in it.
 std::vector<Index> zone_faces(const std::vector<char>& zone, const FaceAdjacency& adj) {
   std::vector<Index> faces;
-  for (std::size_t f = 0; f < adj.across.size(); ++f) {
-    if (!zone[f / 4]) continue;
-    const Index o = adj.across[f];
-    if (o == NO_INDEX || !zone[o / 4]) faces.push_back(static_cast<Index>(f));
+  for (std::size_t t = 0; t < zone.size(); ++t) {
+    if (!zone[t]) continue;
+    for (int i = 0; i < 4; ++i) {
+      const Index f = static_cast<Index>(4 * t + i), o = adj.across(f);
+      if (o == NO_INDEX || !zone[o / 4]) faces.push_back(f);
+    }
   }
   return faces;
 }
@@ -240,9 +270,6 @@ std::vector<Index> non_manifold_points(const TetMesh& mesh, const std::vector<In
 void grow_to_clean_cavity(const TetMesh& mesh, const CrackedSurface& cracks, const FaceAdjacency& adj,
                           std::vector<char>& zone) {
   const auto pairs = crack_face_pairs(cracks);
-  std::vector<std::vector<Index>> tets_at(mesh.points.size());
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-    for (Index v : mesh.tets[t]) tets_at[v].push_back(static_cast<Index>(t));
   for (bool changed = true; changed;) {
     changed = false;
     for (const auto& [up, low] : pairs) {
@@ -252,7 +279,7 @@ void grow_to_clean_cavity(const TetMesh& mesh, const CrackedSurface& cracks, con
       changed = true;
     }
     for (Index v : non_manifold_points(mesh, zone_faces(zone, adj)))
-      for (Index t : tets_at[v])
+      for (Index t : adj.tets_at(v))
         if (!zone[t]) zone[t] = 1, changed = true;
   }
 }
@@ -320,7 +347,7 @@ std::vector<char> zone_tets(const TetMesh& mesh, const CrackedSurface& cracks,
                             const std::vector<std::array<Vec3, 3>>& near, double radius, const ZoneGrading* grading) {
   std::vector<char> zone(mesh.tets.size(), 0);
   select_near(mesh, near, radius, zone);
-  const FaceAdjacency adj = face_adjacency(mesh);
+  const FaceAdjacency adj(mesh);
   if (grading) take_coarse_neighbours(mesh, adj, near, *grading, zone);
   grow_to_clean_cavity(mesh, cracks, adj, zone);
   return zone;
@@ -350,9 +377,9 @@ Cavity gather_cavity(const TetMesh& mesh, const std::vector<char>& zone, const C
     const Triangle& t = boundary.surface.triangles[b];
     new_boundary.insert(detail::key_of(t[0], t[1], t[2]), static_cast<Index>(b));
   }
-  for (std::size_t f = 0; f < adj.across.size(); ++f) {
-    if (zone[f / 4] || adj.across[f] != NO_INDEX) continue;
-    const Triangle t = tet_face(mesh.tets[f / 4], f % 4);
+  for (const Triangle& t : mesh.boundary) {
+    const Index o = adj.owner(t);
+    if (o == NO_INDEX || zone[o]) continue;
     if (new_boundary.find(detail::key_of(t[0], t[1], t[2])) == detail::FaceTable::NONE &&
         new_boundary.find(detail::key_of(t[0], t[2], t[1])) == detail::FaceTable::NONE)
       throw Error(ErrorCode::InvalidArgument, "zone remesh: the new boundary drops the face (" + std::to_string(t[0]) +
@@ -365,10 +392,9 @@ Cavity gather_cavity(const TetMesh& mesh, const std::vector<char>& zone, const C
   std::vector<std::int8_t> side;
   std::vector<Index> crack;
   const Index wall_patch = 0;
-  for (std::size_t f = 0; f < adj.across.size(); ++f) {
-    if (!zone[f / 4]) continue;
-    const Index o = adj.across[f];
-    if (o == NO_INDEX || zone[o / 4]) continue;
+  for (Index f : zone_faces(zone, adj)) {
+    const Index o = adj.across(f);
+    if (o == NO_INDEX) continue;
     tris.push_back(tet_face(mesh.tets[f / 4], f % 4));
     patch.push_back(wall_patch);
     region.push_back(mesh.region.empty() ? 0 : mesh.region[f / 4]);
@@ -586,7 +612,7 @@ ZoneRemesh remesh_zone(const TetMesh& mesh, const std::vector<char>& zone, const
     throw Error(ErrorCode::InvalidArgument,
                 "zone remesh: the new boundary's points must start with the mesh's points, unchanged");
 
-  const FaceAdjacency adj = face_adjacency(mesh);
+  const FaceAdjacency adj(mesh);
   const Cavity cav = gather_cavity(mesh, zone, boundary, adj);
 
   ZoneStats st;
