@@ -305,3 +305,28 @@ TEST(Grow, InclinedPennyKinksByTheMtsAngleAndTurnsNormalToTheLoad) {
   for (const app::GrowthPoint& p : r.steps.back().cracks[0].points) mode_two += std::fabs(p.k2 / p.k1);
   EXPECT_LT(mode_two / static_cast<double>(r.steps.back().cracks[0].points.size()), 0.1);  // 0.75 at step 0
 }
+
+TEST(Grow, StopsWhenKEffReachesKc) {
+  if (!have_ccx()) GTEST_SKIP() << "CalculiX (ccx) is not installed";
+  test::TempDir dir;
+  // K_I about 113 at the start: K_c = 50 stops the growth after the first solve.
+  test::write_text(dir / "kc.yaml",
+                   "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: 2.0}\n"
+                   "cracks:\n  - {name: penny, type: penny, center: [5, 5, 5], normal: [0, 0, 1], radius: 1.0, "
+                   "front_size: 0.2}\n"
+                   "analysis:\n  material: {E: 210000, nu: 0.3}\n  loads:\n"
+                   "    - {faces: [z_max], traction: [0, 0, 100]}\n    - {faces: [z_min], traction: [0, 0, -100]}\n"
+                   "growth: {steps: 5, da_max: 0.2, law: {paris: {C: 1.0e-12, m: 3.0}}, K_c: 50}\n"
+                   "outputs: [out/kc.msh]\n");
+  app::GrowOptions go;
+  go.out_dir = dir / "growth";
+  const app::GrowthResult r = app::run_growth(app::load_scenario(dir / "kc.yaml"), app::RunOptions{false, true}, go);
+  EXPECT_FALSE(r.failed) << r.stop;
+  EXPECT_EQ(r.stop, "K_c");
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_TRUE(fs::exists(dir / "growth/kc_step000.msh"));
+  EXPECT_FALSE(fs::exists(dir / "growth/kc_step001.msh"));
+  EXPECT_TRUE(fs::exists(r.report));
+  const nlohmann::json j = nlohmann::json::parse(test::read_text(r.json));
+  EXPECT_EQ(j["stop"], "K_c");
+}

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <ostream>
 #include <string>
 
 #include "crackmesh/cracks/insert.h"
@@ -26,11 +27,12 @@ struct Case {
   double size;        // the body's
 };
 
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "radius " << c.radius << ", front size " << c.front_size << ", size " << c.size;
+}
+
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  auto text = [](double v) {
-    std::string s = std::to_string(static_cast<int>(std::lround(v * 10000)));
-    return s;
-  };
+  auto text = [](double v) { return std::to_string(static_cast<int>(std::lround(v * 10000))); };
   return "r" + text(info.param.radius) + "_h" + text(info.param.front_size) + "_s" + text(info.param.size);
 }
 
