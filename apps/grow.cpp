@@ -31,6 +31,16 @@ std::string step_tag(int step) {
   return tmp;
 }
 
+// A live line for what a step is doing (terminal only), cleared by the next line.
+void live(const RunOptions& options, int step, const char* what) {
+  if (!options.progress) return;
+  std::fprintf(stderr, "\r  step %3d: %-50s", step, what);
+  std::fflush(stderr);
+}
+void clear_live(const RunOptions& options) {
+  if (options.progress) std::fprintf(stderr, "\r%66s\r", "");
+}
+
 void check_scenario(const Scenario& s) {
   const std::string f = s.file.string();
   if (!s.growth) throw Error(ErrorCode::InvalidArgument, f + ": no growth: section (crackmesh grow needs one)");
@@ -326,9 +336,12 @@ GrowthResult run_growth(const Scenario& scenario, const RunOptions& options, con
     st.tets = mesh.nb_tets();
     std::vector<fracture::FrontSif> fronts;
     try {
+      live(options, step, "K along the fronts (CalculiX) ...");
       fronts = solve_k(mesh, run, scenario, job, st);
+      clear_live(options);
       write_step(mesh, scenario, dir, previous, st);
     } catch (const Error& e) {
+      clear_live(options);
       result.failed = true;
       result.stop = "step " + std::to_string(step) + ": " + e.what();
       break;
@@ -341,6 +354,7 @@ GrowthResult run_growth(const Scenario& scenario, const RunOptions& options, con
       result.stop = "K_c";
     } else {
       try {
+        live(options, step + 1, "fronts advanced, cracks extended, zone remeshed ...");
         const std::filesystem::path fronts_file =
             dir / (scenario.file.stem().string() + step_tag(step) + "_fronts.csv");
         Grown g = grow_step(mesh, fronts, scenario, fronts_file, st, next);
@@ -351,6 +365,7 @@ GrowthResult run_growth(const Scenario& scenario, const RunOptions& options, con
         result.failed = true;
         result.stop = "step " + std::to_string(step + 1) + ": " + e.what();
       }
+      clear_live(options);
     }
     result.steps.push_back(std::move(st));
     if (!result.stop.empty()) break;
