@@ -98,13 +98,27 @@ std::vector<fracture::FrontSif> solve_k(const geometry::TetMesh& linear, const R
   return fronts;
 }
 
+// The step's mesh as the scenario asks it written: linear, or with mesh.order: 2 quadratic
+// (quarter points at the fronts with mesh.quarter_point), the edge points after the corners.
+geometry::TetMesh output_mesh(const geometry::TetMesh& mesh, const Scenario& s) {
+  if (s.mesh.order != 2) return mesh;
+  geometry::TetMesh q = mesh;
+  geometry::QuadraticParams qp;
+  if (s.mesh.quarter_point)
+    for (const geometry::CrackFront& f : volume::crack_state(mesh).fronts)
+      qp.quarter_point_at.insert(qp.quarter_point_at.end(), f.points.begin(), f.points.end());
+  geometry::make_quadratic(q, qp);
+  return q;
+}
+
 // The step's files: its meshes, SIF CSV and point map (new id -> previous id).
 void write_step(const geometry::TetMesh& mesh, const Scenario& s, const std::filesystem::path& dir,
                 const std::vector<Index>& previous, GrowthStep& st) {
   const std::string tag = step_tag(st.step);
+  const geometry::TetMesh written = output_mesh(mesh, s);
   for (const std::filesystem::path& out : s.outputs) {
     const std::filesystem::path p = dir / (out.stem().string() + tag + out.extension().string());
-    geometry::write_volume(mesh, p);
+    geometry::write_volume(written, p);
     st.files.push_back(p.string());
   }
   std::ostringstream csv;

@@ -309,9 +309,10 @@ TEST(Grow, InclinedPennyKinksByTheMtsAngleAndTurnsNormalToTheLoad) {
 TEST(Grow, StopsWhenKEffReachesKc) {
   if (!have_ccx()) GTEST_SKIP() << "CalculiX (ccx) is not installed";
   test::TempDir dir;
-  // K_I about 113 at the start: K_c = 50 stops the growth after the first solve.
+  // K_I about 113 at the start: K_c = 50 stops the growth after the first solve. The
+  // steps are written as the scenario asks: quadratic, with quarter points.
   test::write_text(dir / "kc.yaml",
-                   "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: 2.0}\n"
+                   "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: 2.0, order: 2, quarter_point: true}\n"
                    "cracks:\n  - {name: penny, type: penny, center: [5, 5, 5], normal: [0, 0, 1], radius: 1.0, "
                    "front_size: 0.2}\n"
                    "analysis:\n  material: {E: 210000, nu: 0.3}\n  loads:\n"
@@ -324,7 +325,9 @@ TEST(Grow, StopsWhenKEffReachesKc) {
   EXPECT_FALSE(r.failed) << r.stop;
   EXPECT_EQ(r.stop, "K_c");
   ASSERT_EQ(r.steps.size(), 1u);
-  EXPECT_TRUE(fs::exists(dir / "growth/kc_step000.msh"));
+  const geometry::TetMesh written = geometry::read_volume(dir / "growth/kc_step000.msh");
+  EXPECT_TRUE(written.quadratic());
+  EXPECT_EQ(written.nb_tets(), r.steps[0].tets);
   EXPECT_FALSE(fs::exists(dir / "growth/kc_step001.msh"));
   EXPECT_TRUE(fs::exists(r.report));
   const nlohmann::json j = nlohmann::json::parse(test::read_text(r.json));
