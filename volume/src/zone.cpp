@@ -607,6 +607,12 @@ ZoneRemesh remesh_zone(const TetMesh& mesh, const std::vector<char>& zone, const
     throw Error(ErrorCode::InvalidArgument, "zone remesh: the zone needs one flag per tet");
   if (std::none_of(zone.begin(), zone.end(), [](char z) { return z != 0; }))
     throw Error(ErrorCode::InvalidArgument, "zone remesh: the zone is empty");
+  const std::size_t np = boundary.surface.points.size(), nt = boundary.surface.triangles.size();
+  if (boundary.twin.size() != np || boundary.point_side.size() != np || boundary.side.size() != nt ||
+      boundary.crack.size() != nt || boundary.surface.patch.size() != nt)
+    throw Error(ErrorCode::InvalidArgument,
+                "zone remesh: the new boundary's crack data need twin and point_side per point, side, crack and "
+                "patch per triangle");
   if (boundary.surface.points.size() < mesh.points.size() ||
       !std::equal(mesh.points.begin(), mesh.points.end(), boundary.surface.points.begin()))
     throw Error(ErrorCode::InvalidArgument,
