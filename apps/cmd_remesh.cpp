@@ -132,14 +132,9 @@ void add_remesh(CLI::App& app, Command& run) {
                                                     "<crack>_upper and <crack>_lower whose points come in pairs)");
       RemeshParams rp;
       rp.zone = opt->zone;
-      const FrontRemesh r = remesh_fronts(mesh, read_fronts(opt->fronts, state, opt->front_size), rp);
+      const FrontRemesh r = remesh_fronts(mesh, state, read_fronts(opt->fronts, state, opt->front_size), rp);
       geometry::write_volume(r.result.mesh, opt->output);
-      if (!opt->map.empty()) {
-        std::ostringstream map;
-        map << "id,previous_id\n";
-        for (std::size_t v = 0; v < r.result.previous.size(); ++v) map << v << ',' << r.result.previous[v] << '\n';
-        geometry::write_text(opt->map, map.str());
-      }
+      if (!opt->map.empty()) geometry::write_text(opt->map, point_map_csv(r.result.previous));
       if (!opt->quiet) {
         const volume::ZoneStats& z = r.result.stats;
         std::printf("%s: %lld tets (%lld kept, %lld remeshed into %lld: %.1f%% of %lld); zone alpha min %.3f mean %.3f; "

@@ -50,10 +50,11 @@ void check_scenario(const Scenario& s) {
 }
 
 // The quadratic quarter-point model of a linear cracked mesh, for the solver.
-fracture::Model quadratic_model(const geometry::TetMesh& linear, const std::map<int, std::string>& face_names) {
+fracture::Model quadratic_model(const geometry::TetMesh& linear, const geometry::CrackedSurface& state,
+                                const std::map<int, std::string>& face_names) {
   fracture::Model m;
   m.mesh = linear;
-  m.cracked = volume::crack_state(linear);
+  m.cracked = state;
   m.face_names = face_names;
   geometry::QuadraticParams qp;
   for (const geometry::CrackFront& f : m.cracked.fronts)
@@ -82,10 +83,11 @@ fracture::GrowthLaw law_of(const Scenario& s) {
 }
 
 // K along the fronts of `linear` by CalculiX, as the step's cracks (points and K).
-std::vector<fracture::FrontSif> solve_k(const geometry::TetMesh& linear, const RunResult& first, const Scenario& s,
+std::vector<fracture::FrontSif> solve_k(const geometry::TetMesh& linear, const geometry::CrackedSurface& state,
+                                        const RunResult& first, const Scenario& s,
                                         const fracture::CalculixJob& job, GrowthStep& st) {
   const auto t = Clock::now();
-  const fracture::Model model = quadratic_model(linear, first.face_names);
+  const fracture::Model model = quadratic_model(linear, state, first.face_names);
   const fracture::CalculixSolution sol = fracture::run_calculix(model, fe_analysis(*s.analysis), job);
   std::vector<fracture::FrontSif> fronts =
       fracture::displacement_correlation(model, sol.u, s.analysis->young, s.analysis->poisson);
@@ -100,22 +102,24 @@ std::vector<fracture::FrontSif> solve_k(const geometry::TetMesh& linear, const R
 
 // The step's mesh as the scenario asks it written: linear, or with mesh.order: 2 quadratic
 // (quarter points at the fronts with mesh.quarter_point), the edge points after the corners.
-geometry::TetMesh output_mesh(const geometry::TetMesh& mesh, const Scenario& s) {
+geometry::TetMesh output_mesh(const geometry::TetMesh& mesh, const geometry::CrackedSurface& state,
+                              const Scenario& s) {
   if (s.mesh.order != 2) return mesh;
   geometry::TetMesh q = mesh;
   geometry::QuadraticParams qp;
   if (s.mesh.quarter_point)
-    for (const geometry::CrackFront& f : volume::crack_state(mesh).fronts)
+    for (const geometry::CrackFront& f : state.fronts)
       qp.quarter_point_at.insert(qp.quarter_point_at.end(), f.points.begin(), f.points.end());
   geometry::make_quadratic(q, qp);
   return q;
 }
 
 // The step's files: its meshes, SIF CSV and point map (new id -> previous id).
-void write_step(const geometry::TetMesh& mesh, const Scenario& s, const std::filesystem::path& dir,
+void write_step(const geometry::TetMesh& mesh, const geometry::CrackedSurface& state, const Scenario& s,
+                const std::filesystem::path& dir,
                 const std::vector<Index>& previous, GrowthStep& st) {
   const std::string tag = step_tag(st.step);
-  const geometry::TetMesh written = output_mesh(mesh, s);
+  const geometry::TetMesh written = output_mesh(mesh, state, s);
   for (const std::filesystem::path& out : s.outputs) {
     const std::filesystem::path p = dir / (out.stem().string() + tag + out.extension().string());
     geometry::write_volume(written, p);
@@ -135,10 +139,7 @@ void write_step(const geometry::TetMesh& mesh, const Scenario& s, const std::fil
   geometry::write_text(dir / (name + tag + "_sif.csv"), csv.str());
   st.files.push_back((dir / (name + tag + "_sif.csv")).string());
   if (!previous.empty()) {
-    std::ostringstream map;
-    map << "id,previous_id\n";
-    for (std::size_t v = 0; v < previous.size(); ++v) map << v << ',' << previous[v] << '\n';
-    geometry::write_text(dir / (name + tag + "_points.csv"), map.str());
+    geometry::write_text(dir / (name + tag + "_points.csv"), point_map_csv(previous));
     st.files.push_back((dir / (name + tag + "_points.csv")).string());
   }
 }
@@ -158,9 +159,9 @@ struct Grown {
 };
 
 // One step's mesh part: the fronts advanced, the cracks extended, the zone remeshed.
-Grown grow_step(const geometry::TetMesh& mesh, const std::vector<fracture::FrontSif>& fronts, const Scenario& s,
+Grown grow_step(const geometry::TetMesh& mesh, const geometry::CrackedSurface& state,
+                const std::vector<fracture::FrontSif>& fronts, const Scenario& s,
                 const std::filesystem::path& fronts_file, GrowthStep& st, GrowthStep& next) {
-  const geometry::CrackedSurface state = volume::crack_state(mesh);
   const fracture::GrowthLaw law = law_of(s);
   std::vector<cracks::FrontExtension> ext(state.crack_names.size());
   double cycles = HUGE_VAL;
@@ -197,7 +198,7 @@ Grown grow_step(const geometry::TetMesh& mesh, const std::vector<fracture::Front
   rp.zone_params.mesher.max_size = s.mesh.max_size;
   if (s.mesh.grading > 0) rp.zone_params.mesher.grading = rp.zone_params.front_grading = s.mesh.grading;
   rp.zone_params.improve = s.mesh.improve;
-  FrontRemesh fr = remesh_fronts(mesh, ext, rp);
+  FrontRemesh fr = remesh_fronts(mesh, state, ext, rp);
   const volume::ZoneStats& zs = fr.result.stats;
   next.zone_tets = zs.zone_tets;
   next.zone_share = static_cast<double>(zs.zone_tets) / static_cast<double>(std::max<Index>(1, mesh.nb_tets()));
@@ -297,11 +298,17 @@ void print_step(const GrowthStep& st, double poisson) {
 
 }  // namespace
 
-FrontRemesh remesh_fronts(const geometry::TetMesh& mesh, const std::vector<cracks::FrontExtension>& fronts,
-                          const RemeshParams& params) {
+std::string point_map_csv(const std::vector<Index>& previous) {
+  std::ostringstream map;
+  map << "id,previous_id\n";
+  for (std::size_t v = 0; v < previous.size(); ++v) map << v << ',' << previous[v] << '\n';
+  return map.str();
+}
+
+FrontRemesh remesh_fronts(const geometry::TetMesh& mesh, const geometry::CrackedSurface& state,
+                          const std::vector<cracks::FrontExtension>& fronts, const RemeshParams& params) {
   const auto t0 = Clock::now();
   FrontRemesh out;
-  const geometry::CrackedSurface state = volume::crack_state(mesh);
   const cracks::CrackExtension extended = cracks::extend_cracks(state, fronts);
   out.seconds_extend = since(t0);
   double widest = 0.0;
@@ -348,12 +355,14 @@ GrowthResult run_growth(const Scenario& scenario, const RunOptions& options, con
     st.cycles = cycles;
     st.points = mesh.nb_points();
     st.tets = mesh.nb_tets();
+    // The mesh's cracks, once a step: the solver's model, the written mesh and the growth use them.
+    const geometry::CrackedSurface state = volume::crack_state(mesh);
     std::vector<fracture::FrontSif> fronts;
     try {
       live(options, step, "K along the fronts (CalculiX) ...");
-      fronts = solve_k(mesh, run, scenario, job, st);
+      fronts = solve_k(mesh, state, run, scenario, job, st);
       clear_live(options);
-      write_step(mesh, scenario, dir, previous, st);
+      write_step(mesh, state, scenario, dir, previous, st);
     } catch (const Error& e) {
       clear_live(options);
       result.failed = true;
@@ -371,7 +380,7 @@ GrowthResult run_growth(const Scenario& scenario, const RunOptions& options, con
         live(options, step + 1, "fronts advanced, cracks extended, zone remeshed ...");
         const std::filesystem::path fronts_file =
             dir / (scenario.file.stem().string() + step_tag(step) + "_fronts.csv");
-        Grown g = grow_step(mesh, fronts, scenario, fronts_file, st, next);
+        Grown g = grow_step(mesh, state, fronts, scenario, fronts_file, st, next);
         mesh = std::move(g.mesh);
         previous = std::move(g.previous);
         cycles += g.cycles;

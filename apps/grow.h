@@ -56,8 +56,8 @@ struct GrowthResult {
 // it), K_I along the front per step, crack size against cycles, the zone's share per step.
 std::string growth_report(const Scenario& scenario, const GrowthResult& result);
 
-// The mesh part of a step, for crackmesh grow and crackmesh remesh: each crack with a new
-// front in `fronts` (by crack index of volume::crack_state(mesh); empty: not grown)
+// The mesh part of a step, for crackmesh grow and crackmesh remesh: each crack of `state`
+// (volume::crack_state(mesh)) with a new front in `fronts` (by crack index; empty: not grown)
 // extended to it by a band of `front_size` rows, and the tets within zone x front size of
 // the band remeshed, with the tets next to them that are more than 1.5 times as coarse as
 // the front size graded at the refill's front grading (volume::ZoneGrading). Throws geometry::Error like cracks::extend_cracks and
@@ -70,8 +70,11 @@ struct FrontRemesh {
   volume::ZoneRemesh result;
   double seconds_extend = 0.0, seconds_zone = 0.0, seconds_total = 0.0;
 };
-FrontRemesh remesh_fronts(const geometry::TetMesh& mesh, const std::vector<cracks::FrontExtension>& fronts,
-                          const RemeshParams& params);
+FrontRemesh remesh_fronts(const geometry::TetMesh& mesh, const geometry::CrackedSurface& state,
+                          const std::vector<cracks::FrontExtension>& fronts, const RemeshParams& params);
+
+// A point map as CSV: id,previous_id per point (previous_id -1 for a new point).
+std::string point_map_csv(const std::vector<geometry::Index>& previous);
 
 // Runs the growth; writes each step's meshes (<output stem>_stepNNN.<ext>), SIF CSV and
 // point map, and <scenario>_growth.json, .csv and .html (the report) in the folder, even when a step fails

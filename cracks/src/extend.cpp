@@ -32,10 +32,7 @@ Foot closest_on_loop(const std::vector<Vec3>& loop, const Vec3& p) {
   double best_d2 = HUGE_VAL;
   for (std::size_t i = 0; i < loop.size(); ++i) {
     const Vec3 &a = loop[i], &b = loop[(i + 1) % loop.size()];
-    const Vec3 ab = b - a;
-    const double l2 = geometry::dot(ab, ab);
-    const double t = l2 > 0 ? std::clamp(geometry::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-    const Vec3 q = a + t * ab;
+    const Vec3 q = a + geometry::closest_on_segment(p, a, b) * (b - a);
     const double d2 = geometry::squared_distance(p, q);
     if (d2 < best_d2) best_d2 = d2, best = {q, i};
   }

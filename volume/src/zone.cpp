@@ -588,10 +588,7 @@ struct FrontSizes {
       double d2 = HUGE_VAL;
       for (std::size_t i = 0; i < segs; ++i) {
         const Vec3 &a = f.points[i], &b = f.points[(i + 1) % n];
-        const Vec3 ab = b - a;
-        const double l2 = geometry::dot(ab, ab);
-        const double t = l2 > 0 ? std::clamp(geometry::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-        d2 = std::min(d2, geometry::squared_distance(p, a + t * ab));
+        d2 = std::min(d2, geometry::squared_distance(p, a + geometry::closest_on_segment(p, a, b) * (b - a)));
       }
       h = std::min(h, f.size + grading * std::sqrt(d2));
     }

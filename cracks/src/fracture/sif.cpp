@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/intersect.h"
 #include "crackmesh/geometry/io.h"
 
 namespace crackmesh::fracture {
@@ -72,16 +73,6 @@ std::string shell_quoted(const std::string& text) {
   return out + "'";
 }
 
-// CalculiX is there and the job's folder exists.
-void check_job(const CalculixJob& sif) {
-  if (sif.work_dir.empty()) throw Error(ErrorCode::InvalidArgument, "the CalculiX job needs a folder");
-  if (std::system(("command -v " + shell_quoted(sif.ccx) + " > /dev/null 2>&1").c_str()) != 0)
-    throw Error(ErrorCode::MeshingFailed,
-                "CalculiX (" + sif.ccx + ") is not installed or not on PATH: apt-get install calculix-ccx");
-  std::error_code ec;
-  std::filesystem::create_directories(sif.work_dir, ec);
-  if (ec) throw Error(ErrorCode::FileWrite, sif.work_dir.string() + ": cannot make the folder: " + ec.message());
-}
 
 }  // namespace
 
@@ -251,8 +242,7 @@ std::vector<FrontSif> displacement_correlation(const Model& run, const std::vect
       double best = HUGE_VAL, at = 0.0;
       for (std::size_t i = 0; i < segments; ++i) {
         const Vec3 a = m.points[front.points[i]], b = m.points[front.points[(i + 1) % n]];
-        const double len2 = geometry::squared_norm(b - a);
-        const double f = len2 > 0 ? std::clamp(geometry::dot(q - a, b - a) / len2, 0.0, 1.0) : 0.0;
+        const double f = geometry::closest_on_segment(q, a, b);
         const double d2 = geometry::squared_norm(q - (a + f * (b - a)));
         if (d2 < best) {
           best = d2;
@@ -391,10 +381,18 @@ std::vector<FrontSif> displacement_correlation(const Model& run, const std::vect
 }
 
 
-void check_calculix(const CalculixJob& job) { check_job(job); }
+void check_calculix(const CalculixJob& sif) {
+  if (sif.work_dir.empty()) throw Error(ErrorCode::InvalidArgument, "the CalculiX job needs a folder");
+  if (std::system(("command -v " + shell_quoted(sif.ccx) + " > /dev/null 2>&1").c_str()) != 0)
+    throw Error(ErrorCode::MeshingFailed,
+                "CalculiX (" + sif.ccx + ") is not installed or not on PATH: apt-get install calculix-ccx");
+  std::error_code ec;
+  std::filesystem::create_directories(sif.work_dir, ec);
+  if (ec) throw Error(ErrorCode::FileWrite, sif.work_dir.string() + ": cannot make the folder: " + ec.message());
+}
 
 CalculixSolution run_calculix(const Model& run, const Analysis& analysis, const CalculixJob& job) {
-  check_job(job);
+  check_calculix(job);
   CalculixSolution sol;
   std::error_code ec;
   sol.deck = job.work_dir / (job.name + ".inp");

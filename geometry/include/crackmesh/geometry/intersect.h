@@ -13,6 +13,7 @@
 // coplanar configuration the tests answer "intersecting", the conservative choice.
 #pragma once
 
+#include <algorithm>
 #include <span>
 
 #include "crackmesh/geometry/mesh.h"
@@ -35,6 +36,14 @@ bool segment_crosses_triangle(std::span<const Vec3> points, Index p, Index q, co
 // Triangles t1 and t2 by id: true when they intersect in more than their shared
 // vertices or shared edge. Identical id triples count as crossing (they overlap).
 bool triangles_cross(std::span<const Vec3> points, const Triangle& t1, const Triangle& t2);
+
+// Where along the segment [a, b] the point closest to p lies: t in [0, 1], the point
+// a + t (b - a); 0 for a degenerate segment. Floating point (for sizing and sampling).
+inline double closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double l2 = dot(ab, ab);
+  return l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+}
 
 // The squared distance from p to the closed triangle (a, b, c), in floating point (for
 // sizing decisions, never for validity ones).
