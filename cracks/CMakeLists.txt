@@ -6,6 +6,7 @@ crackmesh_library(cracks
   src/surface_crack.cpp
   src/surface_chart.cpp
   src/extend.cpp
+  src/mouth_recut.cpp
 )
 target_link_libraries(cracks PUBLIC geometry surface PRIVATE CGAL::CGAL)
 
