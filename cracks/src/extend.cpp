@@ -171,7 +171,8 @@ void check_inside(const CrackedSurface& s, std::size_t k, const FrontExtension& 
         throw Error(ErrorCode::InvalidArgument,
                     "crack " + s.crack_names[k] + ": the new front reaches the body's surface at (" +
                         std::to_string(q.x) + ", " + std::to_string(q.y) + ", " + std::to_string(q.z) +
-                        "): an embedded crack breaking through is not supported yet");
+                        (closed ? "): an embedded crack breaking through is not supported yet"
+                                : "), away from its ends: a front breaking through another face is not supported"));
     }
   }
 }
@@ -183,11 +184,15 @@ void check_extension(const CrackedSurface& s, std::size_t k, const FrontExtensio
 }
 
 // Where the ray from `inner` through `end` first meets the body's surface (its faces off
-// the cracks), as a multiple t of (end - inner); HUGE_VAL if it does not.
-double ray_to_surface(const CrackedSurface& s, const Vec3& inner, const Vec3& end) {
+// the cracks): the multiple t of (end - inner), HUGE_VAL if it does not, and the face.
+struct RayHit {
+  double t = HUGE_VAL;
+  std::size_t triangle = 0;
+};
+RayHit ray_to_surface(const CrackedSurface& s, const Vec3& inner, const Vec3& end) {
   const auto& P = s.surface.points;
   const Vec3 d = end - inner;
-  double best = HUGE_VAL;
+  RayHit best;
   for (std::size_t t = 0; t < s.surface.triangles.size(); ++t) {
     if (s.crack[t] != NO_INDEX) continue;
     const Triangle& f = s.surface.triangles[t];
@@ -201,9 +206,18 @@ double ray_to_surface(const CrackedSurface& s, const Vec3& inner, const Vec3& en
     const double v = geometry::dot(d, qv) / det;
     if (v < -1e-9 || u + v > 1 + 1e-9) continue;
     const double at = geometry::dot(e2, qv) / det;
-    if (at > 1e-9) best = std::min(best, at);
+    if (at > 1e-9 && at < best.t) best = {at, t};
   }
   return best;
+}
+
+// p moved onto the plane of the body's triangle t (a coordinate its corners share is kept
+// exactly).
+Vec3 onto_plane(const CrackedSurface& s, std::size_t t, const Vec3& p) {
+  const auto& P = s.surface.points;
+  const Triangle& f = s.surface.triangles[t];
+  const Vec3 n = geometry::normalized(geometry::cross(P[f[1]] - P[f[0]], P[f[2]] - P[f[0]]));
+  return p - geometry::dot(p - P[f[0]], n) * n;
 }
 
 // An open front's ends put onto the body's surface: each end moved along the line from its
@@ -212,13 +226,14 @@ double ray_to_surface(const CrackedSurface& s, const Vec3& inner, const Vec3& en
 void ends_onto_surface(const CrackedSurface& s, const std::string& name, std::vector<Vec3>& front, double h) {
   for (int end = 0; end < 2; ++end) {
     if (end == 1) std::reverse(front.begin(), front.end());
-    const double t = ray_to_surface(s, front[1], front[0]);
+    const RayHit hit = ray_to_surface(s, front[1], front[0]);
     const double reach = geometry::distance(front[1], front[0]);
-    if (!(t * reach < reach + 3.0 * h))
+    if (!(hit.t * reach < reach + 3.0 * h))
       throw Error(ErrorCode::InvalidArgument,
                   name + ": the new front's end (" + std::to_string(front[0].x) + ", " + std::to_string(front[0].y) +
-                      ", " + std::to_string(front[0].z) + ") is not within three front sizes of the body's surface");
-    front[0] = front[1] + t * (front[0] - front[1]);
+                      ", " + std::to_string(front[0].z) +
+                      ") does not reach the body's surface within three front sizes along its last segment");
+    front[0] = onto_plane(s, hit.triangle, front[1] + hit.t * (front[0] - front[1]));
     const double last = geometry::distance(front[0], front[1]);
     if (last < 0.5 * h && front.size() > 3)
       front.erase(front.begin() + 1);
@@ -239,9 +254,7 @@ Vec3 onto_body(const CrackedSurface& s, const Vec3& p) {
     const double d = geometry::squared_distance_to_triangle(p, P[f[0]], P[f[1]], P[f[2]]);
     if (d < best) best = d, at = t;
   }
-  const Triangle& f = s.surface.triangles[at];
-  const Vec3 n = geometry::normalized(geometry::cross(P[f[1]] - P[f[0]], P[f[2]] - P[f[0]]));
-  return p - geometry::dot(p - P[f[0]], n) * n;
+  return onto_plane(s, at, p);
 }
 
 // Step 1: the new front, aligned with the old one (an open one's ends on the surface).

@@ -134,7 +134,8 @@ class OldSurface {
     }
     if (best < -tol) return false;
     const auto& P = s_.surface.points;
-    out = l_at[0] * P[tris_[at][0]] + l_at[1] * P[tris_[at][1]] + l_at[2] * P[tris_[at][2]];
+    const Vec3& o = P[tris_[at][0]];  // so that a coordinate the corners share is kept exactly
+    out = o + l_at[1] * (P[tris_[at][1]] - o) + l_at[2] * (P[tris_[at][2]] - o);
     return true;
   }
 

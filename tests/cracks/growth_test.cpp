@@ -29,10 +29,8 @@ const Vec3 CENTRE{0.5, 0.5, 0.5};
 
 // A penny crack of radius 0.15 (front size 0.02) in the unit cube, meshed and improved,
 // its front a line as the pipeline writes it.
-geometry::TetMesh penny_mesh() {
-  const geometry::SurfaceMesh cube = samples::box_surface({1, 1, 1}, 8, 8, 8);
-  const cracks::CrackSpec spec{"penny", cracks::PennyCrack{CENTRE, {0, 0, 1}, RADIUS}, FRONT_SIZE};
-  const geometry::CrackedSurface cs = cracks::insert(cube, {spec}, {0.3, 0.125});
+geometry::TetMesh cracked_mesh(const geometry::SurfaceMesh& body, const cracks::CrackSpec& spec, double far) {
+  const geometry::CrackedSurface cs = cracks::insert(body, {spec}, {0.3, far});
   geometry::TetMesh mesh = volume::generate(cs);
   volume::ImproveParams ip;
   ip.point_side = cs.point_side;
@@ -40,6 +38,41 @@ geometry::TetMesh penny_mesh() {
   for (std::size_t k = 0; k < cs.fronts.size(); ++k)
     mesh.lines.push_back({cs.crack_names[k] + "_front", cs.fronts[k].points, cs.fronts[k].closed});
   return mesh;
+}
+
+geometry::TetMesh penny_mesh() {
+  const cracks::CrackSpec spec{"penny", cracks::PennyCrack{CENTRE, {0, 0, 1}, RADIUS}, FRONT_SIZE};
+  return cracked_mesh(samples::box_surface({1, 1, 1}, 8, 8, 8), spec, 0.125);
+}
+
+// A semi-elliptical surface crack (depth 0.3, half length 0.4, front size 0.03) from the
+// top face z = 1 of a 2 x 1 x 1 plate, in the plane x = 1.
+constexpr double DEPTH = 0.3, HALF = 0.4, SURFACE_FRONT = 0.03;
+geometry::TetMesh surface_crack_mesh() {
+  const cracks::CrackSpec spec{
+      "s", cracks::SemiEllipticalCrack{{1, 0.5, 1}, {1, 0, 0}, {0, 0, -1}, DEPTH, HALF}, SURFACE_FRONT};
+  return cracked_mesh(samples::box_surface({2, 1, 1}, 20, 10, 10), spec, 0.1);
+}
+
+// Points a front size apart on the half ellipse of depth a and half length c in the crack
+// plane x = 1, from parametric angle phi0 to pi - phi0 (0: on the top face).
+std::vector<Vec3> half_ellipse(double a, double c, double phi0) {
+  const int n = static_cast<int>(std::ceil(std::numbers::pi * 0.5 * (a + c) / SURFACE_FRONT));
+  std::vector<Vec3> front;
+  for (int i = 0; i <= n; ++i) {
+    const double phi = phi0 + (std::numbers::pi - 2 * phi0) * i / n;
+    front.push_back({1.0, 0.5 + c * std::cos(phi), 1.0 - a * std::sin(phi)});
+  }
+  return front;
+}
+
+std::string extension_error(const geometry::CrackedSurface& state, const cracks::FrontExtension& e) {
+  try {
+    cracks::extend_cracks(state, {e});
+  } catch (const geometry::Error& error) {
+    return error.what();
+  }
+  return "no error";
 }
 
 std::vector<std::array<Vec3, 3>> front_segments(const geometry::TetMesh& mesh, const geometry::CrackFront& f) {
@@ -184,4 +217,83 @@ TEST(CrackExtension, PennyGrowsByABandAndTheZoneRefillsAroundIt) {
     }
   const double polygon = 0.5 * n * grown * grown * std::sin(2 * std::numbers::pi / n);
   EXPECT_NEAR(upper, polygon, 1e-3 * polygon);
+}
+
+TEST(CrackExtension, SurfaceCrackGrowsItsMouthAlongTheFace) {
+  const geometry::TetMesh mesh = surface_crack_mesh();
+  const geometry::CrackedSurface state = volume::crack_state(mesh);
+  ASSERT_EQ(state.fronts.size(), 1u);
+  ASSERT_FALSE(state.fronts[0].closed);
+  // The new front: a larger half ellipse whose ends stop short of the top face (one end) and
+  // overshoot it (the other): both are put onto the face.
+  const double a = DEPTH + 2.2 * SURFACE_FRONT, c = HALF + 1.6 * SURFACE_FRONT;
+  std::vector<Vec3> front = half_ellipse(a, c, 0.0);
+  front.front().z -= 0.3 * SURFACE_FRONT;
+  front.back() = front.back() + 0.3 * (front.back() - front[front.size() - 2]);
+  const cracks::CrackExtension extended = cracks::extend_cracks(state, {{front, SURFACE_FRONT}});
+  EXPECT_EQ(extended.layers[0], 2);
+  EXPECT_EQ(volume::check_boundary(extended.boundary).find("twins"), std::string::npos);
+
+  const auto zone = volume::zone_tets(mesh, state, extended.band, 3 * SURFACE_FRONT);
+  const volume::ZoneRemesh r = volume::remesh_zone(mesh, zone, extended.boundary);
+  const volume::ValidationReport report = volume::validate(r.mesh, r.cracks);
+  EXPECT_TRUE(report.ok()) << report.describe();
+  expect_kept(mesh, zone, r);
+  EXPECT_NEAR(geometry::quality_stats(r.mesh).volume, 2.0, 1e-12);
+  EXPECT_GT(r.stats.quality.alpha_min, 0.1);
+
+  // The new front's ends lie on the top face, near where the larger ellipse meets it.
+  const geometry::CrackedSurface again = volume::crack_state(r.mesh);
+  ASSERT_EQ(again.fronts.size(), 1u);
+  EXPECT_FALSE(again.fronts[0].closed);
+  const auto& P = r.mesh.points;
+  const Vec3 &first = P[again.fronts[0].points.front()], &last = P[again.fronts[0].points.back()];
+  EXPECT_EQ(first.z, 1.0);
+  EXPECT_EQ(last.z, 1.0);
+  EXPECT_NEAR(std::min(first.y, last.y), 0.5 - c, 0.3 * SURFACE_FRONT);
+  EXPECT_NEAR(std::max(first.y, last.y), 0.5 + c, 0.3 * SURFACE_FRONT);
+
+  // The mouth: the crack's edges on the top face run straight from one end to the other,
+  // each with its points twinned, the face's triangles beside it on their own side.
+  std::set<std::uint64_t> crack_edges;
+  for (std::size_t t = 0; t < again.surface.triangles.size(); ++t)
+    if (again.side[t] > 0)
+      for (int i = 0; i < 3; ++i)
+        crack_edges.insert(geometry::edge_key(again.surface.triangles[t][i], again.surface.triangles[t][(i + 1) % 3]));
+  double mouth = 0.0, top_area = 0.0;
+  for (std::size_t t = 0; t < again.surface.triangles.size(); ++t) {
+    if (again.crack[t] != NO_INDEX) continue;
+    const auto& tri = again.surface.triangles[t];
+    const Vec3 centre = (P[tri[0]] + P[tri[1]] + P[tri[2]]) / 3.0;
+    if (centre.z != 1.0) continue;
+    top_area += 0.5 * geometry::norm(geometry::cross(P[tri[1]] - P[tri[0]], P[tri[2]] - P[tri[0]]));
+    for (int i = 0; i < 3; ++i) {
+      const Index u = tri[i], w = tri[(i + 1) % 3];
+      EXPECT_EQ(P[u].z, 1.0);
+      if (again.point_side[u] != 0) EXPECT_EQ(again.point_side[u], centre.x > 1.0 ? 1 : -1) << "point " << u;
+      const Index ku = again.point_side[u] < 0 ? again.twin[u] : u, kw = again.point_side[w] < 0 ? again.twin[w] : w;
+      if (centre.x > 1.0 && crack_edges.count(geometry::edge_key(ku, kw))) {
+        EXPECT_EQ(P[u].x, 1.0);
+        mouth += geometry::distance(P[u], P[w]);
+      }
+    }
+  }
+  EXPECT_NEAR(mouth, geometry::distance(first, last), 1e-12);
+  EXPECT_NEAR(top_area, 2.0, 1e-12);
+}
+
+TEST(CrackExtension, SurfaceCrackRefusesAnEndFarFromTheSurfaceAndAMouthLeavingItsFace) {
+  const geometry::TetMesh mesh = surface_crack_mesh();
+  const geometry::CrackedSurface state = volume::crack_state(mesh);
+  // A front whose ends turn away from the face (the arc from 40 to 140 degrees of a larger
+  // ellipse): the lines through its end segments meet the face far beyond them.
+  EXPECT_NE(extension_error(state, {half_ellipse(DEPTH + 0.06, HALF + 0.06, 0.7), SURFACE_FRONT})
+                .find("does not reach the body's surface within three front sizes along its last segment"),
+            std::string::npos);
+  // A front whose last segment runs out through the side face y = 1 just below the top
+  // face's edge: its end lands on the side face, and the mouth would have to turn the edge.
+  std::vector<Vec3> past_edge = half_ellipse(DEPTH + 0.06, 0.47, 0.0);
+  past_edge.front() = {1.0, 1.01, 0.995};
+  const std::string across = extension_error(state, {past_edge, SURFACE_FRONT});
+  EXPECT_NE(across.find("a mouth growing across a face border is not supported"), std::string::npos) << across;
 }

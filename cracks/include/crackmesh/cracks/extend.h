@@ -24,8 +24,9 @@ struct CrackExtension {
   // front's points are now inside the crack, each with a twin, which the lower faces at
   // it take; the new front's points are shared by both sides.
   geometry::CrackedSurface boundary;
-  // The bands' triangles (upper side) and the old fronts' edges, by position: where the
-  // mesh must be remeshed (volume::zone_tets).
+  // Where the mesh must be remeshed (volume::zone_tets), by position: the bands' triangles
+  // (upper side), the old fronts' edges, and the body's triangles that a surface crack's
+  // mouth re-cut replaced.
   std::vector<std::array<geometry::Vec3, 3>> band;
   std::vector<int> layers;  // per crack: rows of band triangles between the fronts (0: not extended)
 };
@@ -36,14 +37,19 @@ struct CrackExtension {
 // carried toward their closest points on the new front), joined into triangles row by row
 // (of two diagonals the shorter), on both sides of the crack. A crack without an entry, or
 // with an empty front, stays as it is.
+// An open (surface-breaking) front's new ends are put onto the body's surface where the
+// lines through its end segments meet it (extended or clipped), its rows end on the body's
+// face, and the mouth grows along that face: the face's triangles within 1.5 front sizes of
+// each new stretch of mouth are re-meshed around it (the region's border and the old mouth
+// kept; the triangles on the crack's lower side take the mouth's twins).
 // Throws geometry::Error{InvalidArgument} naming the crack for a new front of fewer than
-// three points, with a non-positive front_size, whose closure differs from the old
-// front's, or with a point that has not moved off the old front (closer to it than a
-// thousandth of the front size) or that lies over the crack rather than ahead of its front,
-// or that reaches the body's surface (a point within half a front size of a face off the
-// cracks, or crossing one from the old front: breaking through is not supported yet);
-// {UnsupportedFormat} for an open (surface-breaking) front, which this version cannot
-// extend yet.
+// three points, with a non-positive front_size, with a point that has not moved off the old
+// front (closer to it than a thousandth of the front size) or that lies over the crack
+// rather than ahead of its front, or that reaches the body's surface (a point within half a
+// front size of a face off the cracks, or crossing one from the old front; an open front's
+// ends excepted: breaking through is not supported yet); for an open front, an end whose
+// line does not meet the body's surface within three front sizes, or a mouth that would
+// leave the face it lies on (turning a face's edge is not supported yet).
 CrackExtension extend_cracks(const geometry::CrackedSurface& state, const std::vector<FrontExtension>& extensions);
 
 }  // namespace crackmesh::cracks
