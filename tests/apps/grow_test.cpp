@@ -12,6 +12,7 @@
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/volume/validate.h"
 #include "crackmesh/volume/zone.h"
+#include "newman_raju.h"
 #include "scenario.h"
 #include "test_support.h"
 
@@ -332,4 +333,83 @@ TEST(Grow, StopsWhenKEffReachesKc) {
   EXPECT_TRUE(fs::exists(r.report));
   const nlohmann::json j = nlohmann::json::parse(test::read_text(r.json));
   EXPECT_EQ(j["stop"], "K_c");
+}
+
+namespace {
+
+// The two-point integration of Newman and Raju's K for a surface crack under constant
+// amplitude (Paris exponent m): dc/da = (K_surface / K_deepest)^m, by Runge-Kutta in a
+// from (a0, c0); returns c at a.
+double newman_raju_c(double a0, double c0, double a, double t, double b, double m) {
+  auto slope = [&](double x, double c) {
+    return std::pow(test::newman_raju(x, c, t, b, 1.0, 0.0) / test::newman_raju(x, c, t, b, 1.0, M_PI / 2), m);
+  };
+  const int n = 400;
+  const double h = (a - a0) / n;
+  double x = a0, c = c0;
+  for (int i = 0; i < n; ++i, x += h) {
+    const double k1 = slope(x, c), k2 = slope(x + h / 2, c + h / 2 * k1), k3 = slope(x + h / 2, c + h / 2 * k2),
+                 k4 = slope(x + h, c + h * k3);
+    c += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return c;
+}
+
+// The depth a and half length c of the ellipse y^2 / c^2 + z^2 / a^2 = 1 fitted (least
+// squares in 1 / c^2, 1 / a^2) to front points (y, z) about the crack's centre.
+std::pair<double, double> fitted_ellipse(const std::vector<std::pair<double, double>>& yz) {
+  double syy = 0, syz = 0, szz = 0, sy = 0, sz = 0;
+  for (const auto& [y, z] : yz) {
+    const double u = y * y, w = z * z;
+    syy += u * u, syz += u * w, szz += w * w, sy += u, sz += w;
+  }
+  const double det = syy * szz - syz * syz;
+  const double inv_c2 = (sy * szz - sz * syz) / det, inv_a2 = (syy * sz - syz * sy) / det;
+  return {1.0 / std::sqrt(inv_a2), 1.0 / std::sqrt(inv_c2)};
+}
+
+}  // namespace
+
+TEST(Grow, SurfaceCrackFollowsTheNewmanRajuIntegration) {
+  if (!have_ccx()) GTEST_SKIP() << "CalculiX (ccx) is not installed";
+  // The bundled sample: a = 2, c = 5 (a/c = 0.4) from the top face z = 10 of a plate 40
+  // wide (b = 20), 10 thick, in the plane x = 20; tension 100, Paris m = 3, 0.5 a step.
+  test::TempDir dir;
+  const fs::path scenario = fs::path(CRACKMESH_SOURCE_DIR) / "samples/scenarios/semi_elliptical_growth.yaml";
+  app::GrowOptions go;
+  go.out_dir = dir / "growth";
+  const app::GrowthResult r = app::run_growth(
+      app::load_scenario(scenario, {"outputs=[" + (dir / "plate.msh").string() + "]"}), app::RunOptions{false, true}, go);
+  ASSERT_FALSE(r.failed) << r.stop;
+  ASSERT_EQ(r.steps.size(), 7u);
+  const double t = 10, b = 20, m = 3;
+  double a0 = 0, c0 = 0;
+  for (const app::GrowthStep& st : r.steps) {
+    SCOPED_TRACE("step " + std::to_string(st.step));
+    ASSERT_EQ(st.cracks.size(), 1u);
+    const auto& pts = st.cracks[0].points;
+    ASSERT_FALSE(st.cracks[0].closed);
+    // In its plane, its ends on the top face.
+    for (const app::GrowthPoint& p : pts) EXPECT_NEAR(p.at.x, 20.0, 1e-9);
+    EXPECT_EQ(pts.front().at.z, 10.0);
+    EXPECT_EQ(pts.back().at.z, 10.0);
+    std::vector<std::pair<double, double>> yz;
+    for (const app::GrowthPoint& p : pts) yz.push_back({p.at.y - 20.0, 10.0 - p.at.z});
+    const auto [a, c] = fitted_ellipse(yz);
+    if (st.step == 0) a0 = a, c0 = c;
+    // a/c against the two-point integration from where the crack started, at the same depth.
+    const double reference = a / newman_raju_c(a0, c0, a, t, b, m);
+    EXPECT_NEAR(a / c, reference, 0.05) << "a " << a << " c " << c;  // 0.027 at most measured
+    // K at the deepest point as Newman and Raju give it.
+    double deepest = 0.0;
+    for (const app::GrowthPoint& p : pts) deepest = std::max(deepest, p.k1);
+    EXPECT_NEAR(deepest / test::newman_raju(a, c, t, b, 100, M_PI / 2), 1.0, 0.05);  // 0.97-1.04 measured
+    if (st.step > 0) EXPECT_GT(st.zone_quality.alpha_min, 0.1);
+    // The step's mesh, read back, is valid with its crack open.
+    const std::string name = "growth/plate_step00" + std::to_string(st.step) + ".msh";
+    const geometry::TetMesh mesh = geometry::read_volume(dir / name);
+    const volume::ValidationReport report = volume::validate(mesh, volume::crack_state(mesh));
+    EXPECT_TRUE(report.ok()) << report.describe();
+    if (st.step + 1 == static_cast<int>(r.steps.size())) EXPECT_NEAR(a / t, 0.5, 0.02);
+  }
 }

@@ -384,10 +384,10 @@ TEST(Pipeline, EveryBundledScenarioRuns) {
   }
   // The five: penny in a cube, semi-elliptical in a plate, corner crack at a bolt
   // hole (the demo), gear tooth root, CT specimen; a curved crack surface from a file; a
-  // penny in an assembly; and an inclined penny to grow.
+  // penny in an assembly; and an inclined penny and a surface crack to grow.
   EXPECT_EQ(cracked, (std::set<std::string>{"bent_surface_crack", "ct_specimen", "demo", "gear_root_crack",
                                             "inclined_penny_growth", "joint_penny", "penny_cube",
-                                            "semi_elliptical_plate"}));
+                                            "semi_elliptical_growth", "semi_elliptical_plate"}));
 }
 
 }  // namespace
