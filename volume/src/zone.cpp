@@ -90,8 +90,16 @@ class FaceAdjacency {
     }
     return other;
   }
-  // The tet face on the other side of tet face f (4 t + i), or NO_INDEX on the boundary.
-  Index across(Index f) const { return face(tet_face(mesh_.tets[f / 4], f % 4), f / 4); }
+  // The tet face on the other side of tet face f (4 t + i), or NO_INDEX on the boundary;
+  // remembered for both faces (the zone's growth asks for the same faces round after round).
+  Index across(Index f) const {
+    if (across_.empty()) across_.assign(4 * mesh_.tets.size(), UNKNOWN);
+    if (across_[f] != UNKNOWN) return across_[f];
+    const Index o = face(tet_face(mesh_.tets[f / 4], f % 4), f / 4);
+    across_[f] = o;
+    if (o != NO_INDEX) across_[o] = f;
+    return o;
+  }
   // The tet whose face the boundary triangle t is, or NO_INDEX.
   Index owner(const Triangle& t) const {
     const Index f = face(t);
@@ -99,8 +107,10 @@ class FaceAdjacency {
   }
 
  private:
+  static constexpr Index UNKNOWN = -2;
   const TetMesh& mesh_;
   std::vector<Index> start_, tets_;
+  mutable std::vector<Index> across_;
 };
 
 Aabb box_of(const std::array<Vec3, 3>& t, double margin) {
@@ -230,9 +240,14 @@ std::vector<Index> zone_faces(const std::vector<char>& zone, const FaceAdjacency
   return faces;
 }
 
-// The points where the zone's boundary is not a 2-manifold: edges with other than two of
-// its faces, and points whose faces form more than one fan.
-std::vector<Index> non_manifold_points(const TetMesh& mesh, const std::vector<Index>& faces) {
+// Where the zone's boundary is not a 2-manifold: edges with other than two of its faces,
+// and points (off such edges) whose faces form more than one fan.
+struct NonManifold {
+  std::vector<std::pair<Index, Index>> edges;
+  std::vector<Index> points;
+  bool empty() const { return edges.empty() && points.empty(); }
+};
+NonManifold non_manifold(const TetMesh& mesh, const std::vector<Index>& faces) {
   std::map<std::pair<Index, Index>, int> edge_count;
   std::map<Index, std::vector<std::pair<Index, Index>>> fan;  // point -> the edges opposite it
   for (Index f : faces) {
@@ -243,9 +258,13 @@ std::vector<Index> non_manifold_points(const TetMesh& mesh, const std::vector<In
       fan[t[(i + 2) % 3]].push_back({a, b});
     }
   }
+  NonManifold out;
   std::set<Index> bad;
   for (const auto& [e, n] : edge_count)
-    if (n != 2) bad.insert(e.first), bad.insert(e.second);
+    if (n != 2) {
+      out.edges.push_back(e);
+      bad.insert(e.first), bad.insert(e.second);
+    }
   for (const auto& [v, edges] : fan) {
     if (bad.count(v)) continue;
     // The fan is one cycle when walking from an edge's end to the edge that starts there
@@ -260,25 +279,37 @@ std::vector<Index> non_manifold_points(const TetMesh& mesh, const std::vector<In
       at = it->second;
       ++steps;
     } while (at != edges.front().first && steps <= edges.size());
-    if (steps != edges.size() || next.size() != edges.size()) bad.insert(v);
+    if (steps != edges.size() || next.size() != edges.size()) out.points.push_back(v);
   }
-  return {bad.begin(), bad.end()};
+  return out;
 }
 
 // Step 2: grows the zone until it splits no crack face from its twin and its boundary is
-// a 2-manifold (tets at a bad point join it).
+// a 2-manifold: the tets around a bad edge join it (two wedges of the zone meeting at the
+// edge, as the twins of crack faces on one side bring in on the other, become one), and
+// the tets at a bad point. Taking every tet at both ends of a bad edge instead made the
+// zone creep along a crack near a surface crack's mouth, ring by ring (28 % more tets).
 void grow_to_clean_cavity(const TetMesh& mesh, const CrackedSurface& cracks, const FaceAdjacency& adj,
                           std::vector<char>& zone) {
-  const auto pairs = crack_face_pairs(cracks);
+  std::vector<std::pair<Index, Index>> owners;  // of each crack face pair's two faces
+  for (const auto& [up, low] : crack_face_pairs(cracks)) {
+    const Index a = adj.owner(cracks.surface.triangles[up]), b = adj.owner(cracks.surface.triangles[low]);
+    if (a != NO_INDEX && b != NO_INDEX) owners.push_back({a, b});
+  }
   for (bool changed = true; changed;) {
     changed = false;
-    for (const auto& [up, low] : pairs) {
-      const Index a = adj.owner(cracks.surface.triangles[up]), b = adj.owner(cracks.surface.triangles[low]);
-      if (a == NO_INDEX || b == NO_INDEX || zone[a] == zone[b]) continue;
+    for (const auto& [a, b] : owners) {
+      if (zone[a] == zone[b]) continue;
       zone[a] = zone[b] = 1;
       changed = true;
     }
-    for (Index v : non_manifold_points(mesh, zone_faces(zone, adj)))
+    const NonManifold bad = non_manifold(mesh, zone_faces(zone, adj));
+    for (const auto& [a, b] : bad.edges)
+      for (Index t : adj.tets_at(a)) {
+        const Tet& k = mesh.tets[t];
+        if (!zone[t] && std::find(k.begin(), k.end(), b) != k.end()) zone[t] = 1, changed = true;
+      }
+    for (Index v : bad.points)
       for (Index t : adj.tets_at(v))
         if (!zone[t]) zone[t] = 1, changed = true;
   }
