@@ -202,6 +202,7 @@ Grown grow_step(const geometry::TetMesh& mesh, const geometry::CrackedSurface& s
   const volume::ZoneStats& zs = fr.result.stats;
   next.zone_tets = zs.zone_tets;
   next.zone_share = static_cast<double>(zs.zone_tets) / static_cast<double>(std::max<Index>(1, mesh.nb_tets()));
+  next.zone_widened = fr.widened;
   next.zone_quality = zs.quality;
   next.seconds_extend = fr.seconds_extend;
   next.seconds_zone = fr.seconds_zone;
@@ -234,6 +235,7 @@ nlohmann::json step_json(const GrowthStep& st) {
           {"tets", st.tets},
           {"zone_tets", st.zone_tets},
           {"zone_share", st.zone_share},
+          {"zone_widened", st.zone_widened},
           {"zone_alpha_min", st.zone_tets ? st.zone_quality.alpha_min : 0.0},
           {"zone_alpha_mean", st.zone_tets ? st.zone_quality.alpha_mean : 0.0},
           {"seconds",
@@ -292,6 +294,7 @@ void print_step(const GrowthStep& st, double poisson) {
   if (st.zone_tets)
     std::printf("; zone %lld tets (%.1f%%), alpha min %.3f mean %.3f, mesh %.2f s", static_cast<long long>(st.zone_tets),
                 100.0 * st.zone_share, st.zone_quality.alpha_min, st.zone_quality.alpha_mean, st.seconds_mesh);
+  if (st.zone_widened) std::printf(" (zone widened %d x after a failed refill)", st.zone_widened);
   std::printf("; solve %.2f s\n", st.seconds_solve);
   std::fflush(stdout);
 }
@@ -321,9 +324,21 @@ FrontRemesh remesh_fronts(const geometry::TetMesh& mesh, const geometry::Cracked
   volume::ZoneGrading grading;
   grading.size = widest;
   grading.grading = params.zone_params.front_grading > 0 ? params.zone_params.front_grading : 0.3;
-  const std::vector<char> zone = volume::zone_tets(mesh, state, extended.band, params.zone * widest, &grading);
+  std::vector<char> zone = volume::zone_tets(mesh, state, extended.band, params.zone * widest, &grading);
   out.seconds_zone = since(t1);
-  out.result = volume::remesh_zone(mesh, zone, extended.boundary, params.zone_params);
+  // A cavity the advancing front cannot close is tried again one layer of tets wider (other
+  // walls), twice at most; the first failure's message is the one reported.
+  for (std::string first_failure;; ++out.widened) {
+    try {
+      out.result = volume::remesh_zone(mesh, zone, extended.boundary, params.zone_params);
+      break;
+    } catch (const Error& e) {
+      if (e.code() != ErrorCode::MeshingFailed) throw;
+      if (first_failure.empty()) first_failure = e.what();
+      if (out.widened == 2) throw Error(ErrorCode::MeshingFailed, first_failure + " (and with the zone widened twice)");
+      zone = volume::widen_zone(mesh, state, zone);
+    }
+  }
   out.seconds_total = since(t0);
   return out;
 }

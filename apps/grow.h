@@ -38,6 +38,7 @@ struct GrowthStep {
   std::int64_t points = 0, tets = 0;
   std::int64_t zone_tets = 0;  // tets remeshed to make this step's mesh (0 at step 0)
   double zone_share = 0.0;     // of the previous mesh
+  int zone_widened = 0;        // layers the zone was widened by after failed refills
   geometry::QualityStats zone_quality;
   std::vector<GrowthCrack> cracks;
   double seconds_solve = 0, seconds_extend = 0, seconds_zone = 0, seconds_refill = 0, seconds_improve = 0,
@@ -60,14 +61,16 @@ std::string growth_report(const Scenario& scenario, const GrowthResult& result);
 // (volume::crack_state(mesh)) with a new front in `fronts` (by crack index; empty: not grown)
 // extended to it by a band of `front_size` rows, and the tets within zone x front size of
 // the band remeshed, with the tets next to them that are more than 1.5 times as coarse as
-// the front size graded at the refill's front grading (volume::ZoneGrading). Throws geometry::Error like cracks::extend_cracks and
-// volume::remesh_zone.
+// the front size graded at the refill's front grading (volume::ZoneGrading); a zone whose
+// refill fails is widened by a layer of tets (volume::widen_zone) and refilled again, twice
+// at most. Throws geometry::Error like cracks::extend_cracks and volume::remesh_zone.
 struct RemeshParams {
   double zone = 3.0;  // front sizes
   volume::ZoneParams zone_params;
 };
 struct FrontRemesh {
   volume::ZoneRemesh result;
+  int widened = 0;  // times the zone was widened by a layer after a refill failed (at most 2)
   double seconds_extend = 0.0, seconds_zone = 0.0, seconds_total = 0.0;
 };
 FrontRemesh remesh_fronts(const geometry::TetMesh& mesh, const geometry::CrackedSurface& state,

@@ -384,6 +384,20 @@ std::vector<char> zone_tets(const TetMesh& mesh, const CrackedSurface& cracks,
   return zone;
 }
 
+std::vector<char> widen_zone(const TetMesh& mesh, const CrackedSurface& cracks, const std::vector<char>& zone) {
+  std::vector<char> wider = zone;
+  std::vector<char> at_zone(mesh.points.size(), 0);
+  for (std::size_t t = 0; t < zone.size(); ++t)
+    if (zone[t])
+      for (Index v : mesh.tets[t]) at_zone[v] = 1;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    for (Index v : mesh.tets[t])
+      if (at_zone[v]) wider[t] = 1;
+  const FaceAdjacency adj(mesh);
+  grow_to_clean_cavity(mesh, cracks, adj, wider);
+  return wider;
+}
+
 namespace {
 
 // The cavity: its boundary as a cracked surface on local ids, and what it came from.

@@ -50,6 +50,11 @@ std::vector<char> zone_tets(const geometry::TetMesh& mesh, const geometry::Crack
                             const std::vector<std::array<geometry::Vec3, 3>>& near, double radius,
                             const ZoneGrading* grading = nullptr);
 
+// `zone` with every tet that shares a point with it, cleaned again as zone_tets cleans it:
+// a larger cavity to try when the refill of one fails (its walls differ).
+std::vector<char> widen_zone(const geometry::TetMesh& mesh, const geometry::CrackedSurface& cracks,
+                             const std::vector<char>& zone);
+
 struct ZoneStats {
   std::int64_t zone_tets = 0;      // deleted
   std::int64_t kept_tets = 0;
