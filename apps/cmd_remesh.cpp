@@ -138,12 +138,13 @@ void add_remesh(CLI::App& app, Command& run) {
       if (!opt->quiet) {
         const volume::ZoneStats& z = r.result.stats;
         std::printf("%s: %lld tets (%lld kept, %lld remeshed into %lld: %.1f%% of %lld); zone alpha min %.3f mean %.3f; "
-                    "%.2f s (extend %.3f, zone %.3f, refill %.3f, improve %.3f, validate %.3f)\n",
+                    "%.2f s (extend %.3f, zone %.3f, cavity %.3f, refill %.3f, improve %.3f, merge %.3f, validate %.3f)\n",
                     opt->output.c_str(), static_cast<long long>(r.result.mesh.nb_tets()),
                     static_cast<long long>(z.kept_tets), static_cast<long long>(z.zone_tets),
                     static_cast<long long>(z.new_tets), 100.0 * z.zone_tets / std::max<double>(1, mesh.nb_tets()),
                     static_cast<long long>(mesh.nb_tets()), z.quality.alpha_min, z.quality.alpha_mean, r.seconds_total,
-                    r.seconds_extend, r.seconds_zone, z.seconds_refill, z.seconds_improve, z.seconds_validate);
+                    r.seconds_extend, r.seconds_zone, z.seconds_cavity, z.seconds_refill, z.seconds_improve,
+                    z.seconds_merge, z.seconds_validate);
       }
       return 0;
     };

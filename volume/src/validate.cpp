@@ -81,13 +81,16 @@ ValidationReport validate(const geometry::TetMesh& mesh, const geometry::Surface
       return tag < o.tag;
     }
   };
-  std::vector<FaceRec> unsorted;
-  unsorted.reserve(mesh.tets.size() * 4);
-  std::vector<char> used(np, 0);
+  // Ids, orientation and volume; then the faces, sorted by a counting sort on their
+  // smallest id (the tets are walked twice, to count and to place, so the faces are held
+  // once) and each point's few faces by the rest.
+  std::vector<char> used(np, 0), good(mesh.tets.size(), 1);
+  std::vector<Index> start(static_cast<std::size_t>(np) + 1, 0);
   for (Index t = 0; t < mesh.nb_tets(); ++t) {
     const Tet& k = mesh.tets[t];
     if (std::any_of(k.begin(), k.end(), [&](Index v) { return v < 0 || v >= np; })) {
       ++r.bad_ids;
+      good[t] = 0;
       problem(tet_text(t, k) + " uses a point id out of range");
       continue;
     }
@@ -101,23 +104,22 @@ ValidationReport validate(const geometry::TetMesh& mesh, const geometry::Surface
       problem(tet_text(t, k) + " is flat (zero volume)");
     }
     r.tet_volume += geometry::signed_volume(P[k[0]], P[k[1]], P[k[2]], P[k[3]]);
-    for (const auto& lf : geometry::TET_FACES) {
-      bool even;
-      const FaceKey key = key_of(k[lf[0]], k[lf[1]], k[lf[2]], even);
-      unsorted.push_back({key, 2 * t + (even ? 1 : 0)});
+    for (const auto& lf : geometry::TET_FACES) ++start[std::min({k[lf[0]], k[lf[1]], k[lf[2]]}) + 1];
+  }
+  for (Index v = 0; v < np; ++v) start[v + 1] += start[v];
+  std::vector<FaceRec> recs(static_cast<std::size_t>(start.back()));
+  {
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (Index t = 0; t < mesh.nb_tets(); ++t) {
+      if (!good[t]) continue;
+      const Tet& k = mesh.tets[t];
+      for (const auto& lf : geometry::TET_FACES) {
+        bool even;
+        const FaceKey key = key_of(k[lf[0]], k[lf[1]], k[lf[2]], even);
+        recs[fill[key.a]++] = {key, 2 * t + (even ? 1 : 0)};
+      }
     }
   }
-  // Sorted by a counting sort on the smallest id, then each point's few faces by the rest:
-  // a third of the time of one comparison sort over all of them.
-  std::vector<std::size_t> start(static_cast<std::size_t>(np) + 1, 0);
-  for (const FaceRec& f : unsorted) ++start[f.key.a + 1];
-  for (Index v = 0; v < np; ++v) start[v + 1] += start[v];
-  std::vector<FaceRec> recs(unsorted.size());
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (const FaceRec& f : unsorted) recs[fill[f.key.a]++] = f;
-  }
-  std::vector<FaceRec>().swap(unsorted);
   for (Index v = 0; v < np; ++v)
     if (start[v + 1] - start[v] > 1) std::sort(recs.begin() + start[v], recs.begin() + start[v + 1]);
   for (Index v = 0; v < np; ++v)

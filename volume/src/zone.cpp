@@ -199,8 +199,10 @@ void take_coarse_neighbours(const TetMesh& mesh, const FaceAdjacency& adj, const
       double edge = 0.0;
       for (Index v : k) c += 0.25 * mesh.points[v];
       for (const auto& e : geometry::TET_EDGES) edge += geometry::distance(mesh.points[k[e[0]]], mesh.points[k[e[1]]]) / 6.0;
-      const double d = distance_to_near(c);
-      if (d < reach && edge > g.factor * (g.size + g.grading * d)) {
+      // Coarse when edge > factor (size + grading d), i.e. d below this (most tets are not:
+      // the distance is only worked out for those that may be).
+      const double coarse_within = std::min(reach, (edge / g.factor - g.size) / std::max(g.grading, 1e-12));
+      if (coarse_within > 0 && distance_to_near(c) < coarse_within) {
         zone[t] = 1;
         fresh.push_back(t);
       }
@@ -660,15 +662,17 @@ ZoneRemesh remesh_zone(const TetMesh& mesh, const std::vector<char>& zone, const
     throw Error(ErrorCode::InvalidArgument,
                 "zone remesh: the new boundary's points must start with the mesh's points, unchanged");
 
+  ZoneStats st;
+  auto start = std::chrono::steady_clock::now();
   const FaceAdjacency adj(mesh);
   const Cavity cav = gather_cavity(mesh, zone, boundary, adj);
+  st.seconds_cavity = seconds_since(start);
 
-  ZoneStats st;
   st.zone_tets = std::count(zone.begin(), zone.end(), 1);
   st.kept_tets = static_cast<std::int64_t>(mesh.tets.size()) - st.zone_tets;
   st.cavity_triangles = cav.surface.surface.nb_triangles();
 
-  auto start = std::chrono::steady_clock::now();
+  start = std::chrono::steady_clock::now();
   TetMesh fill;
   try {
     MesherParams mp = params.mesher;
@@ -694,7 +698,9 @@ ZoneRemesh remesh_zone(const TetMesh& mesh, const std::vector<char>& zone, const
   st.quality = geometry::quality_stats(fill);
   st.new_tets = fill.nb_tets();
 
+  start = std::chrono::steady_clock::now();
   ZoneRemesh out = merge(mesh, zone, boundary, cav, fill);
+  st.seconds_merge = seconds_since(start);
   start = std::chrono::steady_clock::now();
   const ValidationReport report = validate(out.mesh, out.cracks);
   st.seconds_validate = seconds_since(start);

@@ -63,7 +63,10 @@ struct ZoneStats {
   MesherStats mesher;
   ImproveStats improver;
   geometry::QualityStats quality;  // of the new tets
-  double seconds_refill = 0.0, seconds_improve = 0.0, seconds_validate = 0.0;
+  // The cavity's boundary gathered, the refill, its improvement, the merge into the kept
+  // tets, the whole mesh's validation.
+  double seconds_cavity = 0.0, seconds_refill = 0.0, seconds_improve = 0.0, seconds_merge = 0.0,
+         seconds_validate = 0.0;
 };
 
 struct ZoneRemesh {
