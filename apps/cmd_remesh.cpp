@@ -131,6 +131,7 @@ void add_remesh(CLI::App& app, Command& run) {
                                                     ": no open crack (no front line <crack>_front with faces "
                                                     "<crack>_upper and <crack>_lower whose points come in pairs)");
       RemeshParams rp;
+      rp.zone_params.mesher.max_tets = max_tets();
       rp.zone = opt->zone;
       const FrontRemesh r = remesh_fronts(mesh, state, read_fronts(opt->fronts, state, opt->front_size), rp);
       geometry::write_volume(r.result.mesh, opt->output);

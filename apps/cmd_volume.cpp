@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/surface_check.h"
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
@@ -123,11 +124,15 @@ void add_volume(CLI::App& app, Command& run) {
         tp.deflection = opt->deflection;
         tp.remesh = true;
         sizing.emplace();
-        surface = surface::triangulate(surface::import_cad(opt->input, opt->import), tp, &*sizing);
+        const surface::CadModel cad = surface::import_cad(opt->input, opt->import);
+        if (opt->size > 0) check_tet_estimate("--size", cad.info().volume, opt->size, {}, 0.0);
+        surface = surface::triangulate(cad, tp, &*sizing);
       } else {
         surface = geometry::read_surface(opt->input);
+        if (opt->size > 0) check_tet_estimate("--size", geometry::enclosed_volume(surface), opt->size, {}, 0.0);
       }
       volume::MesherParams params;
+      params.max_tets = max_tets();
       if (opt->size > 0) params.min_size = params.max_size = opt->size;
       if (opt->max_size > 0)
         params.max_size = params.max_size > 0 ? std::min(params.max_size, opt->max_size) : opt->max_size;

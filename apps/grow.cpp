@@ -195,6 +195,7 @@ Grown grow_step(const geometry::TetMesh& mesh, const geometry::CrackedSurface& s
   RemeshParams rp;
   rp.zone = s.growth->zone;
   rp.zone_params.mesher.min_size = s.mesh.min_size;
+  rp.zone_params.mesher.max_tets = max_tets();
   rp.zone_params.mesher.max_size = s.mesh.max_size;
   if (s.mesh.grading > 0) rp.zone_params.mesher.grading = rp.zone_params.front_grading = s.mesh.grading;
   rp.zone_params.improve = s.mesh.improve;
@@ -380,6 +381,7 @@ GrowthResult run_growth(const Scenario& scenario, const RunOptions& options, con
       write_step(mesh, state, scenario, dir, previous, st);
     } catch (const Error& e) {
       clear_live(options);
+      if (e.code() == ErrorCode::Stopped) throw;
       result.failed = true;
       result.stop = "step " + std::to_string(step) + ": " + e.what();
       break;
@@ -400,6 +402,7 @@ GrowthResult run_growth(const Scenario& scenario, const RunOptions& options, con
         previous = std::move(g.previous);
         cycles += g.cycles;
       } catch (const Error& e) {
+        if (e.code() == ErrorCode::Stopped) throw;
         result.failed = true;
         result.stop = "step " + std::to_string(step + 1) + ": " + e.what();
       }

@@ -1,6 +1,6 @@
 // crackmesh: tetrahedral meshes of cracked solids. Parses the command line and runs one
 // subcommand; library errors become "crackmesh: error: ..." and exit code 1, usage
-// errors exit code 2.
+// errors exit code 2; SIGINT and SIGTERM stop the run at its next check (exit 130, 143).
 #include <malloc.h>
 
 #include <cstdio>
@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/stop.h"
 #include "version.h"
 
 int main(int argc, char** argv) {
@@ -27,6 +28,15 @@ int main(int argc, char** argv) {
                "crackmesh"};
   app.set_version_flag("--version", "crackmesh " CRACKMESH_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // the options below may come after the subcommand too
+  std::int64_t max_tets = crackmesh::app::max_tets();
+  double time_limit = 0.0;
+  app.add_option("--max-tets", max_tets,
+                 "Refuse a run whose estimated tets exceed this, and stop any meshing that reaches it (default 50 "
+                 "million)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--time-limit", time_limit, "Stop cleanly after this many seconds (exit 1, no partial output)")
+      ->check(CLI::PositiveNumber);
   crackmesh::app::Command run;
   crackmesh::app::add_run(app, run);
   crackmesh::app::add_sif(app, run);
@@ -51,11 +61,17 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
+  crackmesh::app::max_tets() = max_tets;
+  crackmesh::geometry::set_time_limit(time_limit);
+  crackmesh::geometry::stop_on_signals();
   try {
     return run ? run() : 2;
   } catch (const crackmesh::geometry::Error& e) {
-    std::cerr << "crackmesh: error: " << e.what() << '\n';
-    return 1;
+    std::cerr << "crackmesh: " << (e.code() == crackmesh::geometry::ErrorCode::Stopped ? "" : "error: ") << e.what()
+              << '\n';
+    // A signal's conventional status: 128 + its number (SIGINT 130, SIGTERM 143).
+    const int signal = crackmesh::geometry::stop_signal();
+    return e.code() == crackmesh::geometry::ErrorCode::Stopped && signal > 0 ? 128 + signal : 1;
   } catch (const std::exception& e) {
     std::cerr << "crackmesh: internal error: " << e.what() << '\n';
     return 1;

@@ -15,6 +15,7 @@
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/quadratic.h"
+#include "crackmesh/geometry/stop.h"
 #include "crackmesh/surface/cad.h"
 #include "crackmesh/volume/improve.h"
 #include "crackmesh/volume/mesher.h"
@@ -40,6 +41,7 @@ class Stages {
 
   template <class Work>
   void run(const char* name, Work&& work) {
+    geometry::check_stop();
     ++index_;
     current_ = name;
     if (options_.progress) {
@@ -211,6 +213,43 @@ std::vector<CrackSummary> crack_summaries(const Scenario& s, const geometry::Cra
 
 }  // namespace
 
+namespace {
+
+// The length of a crack's front (0 when the shape does not tell: a through crack's depends
+// on the body, a surface from a file's on its border).
+double front_length(const cracks::CrackShape& shape) {
+  auto ellipse = [](double a, double c) {  // Ramanujan's perimeter
+    const double h = (a - c) * (a - c) / ((a + c) * (a + c));
+    return M_PI * (a + c) * (1.0 + 3.0 * h / (10.0 + std::sqrt(4.0 - 3.0 * h)));
+  };
+  if (const auto* p = std::get_if<cracks::PennyCrack>(&shape)) return 2.0 * M_PI * p->radius;
+  if (const auto* e = std::get_if<cracks::EllipticalCrack>(&shape)) return ellipse(e->a, e->c);
+  if (const auto* e = std::get_if<cracks::SemiEllipticalCrack>(&shape)) return 0.5 * ellipse(e->a, e->c);
+  if (const auto* e = std::get_if<cracks::QuarterEllipticalCrack>(&shape)) return 0.25 * ellipse(e->a, e->c);
+  return 0.0;
+}
+
+}  // namespace
+
+double estimated_tets(double volume, double size, const std::vector<cracks::CrackSpec>& cracks, double grading) {
+  double n = size > 0 ? 3.5 * volume / (size * size * size) : 0.0;
+  const double g = grading > 0 ? grading : 0.3;
+  for (const cracks::CrackSpec& c : cracks)
+    if (c.front_size > 0) n += 3.0 * front_length(c.shape) / (g * g * c.front_size);
+  return n;
+}
+
+void check_tet_estimate(const std::string& where, double volume, double size,
+                        const std::vector<cracks::CrackSpec>& cracks, double grading) {
+  const double n = estimated_tets(volume, size, cracks, grading);
+  if (!(n > static_cast<double>(max_tets()))) return;
+  throw Error(ErrorCode::InvalidArgument,
+              fmt("%s: the mesh would have at least %.3g tets (volume %.6g at size %g%s), above --max-tets %lld; "
+                  "raise the size or --max-tets",
+                  where.c_str(), n, volume, size, cracks.empty() ? "" : ", and the crack fronts",
+                  static_cast<long long>(max_tets())));
+}
+
 RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult* result) {
   RunSummary sum;
   sum.scenario = s.file.string();
@@ -262,6 +301,8 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     return fmt("%s: %d solids, %d faces, %d edges, volume %.6g%s", sum.model.c_str(), info.solids, info.faces,
                info.edges, info.volume, overlaps.c_str());
   });
+
+  if (cad) check_tet_estimate(s.mesh.where.at() + ".size", cad->info().volume, s.mesh.size, s.cracks, s.mesh.grading);
 
   stages.run("triangulate", [&] {
     if (!cad) {
@@ -318,6 +359,7 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
     volume::MesherParams mp;
     mp.min_size = s.mesh.min_size;
     mp.max_size = s.mesh.max_size;
+    mp.max_tets = max_tets();
     if (s.mesh.grading > 0) mp.grading = s.mesh.grading;
     mp.progress = [&](std::int64_t tets, std::int64_t faces) {
       stages.progress(fmt("%lld tets, %lld front faces", static_cast<long long>(tets), static_cast<long long>(faces)));

@@ -18,6 +18,26 @@
 
 namespace crackmesh::app {
 
+// The most tets any command may make (--max-tets, default 50 million): a run whose
+// estimate is above it is refused before its heavy work, and the advancing front stops
+// there in any case (volume::MesherParams::max_tets).
+inline std::int64_t& max_tets() {
+  static std::int64_t limit = 50'000'000;
+  return limit;
+}
+
+// A low estimate of the tets meshing `volume` at element size `size` makes (about 3.5 per
+// size^3: the advancing front's tets average 0.25 size^3), with each crack's front graded
+// from its front size at `grading` (about 3 L / (grading^2 h) for a front of length L at
+// size h, half of what the graded tube around it holds). Low so that a run it refuses is
+// well beyond the limit.
+double estimated_tets(double volume, double size, const std::vector<cracks::CrackSpec>& cracks, double grading);
+
+// Throws geometry::Error{InvalidArgument} at `where` when estimated_tets is above
+// max_tets(), naming the estimate, its terms and the option.
+void check_tet_estimate(const std::string& where, double volume, double size,
+                        const std::vector<cracks::CrackSpec>& cracks, double grading);
+
 struct RunOptions {
   bool progress = false;  // a live line per stage (for a terminal)
   bool quiet = false;     // no stage lines and no summary

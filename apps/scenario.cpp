@@ -1,9 +1,11 @@
 // Scenario files: parsing (yaml-cpp), overrides and checks. See scenario.h.
 #include "scenario.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -218,9 +220,20 @@ class Checker {
       double v = 0.0;
       const auto [end, ec] = std::from_chars(begin, s.data() + s.size(), v);
       if (!s.empty() && ec == std::errc{} && end == s.data() + s.size() && std::isfinite(v)) return v;
+      if (not_finite(s)) {
+        fail(node, path, std::string("expected ") + expected + ", got " + describe(node) + " (not a finite number)");
+        return std::nullopt;
+      }
     }
     fail(node, path, std::string("expected ") + expected + ", got " + describe(node));
     return std::nullopt;
+  }
+  // YAML's and C's names of infinity and NaN (.inf, -.Inf, .NaN, nan, inf, ...).
+  static bool not_finite(std::string s) {
+    if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
+    if (!s.empty() && s[0] == '.') s.erase(0, 1);
+    for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return s == "nan" || s == "inf" || s == "infinity";
   }
   // > 0 (or >= 0 when zero_ok).
   double positive(const YAML::Node& node, const std::string& path, bool zero_ok = false) {
@@ -312,9 +325,11 @@ void read_model(Checker& c, const YAML::Node& node, ModelSpec& model) {
     if (!c.keys(node, "model", {"primitive", "size"}, {"size"})) return;
     p.kind = surface::Primitive::Kind::Box;
     if (node["size"]) {
+      const std::size_t problems = c.problems.size();
       p.size = c.vec3(node["size"], "model.size");
-      for (int k = 0; k < 3; ++k)
-        if (node["size"].IsSequence() && node["size"].size() == 3 && !(p.size[k] > 0.0))
+      const bool numbers = c.problems.size() == problems;  // (an entry that is no number is reported once)
+      for (int k = 0; k < 3 && numbers; ++k)
+        if (!(p.size[k] > 0.0))
           c.fail(node["size"][k], "model.size[" + std::to_string(k) + "]",
                  "expected a positive number, got \"" + node["size"][k].Scalar() + "\"");
     }
@@ -684,6 +699,10 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   YAML::Node root;
   try {
     root = YAML::LoadFile(label);
+  } catch (const YAML::DeepRecursion& e) {
+    throw Error(ErrorCode::FileFormat, label + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                           std::to_string(e.mark.column + 1) + ": YAML nesting deeper than " +
+                                           std::to_string(e.depth()) + " levels (lists or maps inside each other)");
   } catch (const YAML::ParserException& e) {
     throw Error(ErrorCode::FileFormat, label + ":" + std::to_string(e.mark.line + 1) + ":" +
                                            std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);

@@ -16,5 +16,6 @@ crackmesh_library(geometry
   src/io_vtu.cpp
   src/io_inp.cpp
   src/quadratic.cpp
+  src/stop.cpp
 )
 target_link_libraries(geometry PRIVATE CGAL::CGAL pugixml::pugixml)

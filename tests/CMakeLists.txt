@@ -36,7 +36,7 @@ crackmesh_test(surface_tests surface/surface_test.cpp surface/cad_test.cpp surfa
 add_dependencies(surface_tests make_cad_samples make_stress_parts)
 crackmesh_test(cracks_tests cracks/crack_spec_test.cpp cracks/insert_test.cpp cracks/growth_test.cpp
   cracks/curved_crack_test.cpp)
-crackmesh_test(app_tests apps/cli_test.cpp apps/interop_test.cpp)
+crackmesh_test(app_tests apps/cli_test.cpp apps/interop_test.cpp apps/limits_test.cpp)
 target_link_libraries(app_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(app_tests crackmesh make_surface)
 

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/stop.h"
 
 namespace crackmesh::geometry::io_detail {
 namespace {
@@ -36,6 +37,7 @@ FileWriter::~FileWriter() {
 }
 
 void FileWriter::flush() {
+  check_stop();  // a stop while writing leaves no file (the temporary goes with the writer)
   if (buffer_.empty()) return;
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
     fail(target_, std::string("write failed: ") + std::strerror(errno));

@@ -59,6 +59,8 @@ const char* error_code_name(ErrorCode code) {
       return "invalid argument";
     case ErrorCode::MeshingFailed:
       return "meshing failed";
+    case ErrorCode::Stopped:
+      return "stopped";
   }
   return "error";
 }

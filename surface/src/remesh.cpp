@@ -18,6 +18,7 @@
 #include <unordered_map>
 
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/stop.h"
 
 namespace crackmesh::surface {
 namespace {
@@ -194,6 +195,7 @@ geometry::SurfaceMesh remesh_closed(const geometry::SurfaceMesh& in, double targ
   std::map<int, std::vector<Mesh::Face_index>> by_patch;
   for (Mesh::Face_index f : mesh.faces()) by_patch[patch[f]].push_back(f);
   for (auto& [p, list] : by_patch) {
+    geometry::check_stop();
     if (frozen.count(p)) continue;
     const auto it = patch_size.find(p);
     const double h = it != patch_size.end() ? it->second : target;

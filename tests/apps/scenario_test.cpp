@@ -169,6 +169,12 @@ TEST(Scenario, BadValuesNameFileLineColumnAndKey) {
   EXPECT_EQ(
       error_of(dir, head + "analysis:\n  material: {E: 1, nu: 0.7}\n  loads: [{faces: [top], traction: [0, 0, 1]}]\n"),
       f + ":6:24: analysis.material.nu: expected a Poisson ratio in (-1, 0.5), got \"0.7\"");
+  // Not-a-number and infinity are named as such, and only the entry that is one.
+  EXPECT_EQ(error_of(dir, "model: {primitive: box, size: [10, 10, .nan]}\nmesh: {size: 1}\noutputs: [a.msh]\n"),
+            f + ":1:40: model.size[2]: expected a number, got \".nan\" (not a finite number)");
+  EXPECT_EQ(error_of(dir, "model: {primitive: box, size: [10, 0, 10]}\nmesh: {size: -.inf}\noutputs: [a.msh]\n"),
+            f + ":1:36: model.size[1]: expected a positive number, got \"0\"\n" + f +
+                ":2:14: mesh.size: expected a positive number, got \"-.inf\" (not a finite number)");
 }
 
 TEST(Scenario, UnknownKeysSuggestTheClosestAndMissingKeysAreNamed) {
@@ -205,6 +211,9 @@ TEST(Scenario, SyntaxErrorsAndEmptyFiles) {
   const std::string f = (dir / "s.yaml").string();
   EXPECT_EQ(error_of(dir, "model: [1, 2\nmesh: 3\n"), f + ":2:5: YAML syntax error: end of sequence flow not found");
   EXPECT_EQ(error_of(dir, "- 1\n- 2\n"), f + ":1:1: expected a map of scenario keys (model, mesh, ...) at the top");
+  // Lists 5,000 deep: the parser's depth guard, said as such.
+  EXPECT_EQ(error_of(dir, "a: " + std::string(5000, '[') + std::string(5000, ']') + "\n"),
+            f + ":1:10004: YAML nesting deeper than 500 levels (lists or maps inside each other)");
   EXPECT_EQ(error_of(dir, ""), f + ":1:1: model: missing required key\n" + f + ":1:1: mesh: missing required key\n" +
                                    f + ":1:1: outputs: missing required key");
   try {

@@ -19,6 +19,7 @@
 #include "crackmesh/geometry/intersect.h"
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/geometry/stop.h"
 #include "crackmesh/volume/mesher.h"
 #include "front_mesher.h"
 #include "input_check.h"
@@ -187,6 +188,7 @@ void FrontMesher::run() {
   std::vector<Index> waiting;
   for (;;) {
     while (!heap_.empty()) {
+      geometry::check_stop();
       const HeapEntry e = heap_.top();
       heap_.pop();
       const FrontFace& face = faces_[e.face()];
@@ -196,6 +198,10 @@ void FrontMesher::run() {
       const bool made = geometry_phase ? try_geometry(e.face()) : try_topology(e.face());
       ++(geometry_phase ? stats_.geometry_attempts : stats_.topology_attempts);
       if (made) {
+        if (params_.max_tets > 0 && stats_.tets > params_.max_tets)
+          throw geometry::Error(geometry::ErrorCode::InvalidArgument,
+                                "the mesh passed the limit of " + std::to_string(params_.max_tets) +
+                                    " tets (--max-tets); raise the limit or the element size");
         if (params_.progress && stats_.tets - last_report >= 20000) {
           last_report = stats_.tets;
           params_.progress(stats_.tets, nb_alive_faces_);

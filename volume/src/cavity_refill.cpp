@@ -106,7 +106,8 @@ bool Improver::refill_by_front(const std::vector<Index>& cavity, const std::vect
   geometry::TetMesh filled;
   try {
     filled = generate(sub);
-  } catch (const geometry::Error&) {
+  } catch (const geometry::Error& e) {
+    if (e.code() == geometry::ErrorCode::Stopped) throw;
     return false;  // the front could not close it
   }
   // Points the front inserted get ids after the mesh's own.

@@ -7,6 +7,7 @@
 
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/geometry/stop.h"
 
 namespace crackmesh::volume {
 namespace detail {
@@ -119,6 +120,7 @@ void Improver::run() {
   for (int round = 0; round < params_.rounds; ++round) {
     // Smoothing with validity checks (paper 2.3.1).
     for (int pass = 0; pass < params_.smoothing_passes; ++pass) {
+      geometry::check_stop();
       std::int64_t moved = 0;
       for (Index v = 0; v < mesh_.nb_points(); ++v)
         if (!fixed_[v] && !settled_[v] && !point_tets_[v].empty() && smooth_laplacian(v)) ++moved;

@@ -2,9 +2,12 @@
 // displacement correlation.
 #include "crackmesh/fracture/sif.h"
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +21,7 @@
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/intersect.h"
 #include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/stop.h"
 
 namespace crackmesh::fracture {
 namespace {
@@ -404,6 +408,13 @@ CalculixSolution run_calculix(const Model& run, const Analysis& analysis, const 
                               shell_quoted(job.name) + " > " + shell_quoted(log.filename().string()) + " 2>&1";
   const int status = std::system(command.c_str());
   sol.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // system() ignores SIGINT while the solver runs; the solver (same process group) gets it.
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM))
+    geometry::request_stop(WTERMSIG(status));
+  else if (code == 128 + SIGINT || code == 128 + SIGTERM)  // the shell reports its child's signal so
+    geometry::request_stop(code - 128);
+  geometry::check_stop();
   if (status != 0 || !std::filesystem::exists(dat))
     throw Error(ErrorCode::MeshingFailed, "CalculiX failed on " + sol.deck.string() + " (exit status " +
                                               std::to_string(status) + "); see " + log.string());

@@ -18,6 +18,7 @@ enum class ErrorCode {
   InvalidMesh,      // a mesh violates an invariant (open, non-manifold, inverted, ...)
   InvalidArgument,  // a parameter is out of range
   MeshingFailed,    // a meshing stage could not complete
+  Stopped,          // a signal or the time limit stopped the run (geometry/stop.h)
 };
 
 const char* error_code_name(ErrorCode code);

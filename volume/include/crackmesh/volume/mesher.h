@@ -31,6 +31,10 @@ struct MesherParams {
   double growth = 1.5;            // target size per layer: at most growth x the base face's edge
   double shrink = 0.6;            //                         at least shrink x the base face's edge
   int max_backtracks = 200000;    // total back-tracking steps before giving up
+  // The most tets to make (0: no limit): past it, generate() throws
+  // geometry::Error{InvalidArgument} naming the limit (a size far too small for the model
+  // must not take the machine's memory).
+  std::int64_t max_tets = 0;
 
   // ---- Reporting ----
   // Called now and then with (tets so far, front faces left); may be empty.

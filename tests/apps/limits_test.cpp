@@ -1,0 +1,91 @@
+// Runs that must not take the machine: a size far too small is refused before any work,
+// --max-tets caps the advancing front, and --time-limit, SIGINT and SIGTERM stop a run at
+// its next check with the right exit status and no file left behind.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "crackmesh/geometry/io.h"
+#include "surfaces.h"
+#include "test_support.h"
+
+using namespace crackmesh;
+using test::run_command;
+using test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string BIN = CRACKMESH_BIN;
+
+// A cube of side 10 at mesh size `size`, written to dir/name.yaml, its mesh to dir/out.msh.
+fs::path box_scenario(const TempDir& dir, const std::string& name, double size) {
+  const fs::path file = dir / (name + ".yaml");
+  test::write_text(file, "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: " + std::to_string(size) +
+                             "}\noutputs: [out.msh]\n");
+  return file;
+}
+
+// The files in `dir` other than the scenarios: what a stopped run left behind.
+std::vector<std::string> left_behind(const TempDir& dir) {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    if (e.path().extension() != ".yaml") files.push_back(e.path().filename().string());
+  return files;
+}
+
+}  // namespace
+
+TEST(Limits, ASizeFarTooSmallIsRefusedBeforeAnyWork) {
+  TempDir dir;
+  // 0.001 on a cube of side 10: some 3.5e12 tets (it used to start triangulating for ever).
+  const fs::path s = box_scenario(dir, "tiny", 0.001);
+  const auto r = run_command("timeout 60 " + BIN + " run " + s.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("tiny.yaml:2:7: mesh.size: the mesh would have at least 3.5e+12 tets (volume 1000 at size "
+                          "0.001), above --max-tets 50000000; raise the size or --max-tets"),
+            std::string::npos)
+      << r.output;
+  EXPECT_TRUE(left_behind(dir).empty());
+}
+
+TEST(Limits, MaxTetsRefusesTheEstimateAndCapsTheFront) {
+  TempDir dir;
+  // Size 0.5: about 32k tets, estimated at 28k: refused at --max-tets 10000, made at 100000.
+  const fs::path s = box_scenario(dir, "box", 0.5);
+  auto r = run_command(BIN + " run " + s.string() + " -q --max-tets 10000");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("at least 2.8e+04 tets (volume 1000 at size 0.5), above --max-tets 10000"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(left_behind(dir).empty());
+  r = run_command(BIN + " --max-tets 100000 run " + s.string() + " -q");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out.msh"));
+  // A surface mesh without --size gives no estimate: the front stops at the limit.
+  geometry::write_surface(samples::box_surface({10, 10, 10}, 20, 20, 20), dir / "box.off");
+  r = run_command(BIN + " volume " + (dir / "box.off").string() + " -o " + (dir / "again.msh").string() +
+                  " --max-tets 5000 -q");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("the mesh passed the limit of 5000 tets (--max-tets)"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "again.msh"));
+}
+
+TEST(Limits, TimeLimitAndSignalsStopCleanly) {
+  TempDir dir;
+  // Size 0.2: half a million tets, several seconds.
+  const fs::path s = box_scenario(dir, "big", 0.2);
+  auto r = run_command(BIN + " run " + s.string() + " --time-limit 0.5");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(": stopped at the time limit of 0.5 s (--time-limit)"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(left_behind(dir).empty());
+  // SIGINT and SIGTERM a second in: 130 and 143, nothing written.
+  for (const auto& [signal, status, text] : {std::tuple{"INT", 130, "interrupted by SIGINT"},
+                                             std::tuple{"TERM", 143, "terminated by SIGTERM"}}) {
+    r = run_command("timeout --preserve-status -s " + std::string(signal) + " 1 " + BIN + " run " + s.string());
+    EXPECT_EQ(r.exit_code, status) << r.output;
+    EXPECT_NE(r.output.find(text), std::string::npos) << r.output;
+    EXPECT_TRUE(left_behind(dir).empty());
+  }
+}
