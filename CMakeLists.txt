@@ -15,6 +15,13 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(CRACKMESH_BUILD_TESTS "Build the GoogleTest suites" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer on everything built here (make
+# test-sanitize; its own build folder).
+option(CRACKMESH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(CRACKMESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # CGAL: header-only use of the kernel; keep its configuration quiet.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)

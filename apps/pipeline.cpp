@@ -232,7 +232,7 @@ double front_length(const cracks::CrackShape& shape) {
 }  // namespace
 
 double estimated_tets(double volume, double size, const std::vector<cracks::CrackSpec>& cracks, double grading) {
-  double n = size > 0 ? 3.5 * volume / (size * size * size) : 0.0;
+  double n = size > 0 ? 2.5 * volume / (size * size * size) : 0.0;
   const double g = grading > 0 ? grading : 0.3;
   for (const cracks::CrackSpec& c : cracks)
     if (c.front_size > 0) n += 3.0 * front_length(c.shape) / (g * g * c.front_size);

@@ -26,8 +26,8 @@ inline std::int64_t& max_tets() {
   return limit;
 }
 
-// A low estimate of the tets meshing `volume` at element size `size` makes (about 3.5 per
-// size^3: the advancing front's tets average 0.25 size^3), with each crack's front graded
+// A low estimate of the tets meshing `volume` at element size `size` makes (2.5 per size^3:
+// measured 4.0 on a cube at 20 elements a side, 3.0 at 130), with each crack's front graded
 // from its front size at `grading` (about 3 L / (grading^2 h) for a front of length L at
 // size h, half of what the graded tube around it holds). Low so that a run it refuses is
 // well beyond the limit.

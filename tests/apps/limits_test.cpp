@@ -39,11 +39,11 @@ std::vector<std::string> left_behind(const TempDir& dir) {
 
 TEST(Limits, ASizeFarTooSmallIsRefusedBeforeAnyWork) {
   TempDir dir;
-  // 0.001 on a cube of side 10: some 3.5e12 tets (it used to start triangulating for ever).
+  // 0.001 on a cube of side 10: some 2.5e12 tets (it used to start triangulating for ever).
   const fs::path s = box_scenario(dir, "tiny", 0.001);
   const auto r = run_command("timeout 60 " + BIN + " run " + s.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("tiny.yaml:2:7: mesh.size: the mesh would have at least 3.5e+12 tets (volume 1000 at size "
+  EXPECT_NE(r.output.find("tiny.yaml:2:7: mesh.size: the mesh would have at least 2.5e+12 tets (volume 1000 at size "
                           "0.001), above --max-tets 50000000; raise the size or --max-tets"),
             std::string::npos)
       << r.output;
@@ -52,11 +52,11 @@ TEST(Limits, ASizeFarTooSmallIsRefusedBeforeAnyWork) {
 
 TEST(Limits, MaxTetsRefusesTheEstimateAndCapsTheFront) {
   TempDir dir;
-  // Size 0.5: about 32k tets, estimated at 28k: refused at --max-tets 10000, made at 100000.
+  // Size 0.5: about 32k tets, estimated at 20k: refused at --max-tets 10000, made at 100000.
   const fs::path s = box_scenario(dir, "box", 0.5);
   auto r = run_command(BIN + " run " + s.string() + " -q --max-tets 10000");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("at least 2.8e+04 tets (volume 1000 at size 0.5), above --max-tets 10000"), std::string::npos)
+  EXPECT_NE(r.output.find("at least 2e+04 tets (volume 1000 at size 0.5), above --max-tets 10000"), std::string::npos)
       << r.output;
   EXPECT_TRUE(left_behind(dir).empty());
   r = run_command(BIN + " --max-tets 100000 run " + s.string() + " -q");
