@@ -89,3 +89,23 @@ TEST(Limits, TimeLimitAndSignalsStopCleanly) {
     EXPECT_TRUE(left_behind(dir).empty());
   }
 }
+
+// Same scenario, same options: the same files, byte for byte, in every format (a cracked
+// cube, its crack front refined, every stage run).
+TEST(Determinism, SameScenarioTwiceWritesTheSameBytes) {
+  const std::string scenario =
+      "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: 1.5}\n"
+      "cracks:\n  - {name: p, type: penny, center: [5, 5, 5], normal: [0, 1, 1], radius: 1.5, front_size: 0.3}\n"
+      "outputs: [m.msh, m.vtu, m.inp]\n";
+  TempDir a, b;
+  for (const TempDir* dir : {&a, &b}) {
+    test::write_text(*dir / "s.yaml", scenario);
+    const auto r = run_command(BIN + " run " + (*dir / "s.yaml").string() + " -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  for (const char* file : {"m.msh", "m.vtu", "m.inp"}) {
+    const std::string first = test::read_text(a / file), second = test::read_text(b / file);
+    EXPECT_GT(first.size(), 10000u) << file;
+    EXPECT_TRUE(first == second) << file << " differs between two runs";
+  }
+}
