@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps configure build demo test clean
+.PHONY: deps configure build demo test test-sanitize clean
 
 deps:
 	@./scripts/install-deps.sh
@@ -21,5 +21,15 @@ demo: build
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The suite built with AddressSanitizer and UndefinedBehaviorSanitizer in its own folder
+# (leaks not checked: OpenCASCADE keeps its allocations to the end).
+SANITIZE_BUILD ?= build-sanitize
+test-sanitize: deps
+	@if [ ! -f $(SANITIZE_BUILD)/CMakeCache.txt ]; then \
+	  cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCRACKMESH_SANITIZE=ON; fi
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	@cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) out
