@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
+#include "crackmesh/geometry/quality.h"
 #include "crackmesh/volume/validate.h"
 #include "crackmesh/volume/zone.h"
 #include "newman_raju.h"
@@ -411,5 +413,100 @@ TEST(Grow, SurfaceCrackFollowsTheNewmanRajuIntegration) {
     const volume::ValidationReport report = volume::validate(mesh, volume::crack_state(mesh));
     EXPECT_TRUE(report.ok()) << report.describe();
     if (st.step + 1 == static_cast<int>(r.steps.size())) EXPECT_NEAR(a / t, 0.5, 0.02);
+  }
+}
+
+namespace {
+
+// The mesh of `yaml` (written as dir/s.yaml, meshed to dir/m.msh), its one front moved by
+// `move` (each point, ends included: the remesh puts them back on the surface), written as
+// dir/f.csv; then `crackmesh remesh` to dir/g.msh. Returns the grown mesh, checked valid.
+geometry::TetMesh grown_by(const test::TempDir& dir, const std::string& yaml,
+                           const std::function<geometry::Vec3(const geometry::Vec3&)>& move, double front_size) {
+  test::write_text(dir / "s.yaml", yaml);
+  app::run_scenario(app::load_scenario(dir / "s.yaml"), app::RunOptions{false, true});
+  const geometry::TetMesh before = geometry::read_volume(dir / "m.msh");
+  const geometry::CrackedSurface state = volume::crack_state(before);
+  EXPECT_EQ(state.fronts.size(), 1u);
+  std::string csv = "crack,x,y,z\n";
+  for (geometry::Index v : state.fronts.at(0).points) {
+    const geometry::Vec3 q = move(before.points[v]);
+    csv += state.crack_names[0] + "," + std::to_string(q.x) + "," + std::to_string(q.y) + "," + std::to_string(q.z) + "\n";
+  }
+  test::write_text(dir / "f.csv", csv);
+  const test::CommandResult r =
+      test::run_command(std::string(CRACKMESH_BIN) + " remesh " + (dir / "m.msh").string() + " --fronts " +
+                        (dir / "f.csv").string() + " --front-size " + std::to_string(front_size) + " -o " +
+                        (dir / "g.msh").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  geometry::TetMesh after = geometry::read_volume(dir / "g.msh");
+  const volume::ValidationReport report = volume::validate(after, volume::crack_state(after));
+  EXPECT_TRUE(report.ok()) << report.describe();
+  EXPECT_NEAR(geometry::quality_stats(after).volume, geometry::quality_stats(before).volume,
+              1e-9 * geometry::quality_stats(before).volume);
+  return after;
+}
+
+}  // namespace
+
+TEST(Remesh, ThroughCrackGrowsItsMouthsOnBothSideFaces) {
+  // The CT specimen's through crack (front x = 25 from z = 0 to z = 25), moved 0.6 ahead:
+  // both ends stay on the side faces, and each side face's mouth now reaches x = 25.6.
+  test::TempDir dir;
+  const std::string yaml =
+      "model: {primitive: ct_specimen, width: 50, thickness: 25}\nmesh: {size: 4.0}\n"
+      "cracks:\n  - {name: fatigue, type: through, start: [22.5, 0, 12.5], normal: [0, 1, 0], direction: [1, 0, 0],"
+      " length: 2.5, front_size: 0.4}\noutputs: [m.msh]\n";
+  const geometry::TetMesh after =
+      grown_by(dir, yaml, [](const geometry::Vec3& p) { return p + geometry::Vec3{0.6, 0, 0}; }, 0.4);
+  const geometry::CrackedSurface state = volume::crack_state(after);
+  ASSERT_EQ(state.fronts.size(), 1u);
+  const auto& f = state.fronts[0].points;
+  for (geometry::Index v : f) EXPECT_NEAR(after.points[v].x, 25.6, 1e-6);
+  EXPECT_EQ(std::min(after.points[f.front()].z, after.points[f.back()].z), 0.0);
+  EXPECT_EQ(std::max(after.points[f.front()].z, after.points[f.back()].z), 25.0);
+  // Every crack point on a side face (a mouth point) is twinned up to the new front's end.
+  double reach[2] = {0, 0};
+  for (std::size_t v = 0; v < after.points.size(); ++v) {
+    const geometry::Vec3& p = after.points[v];
+    if (state.twin[v] == geometry::NO_INDEX || (p.z != 0.0 && p.z != 25.0)) continue;
+    EXPECT_EQ(p.y, 0.0);
+    double& r = reach[p.z == 0.0 ? 0 : 1];
+    r = std::max(r, p.x);
+  }
+  EXPECT_GT(reach[0], 25.6 - 0.5);
+  EXPECT_GT(reach[1], 25.6 - 0.5);
+}
+
+TEST(Remesh, CornerCrackGrowsAlongBothFacesOfItsEdge) {
+  // A quarter-elliptical corner crack at the edge x = 0, z = 10 of a box, in the plane
+  // y = 5: a = 2 down the face x = 0, c = 3 along the top face; grown to a = 2.5, c = 3.5.
+  test::TempDir dir;
+  const std::string yaml =
+      "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: 2.0}\n"
+      "cracks:\n  - {name: corner, type: quarter_ellipse, center: [0, 5, 10], normal: [0, 1, 0], axis_a: [0, 0, -1],"
+      " axis_c: [1, 0, 0], a: 2, c: 3, front_size: 0.2}\noutputs: [m.msh]\n";
+  const geometry::TetMesh after = grown_by(
+      dir, yaml,
+      [](const geometry::Vec3& p) {
+        const double t = std::atan2((10.0 - p.z) / 2.0, p.x / 3.0);
+        return geometry::Vec3{3.5 * std::cos(t), 5.0, 10.0 - 2.5 * std::sin(t)};
+      },
+      0.2);
+  const geometry::CrackedSurface state = volume::crack_state(after);
+  ASSERT_EQ(state.fronts.size(), 1u);
+  const auto& f = state.fronts[0].points;
+  const geometry::Vec3 &p = after.points[f.front()], &q = after.points[f.back()];
+  // One end on the top face near x = 3.5, the other on the face x = 0 near z = 7.5.
+  const geometry::Vec3& top = p.z == 10.0 ? p : q;
+  const geometry::Vec3& side = p.z == 10.0 ? q : p;
+  EXPECT_EQ(top.z, 10.0);
+  EXPECT_NEAR(top.x, 3.5, 0.1);
+  EXPECT_EQ(side.x, 0.0);
+  EXPECT_NEAR(side.z, 7.5, 0.1);
+  for (geometry::Index v : f) {
+    const geometry::Vec3& a = after.points[v];
+    EXPECT_NEAR(a.y, 5.0, 1e-9);
+    EXPECT_NEAR(std::hypot(a.x / 3.5, (10.0 - a.z) / 2.5), 1.0, 0.02);
   }
 }
