@@ -22,6 +22,14 @@ if(CRACKMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (tests/fuzz; clang only): everything instrumented for coverage, with
+# AddressSanitizer and UndefinedBehaviorSanitizer (scripts/fuzz.sh).
+option(CRACKMESH_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(CRACKMESH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # CGAL: header-only use of the kernel; keep its configuration quiet.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
@@ -71,4 +79,7 @@ install(TARGETS crackmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(CRACKMESH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CRACKMESH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -99,6 +99,20 @@ void expect_kept(const geometry::TetMesh& before, const std::vector<char>& zone,
   }
 }
 
+// The zone within three front sizes of an extension's band remeshed: valid, the kept tets
+// kept, the volume as before, no refill tet below alpha 0.1.
+volume::ZoneRemesh remeshed_around(const geometry::TetMesh& mesh, const geometry::CrackedSurface& state,
+                                   const cracks::CrackExtension& extended, double front_size) {
+  const auto zone = volume::zone_tets(mesh, state, extended.band, 3 * front_size);
+  volume::ZoneRemesh r = volume::remesh_zone(mesh, zone, extended.boundary);
+  const volume::ValidationReport report = volume::validate(r.mesh, r.cracks);
+  EXPECT_TRUE(report.ok()) << report.describe();
+  expect_kept(mesh, zone, r);
+  EXPECT_NEAR(geometry::quality_stats(r.mesh).volume, geometry::quality_stats(mesh).volume, 1e-12);
+  EXPECT_GT(r.stats.quality.alpha_min, 0.1);
+  return r;
+}
+
 // Radius of a point about the crack's axis, in the crack plane.
 double radius_of(const Vec3& p) { return std::hypot(p.x - CENTRE.x, p.y - CENTRE.y); }
 
@@ -187,14 +201,7 @@ TEST(CrackExtension, PennyGrowsByABandAndTheZoneRefillsAroundIt) {
   EXPECT_EQ(extended.layers[0], 2);  // 2.4 front sizes: two rows
   EXPECT_EQ(volume::check_boundary(extended.boundary).find("twins"), std::string::npos);
 
-  std::vector<std::array<Vec3, 3>> near = extended.band;
-  const auto zone = volume::zone_tets(mesh, state, near, 3 * FRONT_SIZE);
-  const volume::ZoneRemesh r = volume::remesh_zone(mesh, zone, extended.boundary);
-  const volume::ValidationReport report = volume::validate(r.mesh, r.cracks);
-  EXPECT_TRUE(report.ok()) << report.describe();
-  expect_kept(mesh, zone, r);
-  EXPECT_NEAR(geometry::quality_stats(r.mesh).volume, 1.0, 1e-12);
-  EXPECT_GT(r.stats.quality.alpha_min, 0.1);
+  const volume::ZoneRemesh r = remeshed_around(mesh, state, extended, FRONT_SIZE);
 
   // The new front is the circle asked for, a line of the mesh; every crack point off it
   // has a twin, and the old front's points are inside the crack now.
@@ -234,13 +241,7 @@ TEST(CrackExtension, SurfaceCrackGrowsItsMouthAlongTheFace) {
   EXPECT_EQ(extended.layers[0], 2);
   EXPECT_EQ(volume::check_boundary(extended.boundary).find("twins"), std::string::npos);
 
-  const auto zone = volume::zone_tets(mesh, state, extended.band, 3 * SURFACE_FRONT);
-  const volume::ZoneRemesh r = volume::remesh_zone(mesh, zone, extended.boundary);
-  const volume::ValidationReport report = volume::validate(r.mesh, r.cracks);
-  EXPECT_TRUE(report.ok()) << report.describe();
-  expect_kept(mesh, zone, r);
-  EXPECT_NEAR(geometry::quality_stats(r.mesh).volume, 2.0, 1e-12);
-  EXPECT_GT(r.stats.quality.alpha_min, 0.1);
+  const volume::ZoneRemesh r = remeshed_around(mesh, state, extended, SURFACE_FRONT);
 
   // The new front's ends lie on the top face, near where the larger ellipse meets it.
   const geometry::CrackedSurface again = volume::crack_state(r.mesh);
