@@ -38,7 +38,10 @@ find_package(pugixml REQUIRED)
 find_package(OpenCASCADE REQUIRED)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string (GCC bug 105329).
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
 
 # One library per folder: public headers in include/, sources and private headers in src/.
 function(crackmesh_library name)

@@ -55,7 +55,7 @@ MeditData read_medit(const std::filesystem::path& path) {
       if (in.expect_int("the dimension") != 3) in.fail("only Dimension 3 is supported");
     } else if (key == "Vertices") {
       nv = in.expect_int_in("the vertex count", 0, INT32_MAX);
-      d.points.reserve(nv);
+      d.points.reserve(in.room_for(nv, 8));  // "0 0 0 0\n"
       for (std::int64_t v = 0; v < nv; ++v) {
         const std::string what = "vertex " + std::to_string(v + 1) + " of " + std::to_string(nv);
         d.points.push_back(in.expect_point(what));

@@ -281,7 +281,7 @@ TetMesh read_msh(const std::filesystem::path& path) {
       in.expect_int("the minimum node tag");
       in.expect_int("the maximum node tag");
       std::vector<std::pair<std::int64_t, Vec3>> nodes;
-      nodes.reserve(total);
+      nodes.reserve(in.room_for(total, 8));  // "1\n0 0 0\n"
       for (std::int64_t b = 0; b < blocks; ++b) {
         in.expect_int_in("the block entity dimension", 0, 3);
         in.expect_int("the block entity tag");

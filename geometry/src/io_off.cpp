@@ -19,13 +19,13 @@ SurfaceMesh read_off(const std::filesystem::path& path) {
   in.expect_int("the edge count");
   in.skip_line();
   SurfaceMesh mesh;
-  mesh.points.reserve(nv);
+  mesh.points.reserve(in.room_for(nv, 6));  // "0 0 0\n"
   for (std::int64_t v = 0; v < nv; ++v) {
     mesh.points.push_back(
         in.expect_point("vertex " + std::to_string(v) + " (the header declares " + std::to_string(nv) + ")"));
     in.skip_line();
   }
-  mesh.triangles.reserve(nf);
+  mesh.triangles.reserve(in.room_for(nf, 8));  // "3 0 0 0\n"
   for (std::int64_t f = 0; f < nf; ++f) {
     const std::string face = "face " + std::to_string(f);
     const std::int64_t n = in.expect_int(face + " vertex count (the header declares " + std::to_string(nf) + " faces)");

@@ -1,5 +1,6 @@
 #include "text_reader.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -105,6 +106,11 @@ std::int64_t TextReader::expect_int_in(std::string_view what, std::int64_t lo, s
     fail(std::string(what) + " is " + std::to_string(v) + ", out of range [" + std::to_string(lo) + ", " +
          std::to_string(hi) + "]");
   return v;
+}
+
+std::size_t TextReader::room_for(std::int64_t n, std::size_t bytes_each) const {
+  const std::size_t fits = (text_.size() - pos_) / std::max<std::size_t>(bytes_each, 1);
+  return n < 0 ? 0 : std::min(static_cast<std::size_t>(n), fits);
 }
 
 double TextReader::expect_double(std::string_view what) {

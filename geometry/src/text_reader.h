@@ -37,6 +37,10 @@ class TextReader {
   std::int64_t expect_int(std::string_view what);
   // An integer in [lo, hi].
   std::int64_t expect_int_in(std::string_view what, std::int64_t lo, std::int64_t hi);
+  // How many of `n` items, each written in at least `bytes_each` bytes, the rest of the file
+  // can hold: what to reserve for a count a header declares (a header may lie; the reading
+  // then fails where the file ends, naming the line).
+  std::size_t room_for(std::int64_t n, std::size_t bytes_each) const;
   double expect_double(std::string_view what);       // any value, NaN included
   double expect_finite(std::string_view what);       // a finite value
   Vec3 expect_point(std::string_view what);          // three finite values

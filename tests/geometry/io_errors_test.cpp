@@ -131,6 +131,19 @@ TEST(BadInput, Off) {
             std::string::npos);
 }
 
+// Found by fuzzing (scripts/fuzz.sh off): a header declaring 432 million vertices made the
+// reader reserve 10 GB before reading any. What a header declares is reserved only as far
+// as the file can hold it; the reading fails where the file ends.
+TEST(BadInput, CountsTheFileCannotHold) {
+  TempDir d;
+  std::string m = surface_error(d, "h.off", "OFF 000000000000000432033480 1 0\n0 0 0\n");
+  EXPECT_EQ(m, (d / "h.off").string() + ":2: unexpected end of file, expected vertex 1 (the header declares 432033480) x");
+  m = surface_error(d, "i.mesh", "MeshVersionFormatted 1\nDimension 3\nVertices 99999999\n0 0 0 0\n");
+  EXPECT_NE(m.find("vertex 2 of 99999999"), std::string::npos) << m;
+  m = volume_error(d, "j.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2000000000 1 2000000000\n");
+  EXPECT_NE(m.find("j.msh:"), std::string::npos) << m;
+}
+
 TEST(BadInput, Obj) {
   TempDir d;
   EXPECT_TRUE(names_line(surface_error(d, "a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 zz\n"), d, "a.obj", 3));
