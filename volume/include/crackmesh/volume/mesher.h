@@ -68,7 +68,9 @@ struct MesherStats {
 //                  degenerate, duplicate or self-intersecting triangles, or points no
 //                  triangle uses (the message names the first offending ids);
 //   MeshingFailed  the front could not be closed (the message gives where and how big
-//                  the remaining cavity is).
+//                  the remaining cavity is);
+//   InvalidArgument the mesh passed params.max_tets;
+//   Stopped        a signal or the time limit asked the run to stop (geometry/stop.h).
 // Nothing is returned on failure: never a partial mesh. For debugging, the environment
 // variable CRACKMESH_DUMP_FRONT=FILE.obj makes a failed run write its remaining front there,
 // and CRACKMESH_DEBUG=1 logs every back-tracking step on stderr (tag "[volume]").
