@@ -22,14 +22,17 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The suite built with AddressSanitizer and UndefinedBehaviorSanitizer in its own folder
-# (leaks not checked: OpenCASCADE keeps its allocations to the end).
+# (leaks not checked: OpenCASCADE keeps its allocations to the end). SANITIZE_SKIP: a ctest
+# regex of tests left out (default: the CalculiX-driven sif and growth tests, which take
+# most of the suite's time).
 SANITIZE_BUILD ?= build-sanitize
+SANITIZE_SKIP ?= ^(Grow|Sif)\.
 test-sanitize: deps
 	@if [ ! -f $(SANITIZE_BUILD)/CMakeCache.txt ]; then \
 	  cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCRACKMESH_SANITIZE=ON; fi
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	@cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --output-on-failure -j $(JOBS)
+	  ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD) out

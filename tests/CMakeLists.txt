@@ -44,7 +44,10 @@ crackmesh_test(scenario_tests apps/scenario_test.cpp apps/sif_test.cpp apps/grow
 target_link_libraries(scenario_tests PRIVATE crackmesh_app nlohmann_json::nlohmann_json)
 add_dependencies(scenario_tests crackmesh)
 
-# The installed package works for another project (samples/library_example).
-add_test(NAME Install.FindPackageAndLinkVolumeAlone
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_use.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(Install.FindPackageAndLinkVolumeAlone PROPERTIES TIMEOUT 600)
+# The installed package works for another project (samples/library_example); not in a
+# sanitizer build, whose libraries need the sanitizers' runtime in the other project too.
+if(NOT CRACKMESH_SANITIZE)
+  add_test(NAME Install.FindPackageAndLinkVolumeAlone
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_use.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Install.FindPackageAndLinkVolumeAlone PROPERTIES TIMEOUT 600)
+endif()
