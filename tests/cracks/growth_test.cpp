@@ -160,6 +160,30 @@ TEST(Zone, AroundTheFrontIsACleanCavityAndRefillsConforming) {
             std::count_if(state.twin.begin(), state.twin.end(), [](Index w) { return w != NO_INDEX; }));
 }
 
+TEST(Zone, WidenedByALayerOfTetsStillRefills) {
+  const geometry::TetMesh mesh = penny_mesh();
+  const geometry::CrackedSurface state = volume::crack_state(mesh);
+  const auto zone = volume::zone_tets(mesh, state, front_segments(mesh, state.fronts[0]), 2 * FRONT_SIZE);
+  const auto wider = volume::widen_zone(mesh, state, zone);
+  // A superset: every tet that shares a point with the zone is in it.
+  std::vector<char> at_zone(mesh.points.size(), 0);
+  for (std::size_t t = 0; t < zone.size(); ++t)
+    if (zone[t])
+      for (Index v : mesh.tets[t]) at_zone[v] = 1;
+  std::size_t added = 0;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    if (zone[t]) EXPECT_TRUE(wider[t]) << "tet " << t;
+    const bool touches = std::any_of(mesh.tets[t].begin(), mesh.tets[t].end(), [&](Index v) { return at_zone[v]; });
+    if (touches) EXPECT_TRUE(wider[t]) << "tet " << t;
+    added += wider[t] && !zone[t];
+  }
+  EXPECT_GT(added, 0u);
+  // Clean, so its cavity refills like any zone's.
+  const volume::ZoneRemesh r = volume::remesh_zone(mesh, wider, state);
+  EXPECT_TRUE(volume::validate(r.mesh, r.cracks).ok());
+  expect_kept(mesh, wider, r);
+}
+
 TEST(Zone, RemeshingTwiceGivesTheSameMesh) {
   const geometry::TetMesh mesh = penny_mesh();
   const geometry::CrackedSurface state = volume::crack_state(mesh);
