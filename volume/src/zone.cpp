@@ -306,14 +306,19 @@ void grow_to_clean_cavity(const TetMesh& mesh, const CrackedSurface& cracks, con
       changed = true;
     }
     const NonManifold bad = non_manifold(mesh, zone_faces(zone, adj));
-    for (const auto& [a, b] : bad.edges)
-      for (Index t : adj.tets_at(a)) {
-        const Tet& k = mesh.tets[t];
-        if (!zone[t] && std::find(k.begin(), k.end(), b) != k.end()) zone[t] = 1, changed = true;
-      }
-    for (Index v : bad.points)
+    auto take_all_at = [&](Index v) {
       for (Index t : adj.tets_at(v))
         if (!zone[t]) zone[t] = 1, changed = true;
+    };
+    for (const auto& [a, b] : bad.edges) {
+      bool took = false;
+      for (Index t : adj.tets_at(a)) {
+        const Tet& k = mesh.tets[t];
+        if (!zone[t] && std::find(k.begin(), k.end(), b) != k.end()) zone[t] = 1, took = changed = true;
+      }
+      if (!took) take_all_at(a), take_all_at(b);  // every tet around it is in already: grow past its ends
+    }
+    for (Index v : bad.points) take_all_at(v);
   }
 }
 
