@@ -182,7 +182,7 @@ struct Recut {
   CDT cdt;
   std::set<std::uint64_t> mouth_edges;  // by key ids: the constraints the crack opens along
   std::vector<Point2> seeds;            // outside the region, beside its border
-  std::vector<std::pair<Point2, Point2>> mouth_segments;
+  std::vector<K2::Segment_2> mouth_segments;
 };
 
 // Step 3: the constrained triangulation of the region's border, the old mouth in it, and
@@ -234,14 +234,8 @@ void triangulate(const CrackedSurface& s, const Region& r, const Chart& chart, c
       throw Error(ErrorCode::MeshingFailed, "two points of the mouth coincide in the face around it");
     out.cdt.insert_constraint(va, vb);
     if (out.mouth_edges.count(edge_key(a, b)))
-      out.mouth_segments.push_back({chart.to2(s.surface.points[a]), chart.to2(s.surface.points[b])});
+      out.mouth_segments.emplace_back(chart.to2(s.surface.points[a]), chart.to2(s.surface.points[b]));
   }
-}
-
-double distance_2d(const Point2& p, const Point2& a, const Point2& b) {
-  const double dx = b.x() - a.x(), dy = b.y() - a.y(), l2 = dx * dx + dy * dy;
-  const double t = l2 > 0 ? std::clamp(((p.x() - a.x()) * dx + (p.y() - a.y()) * dy) / l2, 0.0, 1.0) : 0.0;
-  return std::hypot(p.x() - a.x() - t * dx, p.y() - a.y() - t * dy);
 }
 
 // Step 5: which side of the crack each triangle at a mouth point is on. Around each such
@@ -264,8 +258,9 @@ Sides sides_at_mouth(const CrackedSurface& s, const Recut& r, const std::map<Ind
     // Union of faces across edges at v that are not mouth edges.
     std::vector<std::size_t> group(faces.size());
     for (std::size_t i = 0; i < faces.size(); ++i) group[i] = i;
-    std::function<std::size_t(std::size_t)> find = [&](std::size_t i) {
-      return group[i] == i ? i : group[i] = find(group[i]);
+    auto find = [&](std::size_t i) {
+      while (group[i] != i) i = group[i] = group[group[i]];
+      return i;
     };
     for (std::size_t i = 0; i < faces.size(); ++i)
       for (std::size_t j = i + 1; j < faces.size(); ++j) {
@@ -300,8 +295,8 @@ std::vector<std::array<Vec3, 3>> recut_mouth(CrackedSurface& s, const std::strin
     triangulate(s, region, chart, mouth, r);
     auto size = [&](const Point2& p) {
       double d = HUGE_VAL;
-      for (const auto& [a, b] : r.mouth_segments) d = std::min(d, distance_2d(p, a, b));
-      return h + 0.3 * d;
+      for (const K2::Segment_2& m : r.mouth_segments) d = std::min(d, CGAL::squared_distance(p, m));
+      return h + 0.3 * std::sqrt(d);
     };
     refine_keeping(r.cdt, GradedCriteria(r.cdt, size, nullptr), r.seeds);
   } catch (const CGAL::Failure_exception& e) {
