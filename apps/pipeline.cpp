@@ -505,6 +505,12 @@ std::string describe_sizing(const surface::TriangulationReport& report) {
   return out;
 }
 
+std::string describe_surface_seconds(const surface::TriangulationReport& report) {
+  std::string out;
+  for (const auto& [step, seconds] : report.seconds) out += fmt("%s%s %.3f s", out.empty() ? "" : ", ", step.c_str(), seconds);
+  return out;
+}
+
 std::vector<const surface::FaceSizing*> faces_by_excess(const surface::TriangulationReport& report) {
   std::vector<const surface::FaceSizing*> order;
   for (const surface::FaceSizing& f : report.faces) order.push_back(&f);

@@ -121,6 +121,8 @@ std::string summary_json(const RunSummary& summary);
 // One line: "6,812 triangles, 2.31x the 2,950 of the plain size; finer by curvature 2,901,
 // border 611" (the rules that made more than the plain size, most first).
 std::string describe_sizing(const surface::TriangulationReport& report);
+// "BRepMesh 0.012 s, remesh 1.2 s, ...": the surface stage's steps and their times.
+std::string describe_surface_seconds(const surface::TriangulationReport& report);
 
 // The CAD faces by how many triangles they have beyond the plain size's count, most first;
 // and "curvature 120, border 30": the counts of the rules other than "size".

@@ -44,6 +44,7 @@
 #include <TopoDS_Vertex.hxx>
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -691,6 +692,22 @@ std::string describe_crossings(const TopoDS_Shape& shape, const CadInfo& info,
 geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationParams& params,
                                   TriangulationReport* report) {
   silence_occt();
+  // Seconds by step, summed over the rounds (reported in that order).
+  std::vector<std::pair<std::string, double>> seconds;
+  const auto timed = [&seconds](const char* step, auto&& work) {
+    const auto t0 = std::chrono::steady_clock::now();
+    struct Lap {  // (also when `work` throws: the caller sees no report then anyway)
+      std::vector<std::pair<std::string, double>>& seconds;
+      const char* step;
+      std::chrono::steady_clock::time_point t0;
+      ~Lap() {
+        const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        auto it = std::find_if(seconds.begin(), seconds.end(), [&](const auto& s) { return s.first == step; });
+        if (it == seconds.end()) seconds.emplace_back(step, dt); else it->second += dt;
+      }
+    } lap{seconds, step, t0};
+    return work();
+  };
   const CadInfo& info = model.info();
   const TopoDS_Shape& shape = model.impl().shape;
   double size = params.size > 0 ? params.size : info.box.diagonal() / 25.0;
@@ -729,8 +746,10 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     // drop it, so that a model triangulated before (with other options) gives what a fresh
     // one would.
     BRepTools::Clean(shape);
-    BRepMesh_IncrementalMesh mesher(shape, deflection, false, params.angle_deg * M_PI / 180.0, false);
-    if (!mesher.IsDone()) throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed");
+    const bool meshed = timed("BRepMesh", [&] {
+      return BRepMesh_IncrementalMesh(shape, deflection, false, params.angle_deg * M_PI / 180.0, false).IsDone();
+    });
+    if (!meshed) throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed");
     TopTools_IndexedMapOfShape faces, edges, vertices;
     TopExp::MapShapes(shape, TopAbs_FACE, faces);
     TopExp::MapShapes(shape, TopAbs_EDGE, edges);
@@ -861,9 +880,11 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     owner = std::move(sorted_owner);
   }
   if (!params.remesh) {
-    if (report)
+    if (report) {
       *report = sizing_report(
           mesh, [&](geometry::Index) { return size; }, {}, params.size_function);
+      report->seconds = seconds;
+    }
     return mesh;
   }
   // Step 1: each face's target, and the curvature samples of curved faces.
@@ -880,8 +901,9 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   }();
   std::optional<geometry::SurfaceMesh> first;  // the remeshing, when the targets stay
   if (!assembly) {
-    first = remesh_patches(mesh, size, patch_size);
-    std::vector<SizeSample> walls = thin_wall_samples(*first, [&](geometry::Index p) { return patch_size[p]; });
+    first = timed("remesh", [&] { return remesh_patches(mesh, size, patch_size); });
+    std::vector<SizeSample> walls = timed(
+        "thin walls", [&] { return thin_wall_samples(*first, [&](geometry::Index p) { return patch_size[p]; }); });
     for (SizeSample& w : walls) w.size = std::max(w.size, params.min_size);
     if (!walls.empty()) {
       samples.insert(samples.end(), walls.begin(), walls.end());
@@ -913,9 +935,11 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   // decisions see the surface (midpoints of chords across a small cylinder lie far inside it).
   const auto project_and_clean = [&](geometry::SurfaceMesh& m, CleanupOptions options) {
     options.grading = grading;
-    project_onto_cad(projector, edges, m);
-    clean_up_triangles(m, patch_size, size, onto_face, options);
-    project_onto_cad(projector, edges, m);
+    timed("cleanup", [&] {
+      project_onto_cad(projector, edges, m);
+      clean_up_triangles(m, patch_size, size, onto_face, options);
+      project_onto_cad(projector, edges, m);
+    });
   };
   // Step 4: remesh (an assembly, with shared faces or edges and so no single closed
   // manifold, solid by solid), grade and clean up on the CAD.
@@ -931,7 +955,8 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
             // (No caps snapped onto borders: another solid may have the same border.)
             project_and_clean(shell, options);
           });
-    geometry::SurfaceMesh m = first ? std::move(*first) : remesh_patches(mesh, size, patch_size);
+    geometry::SurfaceMesh m =
+        first ? std::move(*first) : timed("remesh", [&] { return remesh_patches(mesh, size, patch_size); });
     first.reset();
     CleanupOptions options;
     options.size_at = cleanup_size;
@@ -947,7 +972,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   geometry::SurfaceMesh remeshed;
   for (int round = 0;; ++round) {
     remeshed = remesh_and_clean();
-    const std::vector<CrossingFaces> crossings = crossing_faces(remeshed);
+    const std::vector<CrossingFaces> crossings = timed("crossings", [&] { return crossing_faces(remeshed); });
     if (crossings.empty()) break;
     if (round == 3)
       throw Error(ErrorCode::MeshingFailed, info.path + ": " + describe_crossings(shape, info, crossings));
@@ -955,7 +980,10 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     for (const CrossingFaces& c : crossings) finer.insert({c.a, c.b});
     for (const int face : finer) patch_size[face] *= 0.7;
   }
-  if (report) *report = sizing_report(remeshed, face_target, field, params.size_function);
+  if (report) {
+    *report = sizing_report(remeshed, face_target, field, params.size_function);
+    report->seconds = seconds;
+  }
   return remeshed;
 }
 

@@ -57,7 +57,7 @@ class Cleaner {
       // Only when the ear's middle point lies inside one CAD edge (two patches around it):
       // then its two border edges are pieces of that edge.
       const Index middle = m_.triangles[t][(inner + 2) % 3];
-      if (border == 2 && patches_of(middle).size() == 2 && try_flip(t, inner, true)) {
+      if (border == 2 && patch_count(middle) == 2 && try_flip(t, inner, true)) {
         ++changes;
         continue;
       }
@@ -81,18 +81,17 @@ class Cleaner {
       for (int k = 0; k < 3; ++k) {
         const Triangle f = m_.triangles[t];
         const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
-        if (is_frozen(t) || is_border(a, b) || patches_of(a).size() < 2 || patches_of(b).size() < 2 ||
+        if (is_frozen(t) || !in_several_patches(a) || !in_several_patches(b) || is_border(a, b) ||
             !share_border(a, b))
           continue;
         const auto other = across(t, a, b);
         if (!other) continue;
         const Index d = other->second;
         // Flip toward an inner point only (the new edge c-d must not be a chord again).
-        if (patches_of(c).size() >= 2 && patches_of(d).size() >= 2) continue;
-        const Index inner_tri = patches_of(d).size() < 2 ? other->first : t;
+        if (in_several_patches(c) && in_several_patches(d)) continue;
+        const Index inner_tri = !in_several_patches(d) ? other->first : t;
         const Vec3 reference = normal(m_.triangles[inner_tri]);
-        const auto cd = edge_tris_.find(edge_key(c, d));
-        if (cd != edge_tris_.end() && !cd->second.empty()) continue;
+        if (has_edge(c, d)) continue;
         const Triangle t1{a, d, c}, t2{b, c, d};
         if (!facing(normal(t1), reference, EAR_COS) || !facing(normal(t2), reference, EAR_COS)) continue;
         const Index u = other->first;
@@ -113,16 +112,17 @@ class Cleaner {
     // Border points: the mean length of their border edges.
     std::vector<double> border_sum(n, 0.0);
     std::vector<int> border_count(n, 0);
-    for (const auto& [key, tris] : edge_tris_) {
-      if (tris.empty()) continue;
-      const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xffffffffu);
-      if (!is_border(a, b)) continue;
-      const double l = geometry::distance(m_.points[a], m_.points[b]);
-      border_sum[a] += l;
-      border_sum[b] += l;
-      ++border_count[a];
-      ++border_count[b];
-    }
+    for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const Index a = m_.triangles[t][k], b = m_.triangles[t][(k + 1) % 3];
+        // (Each edge once: from the first of its triangles.)
+        if (!is_border(a, b) || first_on_edge(a, b) != t) continue;
+        const double l = geometry::distance(m_.points[a], m_.points[b]);
+        border_sum[a] += l;
+        border_sum[b] += l;
+        ++border_count[a];
+        ++border_count[b];
+      }
     std::vector<double>& cap = cap_;
     cap.assign(n, HUGE_VAL);
     for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t) {
@@ -249,7 +249,6 @@ class Cleaner {
   const BorderProjection& onto_border_;
   const SizeFunction& size_at_;
   bool is_frozen(Index t) const { return !frozen_.empty() && frozen_.count(m_.patch[t]) > 0; }
-  std::unordered_map<std::uint64_t, std::vector<Index>> edge_tris_;
   std::vector<double> size_;     // compute_sizes(), by point
   std::vector<char> on_border_;  // compute_sizes(): the point is on a patch border
   std::vector<double> cap_;      // compute_sizes(): the smallest target of the patches around a point
@@ -270,7 +269,6 @@ class Cleaner {
 
   void rebuild() {
     std::vector<char> settled = std::move(settled_);
-    edge_tris_.clear();
     vertex_tris_.assign(m_.points.size(), {});
     for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t) add(t);
     settled_ = std::move(settled);
@@ -281,7 +279,6 @@ class Cleaner {
     for (Index v : f)
       if (static_cast<std::size_t>(v) < settled_.size()) settled_[v] = 0;
     for (int k = 0; k < 3; ++k) {
-      edge_tris_[edge_key(f[k], f[(k + 1) % 3])].push_back(t);
       if (static_cast<std::size_t>(f[k]) >= vertex_tris_.size()) vertex_tris_.resize(f[k] + 1);
       vertex_tris_[f[k]].push_back(t);
     }
@@ -290,8 +287,6 @@ class Cleaner {
     const Triangle& f = m_.triangles[t];
     for (Index v : f) settled_[v] = 0;
     for (int k = 0; k < 3; ++k) {
-      auto& e = edge_tris_[edge_key(f[k], f[(k + 1) % 3])];
-      e.erase(std::find(e.begin(), e.end(), t));
       auto& vt = vertex_tris_[f[k]];
       vt.erase(std::find(vt.begin(), vt.end(), t));
     }
@@ -305,27 +300,66 @@ class Cleaner {
   Vec3 normal(const Triangle& f) const {
     return geometry::cross(m_.points[f[1]] - m_.points[f[0]], m_.points[f[2]] - m_.points[f[0]]);
   }
+  // (The smallest angle is the one across the shortest edge.)
   double min_angle(const Triangle& f) const {
     const Vec3 &a = m_.points[f[0]], &b = m_.points[f[1]], &c = m_.points[f[2]];
-    return std::min({corner_angle(a, b, c), corner_angle(b, c, a), corner_angle(c, a, b)});
+    const double ab = geometry::squared_distance(a, b), bc = geometry::squared_distance(b, c),
+                 ca = geometry::squared_distance(c, a);
+    if (ab <= bc && ab <= ca) return corner_angle(c, a, b);
+    return bc <= ca ? corner_angle(a, b, c) : corner_angle(b, c, a);
   }
   static bool facing(const Vec3& n0, const Vec3& n1, double cos_limit) {
     const double d = geometry::norm(n0) * geometry::norm(n1);
     return d > 0.0 && geometry::dot(n0, n1) >= cos_limit * d;
   }
   static bool same_side(const Vec3& n0, const Vec3& n1) { return facing(n0, n1, FLAT_COS); }
-  bool is_border(Index a, Index b) const {
-    const auto it = edge_tris_.find(edge_key(a, b));
-    if (it == edge_tris_.end() || it->second.size() != 2) return true;
-    return m_.patch[it->second[0]] != m_.patch[it->second[1]];
+  // The triangles on edge (a, b), found among a's: their count, and the first two in `on`.
+  int edge_triangles(Index a, Index b, Index (&on)[2]) const {
+    int count = 0;
+    for (Index t : vertex_tris_[a]) {
+      const Triangle& f = m_.triangles[t];
+      if (f[0] != b && f[1] != b && f[2] != b) continue;
+      if (count < 2) on[count] = t;
+      ++count;
+    }
+    return count;
   }
+  bool has_edge(Index a, Index b) const {
+    for (Index t : vertex_tris_[a]) {
+      const Triangle& f = m_.triangles[t];
+      if (f[0] == b || f[1] == b || f[2] == b) return true;
+    }
+    return false;
+  }
+  // The smallest triangle index on edge (a, b), NO_INDEX if none.
+  Index first_on_edge(Index a, Index b) const {
+    Index first = NO_INDEX;
+    for (Index t : vertex_tris_[a]) {
+      const Triangle& f = m_.triangles[t];
+      if ((f[0] == b || f[1] == b || f[2] == b) && (first == NO_INDEX || t < first)) first = t;
+    }
+    return first;
+  }
+  bool is_border(Index a, Index b) const {
+    Index on[2];
+    if (edge_triangles(a, b, on) != 2) return true;
+    return m_.patch[on[0]] != m_.patch[on[1]];
+  }
+  // Whether the triangles around v lie in more than one patch; how many patches.
+  bool in_several_patches(Index v) const {
+    const auto& tris = vertex_tris_[v];
+    for (Index t : tris)
+      if (m_.patch[t] != m_.patch[tris[0]]) return true;
+    return false;
+  }
+  std::size_t patch_count(Index v) const { return in_several_patches(v) ? patches_of(v).size() : 1; }
 
   // The other triangle on edge (a, b) of t and its vertex off that edge; nullopt unless the
   // edge has exactly two triangles.
   std::optional<std::pair<Index, Index>> across(Index t, Index a, Index b) const {
-    const auto it = edge_tris_.find(edge_key(a, b));
-    if (it == edge_tris_.end() || it->second.size() != 2) return std::nullopt;
-    const Index u = it->second[0] == t ? it->second[1] : it->second[0];
+    Index on[2];
+    if (edge_triangles(a, b, on) != 2) return std::nullopt;
+    const Index u = on[0] == t ? on[1] : on[0];
     for (Index v : m_.triangles[u])
       if (v != a && v != b) return std::pair{u, v};
     return std::nullopt;
@@ -343,8 +377,7 @@ class Cleaner {
     const auto [u, d] = *other;
     if (m_.patch[u] != m_.patch[t] || is_frozen(t)) return false;
     const Triangle g = m_.triangles[u];
-    const auto cd = edge_tris_.find(edge_key(c, d));
-    if (d == c || (cd != edge_tris_.end() && !cd->second.empty())) return false;
+    if (d == c || has_edge(c, d)) return false;
     const Triangle t1{a, d, c}, t2{b, c, d};
     // A flat triangle (its points on one line) has no normal: its neighbour's stands in.
     const double longest2 = std::max({geometry::squared_distance(m_.points[a], m_.points[b]),

@@ -143,6 +143,10 @@ struct TriangulationReport {
   double plain_triangles = 0.0;
   std::map<std::string, std::int64_t> by_rule;  // over all faces
   std::vector<FaceSizing> faces;                // by face id
+  // The time of each step, in order: "BRepMesh", "remesh" (CGAL, thin-wall pass included),
+  // "thin walls" (their sizes), "cleanup" (with the projections onto the CAD), "crossings"
+  // (the self-intersection check, per round), in seconds.
+  std::vector<std::pair<std::string, double>> seconds;
 };
 
 // A closed, outward triangulation of all solids of `model`, patch = CAD face id, patch
