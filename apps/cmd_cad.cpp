@@ -90,7 +90,7 @@ void add_surface(CLI::App& app, Command& run) {
       surface::TriangulationReport sizing;
       const geometry::SurfaceMesh mesh = surface::triangulate(model, opt->params, &sizing);
       const auto t2 = std::chrono::steady_clock::now();
-      const geometry::SurfaceCheck check = surface::check(mesh);
+      const geometry::SurfaceCheck check = sizing.check ? *sizing.check : surface::check(mesh);
       const auto t3 = std::chrono::steady_clock::now();
       if (!check.ok())
         throw geometry::Error(
@@ -106,11 +106,11 @@ void add_surface(CLI::App& app, Command& run) {
       print_overlaps(model.info());
       std::printf("  %s\n", describe_sizing(sizing).c_str());
       print_face_sizing(sizing, 5);
-      std::printf("  enclosed volume %.10g (CAD %.10g, %+.3f%%)\n  import %.3f s, triangulation %.3f s (%s), check %.3f s\n",
-                  check.enclosed_volume, cad_volume, 100.0 * (check.enclosed_volume - cad_volume) / cad_volume,
-                  std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
-                  describe_surface_seconds(sizing).c_str(),
-                  std::chrono::duration<double>(t3 - t2).count());
+      std::printf(
+          "  enclosed volume %.10g (CAD %.10g, %+.3f%%)\n  import %.3f s, triangulation %.3f s (%s), check %.3f s\n",
+          check.enclosed_volume, cad_volume, 100.0 * (check.enclosed_volume - cad_volume) / cad_volume,
+          std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
+          describe_surface_seconds(sizing).c_str(), std::chrono::duration<double>(t3 - t2).count());
       return 0;
     };
   });

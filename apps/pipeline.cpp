@@ -507,7 +507,8 @@ std::string describe_sizing(const surface::TriangulationReport& report) {
 
 std::string describe_surface_seconds(const surface::TriangulationReport& report) {
   std::string out;
-  for (const auto& [step, seconds] : report.seconds) out += fmt("%s%s %.3f s", out.empty() ? "" : ", ", step.c_str(), seconds);
+  for (const auto& [step, seconds] : report.seconds)
+    out += fmt("%s%s %.3f s", out.empty() ? "" : ", ", step.c_str(), seconds);
   return out;
 }
 

@@ -9,6 +9,7 @@ crackmesh_library(cracks
   src/mouth_recut.cpp
 )
 target_link_libraries(cracks PUBLIC geometry surface PRIVATE CGAL::CGAL)
+target_include_directories(cracks PRIVATE ${PROJECT_SOURCE_DIR}/geometry/private)
 
 # crackmesh::fracture: stress-intensity factors (CalculiX, displacement correlation) and
 # crack growth laws, on geometry types only.

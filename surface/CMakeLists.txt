@@ -2,6 +2,7 @@ crackmesh_library(surface
   src/surface.cpp
   src/cad.cpp
   src/remesh.cpp
+  src/planar.cpp
   src/primitive.cpp
   src/cleanup.cpp
   src/face_map.cpp
@@ -9,5 +10,6 @@ crackmesh_library(surface
   src/feature_size.cpp
 )
 target_include_directories(surface SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(surface PRIVATE ${PROJECT_SOURCE_DIR}/geometry/private)
 target_link_libraries(surface PUBLIC geometry PRIVATE CGAL::CGAL TKSTEP TKIGES TKBO TKPrim TKXSBase TKShHealing TKMesh TKTopAlgo TKBRep
   TKGeomAlgo TKGeomBase TKG3d TKG2d TKMath TKernel)

@@ -25,6 +25,12 @@
 namespace crackmesh::cracks::detail {
 namespace {
 
+using mesh2d::CDT;
+using mesh2d::GradedCriteria;
+using mesh2d::Point2;
+using mesh2d::leaves_chord;
+using mesh2d::refine_keeping;
+
 std::string vec_text(const Vec3& p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%g, %g, %g", p.x, p.y, p.z);

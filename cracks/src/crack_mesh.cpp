@@ -17,9 +17,9 @@
 namespace crackmesh::cracks {
 namespace {
 
-using detail::CDT;
-using detail::GradedCriteria;
-using detail::Point2;
+using mesh2d::CDT;
+using mesh2d::GradedCriteria;
+using mesh2d::Point2;
 
 // Points along the ellipse (c cos t, a sin t) about `spacing` apart by arc length.
 std::vector<Point2> sample_ellipse(double a, double c, double spacing) {
@@ -73,8 +73,8 @@ CrackSurface mesh_graded_loop(const std::vector<Point2>& ring, const std::functi
       mesher.refine_mesh();
       break;
     }
-    detail::refine_keeping(cdt, criteria, {});
-    if (!detail::leaves_chord(cdt, any_chord)) break;
+    mesh2d::refine_keeping(cdt, criteria, {});
+    if (!mesh2d::leaves_chord(cdt, any_chord)) break;
   }
   CrackSurface out;
   std::map<CDT::Vertex_handle, geometry::Index> id;

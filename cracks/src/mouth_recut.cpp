@@ -15,6 +15,13 @@
 namespace crackmesh::cracks::detail {
 namespace {
 
+using mesh2d::CDT;
+using mesh2d::GradedCriteria;
+using mesh2d::K2;
+using mesh2d::Point2;
+using mesh2d::VertexInfo;
+using mesh2d::refine_keeping;
+
 using geometry::CrackedSurface;
 using geometry::edge_key;
 using geometry::Error;

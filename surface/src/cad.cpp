@@ -89,9 +89,9 @@ void silence_occt() {
 // A length unit's short name and size in mm, by its STEP name (lower case) or IGES unit flag.
 std::optional<std::pair<std::string, double>> step_length_unit(const std::string& name) {
   static const std::map<std::string, std::pair<std::string, double>> units = {
-      {"millimetre", {"mm", 1.0}},   {"centimetre", {"cm", 10.0}},  {"metre", {"m", 1000.0}},
-      {"kilometre", {"km", 1e6}},    {"micrometre", {"um", 1e-3}},  {"inch", {"in", 25.4}},
-      {"foot", {"ft", 304.8}},       {"mile", {"mi", 1609344.0}},   {"mil", {"mil", 0.0254}},
+      {"millimetre", {"mm", 1.0}},    {"centimetre", {"cm", 10.0}}, {"metre", {"m", 1000.0}},
+      {"kilometre", {"km", 1e6}},     {"micrometre", {"um", 1e-3}}, {"inch", {"in", 25.4}},
+      {"foot", {"ft", 304.8}},        {"mile", {"mi", 1609344.0}},  {"mil", {"mil", 0.0254}},
       {"microinch", {"uin", 2.54e-5}}};
   const auto it = units.find(name);
   if (it == units.end()) return std::nullopt;
@@ -99,17 +99,28 @@ std::optional<std::pair<std::string, double>> step_length_unit(const std::string
 }
 std::optional<std::pair<std::string, double>> iges_length_unit(int flag) {
   switch (flag) {
-    case 1: return std::pair<std::string, double>{"in", 25.4};
-    case 2: return std::pair<std::string, double>{"mm", 1.0};
-    case 4: return std::pair<std::string, double>{"ft", 304.8};
-    case 5: return std::pair<std::string, double>{"mi", 1609344.0};
-    case 6: return std::pair<std::string, double>{"m", 1000.0};
-    case 7: return std::pair<std::string, double>{"km", 1e6};
-    case 8: return std::pair<std::string, double>{"mil", 0.0254};
-    case 9: return std::pair<std::string, double>{"um", 1e-3};
-    case 10: return std::pair<std::string, double>{"cm", 10.0};
-    case 11: return std::pair<std::string, double>{"uin", 2.54e-5};
-    default: return std::nullopt;  // 3: named in the file; mm then
+    case 1:
+      return std::pair<std::string, double>{"in", 25.4};
+    case 2:
+      return std::pair<std::string, double>{"mm", 1.0};
+    case 4:
+      return std::pair<std::string, double>{"ft", 304.8};
+    case 5:
+      return std::pair<std::string, double>{"mi", 1609344.0};
+    case 6:
+      return std::pair<std::string, double>{"m", 1000.0};
+    case 7:
+      return std::pair<std::string, double>{"km", 1e6};
+    case 8:
+      return std::pair<std::string, double>{"mil", 0.0254};
+    case 9:
+      return std::pair<std::string, double>{"um", 1e-3};
+    case 10:
+      return std::pair<std::string, double>{"cm", 10.0};
+    case 11:
+      return std::pair<std::string, double>{"uin", 2.54e-5};
+    default:
+      return std::nullopt;  // 3: named in the file; mm then
   }
 }
 
@@ -416,7 +427,8 @@ class EdgeProjector {
     TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
     for (int i = 1; i <= edge_faces.Extent(); ++i) {
       std::set<int> ids;
-      for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next()) ids.insert(faces.FindIndex(it.Value()));
+      for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next())
+        ids.insert(faces.FindIndex(it.Value()));
       for (auto a = ids.begin(); a != ids.end(); ++a)
         for (auto b = std::next(a); b != ids.end(); ++b)
           by_pair_[{*a, *b}].push_back({TopoDS::Edge(edge_faces.FindKey(i)), ids});
@@ -631,10 +643,10 @@ struct CrossingFaces {
   geometry::Vec3 point;
 };
 
-// The pairs of faces with crossing triangles in `mesh` (surface::check), by face pair.
-std::vector<CrossingFaces> crossing_faces(const geometry::SurfaceMesh& mesh) {
+// The pairs of faces with crossing triangles in `mesh` by its surface::check, by face pair.
+std::vector<CrossingFaces> crossing_faces(const geometry::SurfaceMesh& mesh, const geometry::SurfaceCheck& checked) {
   std::map<std::pair<int, int>, geometry::Vec3> pairs;
-  for (const geometry::SurfaceDefect& d : check(mesh).defects) {
+  for (const geometry::SurfaceDefect& d : checked.defects) {
     if (d.kind != geometry::SurfaceDefectKind::SelfIntersection) continue;
     const int a = static_cast<int>(mesh.patch[d.triangle]), b = static_cast<int>(mesh.patch[d.other]);
     const geometry::Triangle& f = mesh.triangles[d.triangle];
@@ -703,7 +715,10 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
       ~Lap() {
         const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         auto it = std::find_if(seconds.begin(), seconds.end(), [&](const auto& s) { return s.first == step; });
-        if (it == seconds.end()) seconds.emplace_back(step, dt); else it->second += dt;
+        if (it == seconds.end())
+          seconds.emplace_back(step, dt);
+        else
+          it->second += dt;
       }
     } lap{seconds, step, t0};
     return work();
@@ -741,6 +756,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   geometry::SurfaceMesh mesh;
   std::vector<int> owner;  // per triangle: the solid whose shell it belongs to
   std::map<geometry::Index, std::vector<CurvatureNode>> face_nodes;  // BRepMesh nodes on curved faces
+  std::set<geometry::Index> planar_faces;                            // meshed in their planes
   try {
     // BRepMesh keeps a triangulation the faces already hold when it is finer than asked:
     // drop it, so that a model triangulated before (with other options) gives what a fresh
@@ -831,6 +847,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           mesh.points.push_back({q.X(), q.Y(), q.Z()});
         }
       if (params.remesh && tri->HasUVNodes()) sample_curvature(face, *tri, 0.5 * face_target(fi), face_nodes[fi]);
+      if (params.remesh && BRepAdaptor_Surface(face, false).GetType() == GeomAbs_Plane) planar_faces.insert(fi);
       const bool reversed = face.Orientation() == TopAbs_REVERSED;
       const std::size_t first_triangle = mesh.triangles.size();
       // The solid the triangles as wound here bound (the one that has the face as the map
@@ -901,7 +918,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   }();
   std::optional<geometry::SurfaceMesh> first;  // the remeshing, when the targets stay
   if (!assembly) {
-    first = timed("remesh", [&] { return remesh_patches(mesh, size, patch_size); });
+    first = timed("remesh", [&] { return remesh_patches(mesh, size, patch_size, planar_faces); });
     std::vector<SizeSample> walls = timed(
         "thin walls", [&] { return thin_wall_samples(*first, [&](geometry::Index p) { return patch_size[p]; }); });
     for (SizeSample& w : walls) w.size = std::max(w.size, params.min_size);
@@ -956,7 +973,8 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
             project_and_clean(shell, options);
           });
     geometry::SurfaceMesh m =
-        first ? std::move(*first) : timed("remesh", [&] { return remesh_patches(mesh, size, patch_size); });
+        first ? std::move(*first)
+              : timed("remesh", [&] { return remesh_patches(mesh, size, patch_size, planar_faces); });
     first.reset();
     CleanupOptions options;
     options.size_at = cleanup_size;
@@ -970,9 +988,11 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   // a tight gap, a cap over a curved border), both faces are remeshed finer, up to three
   // times; then the faces are named.
   geometry::SurfaceMesh remeshed;
+  geometry::SurfaceCheck checked;
   for (int round = 0;; ++round) {
     remeshed = remesh_and_clean();
-    const std::vector<CrossingFaces> crossings = timed("crossings", [&] { return crossing_faces(remeshed); });
+    checked = timed("crossings", [&] { return check(remeshed); });
+    const std::vector<CrossingFaces> crossings = crossing_faces(remeshed, checked);
     if (crossings.empty()) break;
     if (round == 3)
       throw Error(ErrorCode::MeshingFailed, info.path + ": " + describe_crossings(shape, info, crossings));
@@ -983,6 +1003,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   if (report) {
     *report = sizing_report(remeshed, face_target, field, params.size_function);
     report->seconds = seconds;
+    report->check = std::move(checked);
   }
   return remeshed;
 }

@@ -44,7 +44,10 @@ class Cleaner {
   // Returns the number of changes.
   std::int64_t flip_pass() {
     std::int64_t changes = 0;
+    for (char& bits : settled_) bits |= FLIP_PENDING;
     for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t) {
+      const Triangle& f = m_.triangles[t];
+      if (settled(f[0], FLIP) && settled(f[1], FLIP) && settled(f[2], FLIP)) continue;
       // An ear on a patch border (two border edges): its third edge joins two points of
       // one CAD edge, and projection would make it flat on a straight one. Flip it away.
       int border = 0, inner = -1;
@@ -67,6 +70,10 @@ class Cleaner {
           break;
         }
     }
+    // Points nothing touched during the pass: every triangle at them was tried (or settled
+    // before) with the same neighbours, and failed.
+    for (char& bits : settled_)
+      if (bits & FLIP_PENDING) bits = static_cast<char>((bits & ~FLIP_PENDING) | FLIP);
     return changes;
   }
 
@@ -81,8 +88,7 @@ class Cleaner {
       for (int k = 0; k < 3; ++k) {
         const Triangle f = m_.triangles[t];
         const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
-        if (is_frozen(t) || !in_several_patches(a) || !in_several_patches(b) || is_border(a, b) ||
-            !share_border(a, b))
+        if (is_frozen(t) || !in_several_patches(a) || !in_several_patches(b) || is_border(a, b) || !share_border(a, b))
           continue;
         const auto other = across(t, a, b);
         if (!other) continue;
@@ -256,8 +262,12 @@ class Cleaner {
   // By point, a bit per operation (COLLAPSE, MOVE): its last try at the point changed
   // nothing, and neither its triangles nor their points have changed since, so a new try
   // would fail again. (The link condition of a collapse also looks one ring further; a
-  // change there alone does not clear the bit.)
-  enum : char { COLLAPSE = 1, MOVE = 2 };
+  // change there alone does not clear the bit.) FLIP: every flip of the triangles at the
+  // point failed, and nothing has changed there since (a change to a triangle, or to the
+  // one across any of its edges, touches two of its points at least); a triangle whose
+  // three points have it is not tried again. FLIP_PENDING: during a flip pass, nothing has
+  // touched the point yet.
+  enum : char { COLLAPSE = 1, MOVE = 2, FLIP = 4, FLIP_PENDING = 8 };
   std::vector<char> settled_;
 
   bool settled(Index v, char op) const { return (settled_[v] & op) != 0; }
@@ -398,6 +408,14 @@ class Cleaner {
       replace(u, t2);
       return true;
     }
+    // In a plane, the diagonal across which the opposite angles (at c and d) sum to less
+    // than 180 degrees is the Delaunay one, which has the larger smallest angle: no flip.
+    // (The two triangles may fold by up to 14 degrees: a margin of 6.)
+    const auto angle_at = [&](Index apex) {
+      const Vec3 u = m_.points[a] - m_.points[apex], v = m_.points[b] - m_.points[apex];
+      return std::atan2(geometry::norm(geometry::cross(u, v)), geometry::dot(u, v));
+    };
+    if (angle_at(c) + angle_at(d) < M_PI - 0.1) return false;
     const Vec3 n_old = normal(f) + normal(g);
     if (!same_side(normal(f), normal(g)) || !same_side(normal(t1), n_old) || !same_side(normal(t2), n_old) ||
         !same_side(normal(t1), normal(t2)))

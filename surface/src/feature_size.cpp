@@ -7,7 +7,9 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <vector>
 
 namespace crackmesh::surface {
@@ -43,20 +45,34 @@ std::vector<SizeSample> thin_wall_samples(const geometry::SurfaceMesh& mesh,
     }
   }
   Tree tree(triangles.begin(), triangles.end());
-  tree.accelerate_distance_queries();
+  std::vector<Tree::Intersection_and_primitive_id<Kernel::Segment_3>::Type> hits;
   for (Index v = 0; v < mesh.nb_points(); ++v) {
     const double len = geometry::norm(normal[v]);
     if (around[v].empty() || !(len > 0.0)) continue;
     const geometry::Vec3 inward = (-1.0 / len) * normal[v];
-    const Kernel::Ray_3 ray(to_cgal(mesh.points[v]), Kernel::Vector_3(inward.x, inward.y, inward.z));
-    // The triangles around the point are not walls of their own.
-    const auto skip = [&](Triangles::const_iterator id) {
-      const Index t = static_cast<Index>(id - triangles.cbegin());
-      for (Index u : around[v])
-        if (u == t) return true;
-      return false;
-    };
-    const auto hit = tree.first_intersection(ray, skip);
+    // Only walls nearer than the limit count: a segment that long, not a ray (the tree
+    // then looks at the boxes near the point only).
+    const geometry::Vec3 reach = mesh.points[v] + limit[v] * inward;
+    const Kernel::Segment_3 segment(to_cgal(mesh.points[v]), to_cgal(reach));
+    hits.clear();
+    tree.all_intersections(segment, std::back_inserter(hits));
+    // The nearest hit but on the triangles around the point (not walls of their own).
+    const Kernel::Point_3 from = to_cgal(mesh.points[v]);
+    const decltype(hits)::value_type* hit = nullptr;
+    double nearest = HUGE_VAL;
+    for (const auto& h : hits) {
+      const Index t = static_cast<Index>(h.second - triangles.cbegin());
+      if (std::find(around[v].begin(), around[v].end(), t) != around[v].end()) continue;
+      double d = HUGE_VAL;
+      if (const Kernel::Point_3* p = boost::get<Kernel::Point_3>(&h.first))
+        d = CGAL::squared_distance(from, *p);
+      else if (const Kernel::Segment_3* s = boost::get<Kernel::Segment_3>(&h.first))
+        d = std::min(CGAL::squared_distance(from, s->source()), CGAL::squared_distance(from, s->target()));
+      if (d < nearest || (d == nearest && hit && h.second < hit->second)) {
+        nearest = d;
+        hit = &h;
+      }
+    }
     if (!hit) continue;
     const Kernel::Point_3* p = boost::get<Kernel::Point_3>(&hit->first);
     if (!p) continue;  // along a triangle: no wall facing this one

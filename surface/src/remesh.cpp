@@ -19,6 +19,7 @@
 
 #include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/stop.h"
+#include "planar.h"
 
 namespace crackmesh::surface {
 namespace {
@@ -29,6 +30,16 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 using geometry::edge_key;
 using geometry::Index;
 using geometry::NO_INDEX;
+
+// A planar face's longest edge, in units of its size: no longer than the cleanup's
+// refinement allows (4/3), the triangles' mean edge is then 0.91 of the size (isotropic
+// remeshing: 0.92).
+constexpr double PLANAR_LONGEST = 4.0 / 3.0;
+// Only planar faces of this many triangles of their size or more are meshed in their
+// plane: on smaller ones isotropic remeshing costs little, and its triangles are rounder
+// (smallest angle 53 degrees on average after the cleanup, against 50), which the tets at
+// a crack's mouth on a small face feel.
+constexpr double PLANAR_MIN_TRIANGLES = 4000.0;
 
 // Flips away triangles of no area (three points on a line: BRepMesh leaves some at the
 // poles of spheres), which have no normal for CGAL's flips and relaxation to read and
@@ -92,11 +103,12 @@ void flip_flat_triangles(geometry::SurfaceMesh& mesh, std::vector<int>* owner = 
 // hundreds of triangles around the strips' ends, whose normals its tangential relaxation
 // computes again for every patch, at a cost growing with the cube of their valence. Split
 // longest first, each edge is the longest of both its triangles: no fans. With
-// `borders_only`, only edges between patches are split. `owner` (if given) is a
-// per-triangle tag that the halves keep. Edges of more than two triangles (an assembly's)
-// are split in all of them.
+// `borders`, only edges between patches for which borders(patch, patch) holds are split.
+// `owner` (if given) is a per-triangle tag that the halves keep. Edges of more than two
+// triangles (an assembly's) are split in all of them.
+using BorderFilter = std::function<bool(Index, Index)>;
 void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(Index)>& size_of, double factor,
-                       std::vector<int>* owner = nullptr, bool borders_only = false) {
+                       std::vector<int>* owner = nullptr, const BorderFilter& borders = {}) {
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> edge_tris;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) edge_tris[edge_key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])].push_back(t);
@@ -111,14 +123,18 @@ void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(I
     if (a > b) std::swap(a, b);
     const auto it = edge_tris.find(edge_key(a, b));
     if (it == edge_tris.end()) return;
-    if (borders_only && std::all_of(it->second.begin(), it->second.end(),
-                                    [&](std::size_t t) { return mesh.patch[t] == mesh.patch[it->second[0]]; }))
-      return;
+    if (borders) {
+      const Index p = mesh.patch[it->second[0]];
+      const auto other =
+          std::find_if(it->second.begin(), it->second.end(), [&](std::size_t t) { return mesh.patch[t] != p; });
+      if (other == it->second.end() || !borders(p, mesh.patch[*other])) return;
+    }
     const double l = geometry::distance(mesh.points[a], mesh.points[b]);
     if (l > limit(it->second)) heap.push({l, a, b});
   };
   // (The heap's order is total, so that the map's order does not matter.)
-  for (const auto& [key, tris] : edge_tris) consider(static_cast<Index>(key >> 32), static_cast<Index>(key & 0xffffffffu));
+  for (const auto& [key, tris] : edge_tris)
+    consider(static_cast<Index>(key >> 32), static_cast<Index>(key & 0xffffffffu));
   while (!heap.empty()) {
     const auto [l, a, b] = heap.top();
     heap.pop();
@@ -236,17 +252,23 @@ geometry::SurfaceMesh remesh_closed(const geometry::SurfaceMesh& in, double targ
 }  // namespace
 
 geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double target,
-                                     const std::map<geometry::Index, double>& patch_size) {
+                                     const std::map<geometry::Index, double>& patch_size,
+                                     const std::set<Index>& planar) {
   geometry::SurfaceMesh in = input;
+  const auto size_of = [&](Index p) {
+    const auto it = patch_size.find(p);
+    return it != patch_size.end() ? it->second : target;
+  };
   flip_flat_triangles(in);
-  bisect_long_edges(
-      in,
-      [&](Index p) {
-        const auto it = patch_size.find(p);
-        return it != patch_size.end() ? it->second : target;
-      },
-      4.0);
-  return remesh_closed(in, target, patch_size, {}, false);
+  bisect_long_edges(in, size_of, 4.0);
+  std::set<Index> done;
+  if (!planar.empty()) {
+    bisect_long_edges(in, size_of, 4.0 / 3.0, nullptr,
+                      [&](Index a, Index b) { return planar.count(a) > 0 || planar.count(b) > 0; });
+    done = mesh_planar_patches(in, planar, size_of, PLANAR_LONGEST, PLANAR_MIN_TRIANGLES);
+    geometry::drop_unused_points(in);  // the planar faces' inner points
+  }
+  return remesh_closed(in, target, patch_size, done, false);
 }
 
 geometry::SurfaceMesh remesh_assembly(const geometry::SurfaceMesh& input, const std::vector<int>& input_owner,
@@ -261,7 +283,7 @@ geometry::SurfaceMesh remesh_assembly(const geometry::SurfaceMesh& input, const 
   };
   flip_flat_triangles(in, &owner);
   bisect_long_edges(in, size_of, 4.0, &owner);
-  bisect_long_edges(in, size_of, 4.0 / 3.0, &owner, true);
+  bisect_long_edges(in, size_of, 4.0 / 3.0, &owner, [](Index, Index) { return true; });
   onto_geometry(in);
   const int solids = owner.empty() ? 0 : *std::max_element(owner.begin(), owner.end()) + 1;
   std::map<Index, std::set<int>> owners_of_patch;

@@ -14,8 +14,12 @@ namespace crackmesh::surface {
 // gives a patch (where two patches of different sizes meet, their border takes the finer): edges between two patches
 // stay on their polylines, points shared by three or more patches stay where they are, patch ids carry over. Throws
 // geometry::Error{MeshingFailed} when `in` is not manifold.
+// The patches in `planar` (planar CAD faces) are meshed in their plane instead
+// (mesh_planar_patches, planar.h), their borders split to 4/3 of the finer size beside them
+// first; one that cannot be is remeshed as the others.
 geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& in, double target,
-                                     const std::map<geometry::Index, double>& patch_size);
+                                     const std::map<geometry::Index, double>& patch_size,
+                                     const std::set<geometry::Index>& planar = {});
 
 // The same for an assembly: `in` holds the closed shells of several solids that share
 // faces (each shared face twice, wound both ways) and edges; `owner[t]` is the solid whose

@@ -525,3 +525,42 @@ TEST(Cad, PrimitivesAreBuiltWithNamedFaces) {
     EXPECT_EQ(std::string(e.what()), "primitive: size y must be a positive number, got -1.000000");
   }
 }
+
+// Large planar faces are meshed in their plane (constrained Delaunay refinement, border
+// kept): the CT specimen's two sides at size 0.5, each some 31,000 triangles of its size
+// with two load holes and the notch cut into it. Their points stay on their plane exactly,
+// the count is close to the plain size's, the angles are good after the cleanup, and the
+// surface is closed, outward and free of crossings, the same twice over.
+TEST(Cad, LargePlanarFacesAreMeshedInTheirPlane) {
+  surface::Primitive ct;
+  ct.kind = surface::Primitive::Kind::CtSpecimen;
+  ct.width = 50.0;
+  ct.thickness = 10.0;
+  const surface::CadModel model = surface::make_primitive(ct);
+  surface::TriangulationParams params;
+  params.remesh = true;
+  params.size = 0.5;
+  surface::TriangulationReport report;
+  const geometry::SurfaceMesh mesh = surface::triangulate(model, params, &report);
+  ASSERT_TRUE(report.check.has_value());
+  ASSERT_TRUE(report.check->ok()) << report.check->describe();
+  EXPECT_NEAR(report.check->enclosed_volume, model.info().volume, 0.002 * model.info().volume);
+  // The sides: the faces whose points all have z = 0 or z = B.
+  std::map<geometry::Index, std::set<double>> heights;
+  for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t)
+    for (geometry::Index v : mesh.triangles[t]) heights[mesh.patch[t]].insert(mesh.points[v].z);
+  int sides = 0;
+  for (const surface::FaceSizing& f : report.faces) {
+    const std::set<double>& z = heights[f.face];
+    if (z.size() != 1 || (*z.begin() != 0.0 && *z.begin() != ct.thickness)) continue;
+    ++sides;
+    SCOPED_TRACE("CAD face " + std::to_string(f.face));
+    EXPECT_GT(f.plain_triangles, 25000.0);
+    EXPECT_GE(static_cast<double>(f.triangles), 1.0 * f.plain_triangles);  // 1.23x measured
+    EXPECT_LE(static_cast<double>(f.triangles), 1.4 * f.plain_triangles);
+  }
+  EXPECT_EQ(sides, 2);
+  const std::vector<double> angles = min_angles(mesh);
+  EXPECT_GE(*std::min_element(angles.begin(), angles.end()), 25.0);
+  EXPECT_EQ(surface::triangulate(model, params).triangles, mesh.triangles);
+}

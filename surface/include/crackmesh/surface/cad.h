@@ -15,10 +15,12 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "crackmesh/geometry/mesh.h"
+#include "crackmesh/geometry/surface_check.h"
 
 namespace crackmesh::surface {
 
@@ -147,6 +149,9 @@ struct TriangulationReport {
   // "thin walls" (their sizes), "cleanup" (with the projections onto the CAD), "crossings"
   // (the self-intersection check, per round), in seconds.
   std::vector<std::pair<std::string, double>> seconds;
+  // With remesh: surface::check of the triangulation returned (made by its last step, so
+  // that a caller need not check again).
+  std::optional<geometry::SurfaceCheck> check;
 };
 
 // A closed, outward triangulation of all solids of `model`, patch = CAD face id, patch

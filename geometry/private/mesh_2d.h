@@ -1,5 +1,7 @@
-// Private: CGAL's 2D constrained Delaunay refinement with graded sizes, shared by the crack
-// surface mesher and the mouth cutting of surface-breaking cracks.
+// Private (never in a public header: CGAL's): 2D constrained Delaunay refinement with
+// graded sizes, shared by the crack surface mesher, the mouth cutting of surface-breaking
+// cracks and the planar faces of the surface stage. Libraries that use it add
+// geometry/private to their private include directories.
 #pragma once
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -16,12 +18,13 @@
 
 #include <algorithm>
 #include <functional>
+#include <map>
 #include <queue>
 #include <utility>
 
 #include "crackmesh/geometry/mesh.h"
 
-namespace crackmesh::cracks::detail {
+namespace crackmesh::mesh2d {
 
 using K2 = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct VertexInfo {
@@ -159,6 +162,44 @@ inline bool leaves_chord(const CDT& cdt, const GradedCriteria::ChordFn& chord_ba
   return false;
 }
 
+// Graded Delaunay refinement of the faces of `cdt` marked in the domain, kept edges never
+// split.
+inline void refine_domain(CDT& cdt, GradedCriteria criteria) {
+  using Edges = CGAL::Mesh_2::Refine_edges<CDT, ConformingUnlessKept, RefineEdgesKeeping>;
+  using Faces = CGAL::Mesh_2::Refine_faces<CDT, GradedCriteria, Edges>;
+  CGAL::Null_mesher_level null_level;
+  CGAL::Null_mesh_visitor null_visitor;
+  Edges edges(cdt, null_level);
+  Faces faces(cdt, criteria, edges);
+  // Marks the faces that edge splits make in the domain and queues the bad ones.
+  CGAL::Mesh_2::Refine_edges_visitor_from_faces<Faces> visitor(faces, edges, null_visitor);
+  edges.scan_triangulation();
+  faces.scan_triangulation();
+  faces.refine(visitor);
+}
+
+// Marks in the domain the faces that an odd number of constraints separate from the
+// infinite face (a polygon with holes: its inside, not the holes').
+inline void mark_domain_by_nesting(CDT& cdt) {
+  std::map<CDT::Face_handle, int> depth;
+  std::queue<CDT::Face_handle> level, next;
+  level.push(cdt.infinite_face());
+  for (int d = 0; !level.empty(); ++d) {
+    // Everything reachable at this depth without crossing a constraint, before the next.
+    while (!level.empty()) {
+      const CDT::Face_handle g = level.front();
+      level.pop();
+      if (!depth.emplace(g, d).second) continue;
+      g->set_in_domain(d % 2 == 1);
+      for (int i = 0; i < 3; ++i) {
+        const CDT::Face_handle n = g->neighbor(i);
+        if (!depth.count(n)) (g->is_constrained(i) ? next : level).push(n);
+      }
+    }
+    std::swap(level, next);
+  }
+}
+
 // Graded Delaunay refinement of the faces of `cdt` not reachable from the infinite face or
 // from a seed without crossing a constraint, kept edges never split.
 inline void refine_keeping(CDT& cdt, GradedCriteria criteria, const std::vector<Point2>& seeds) {
@@ -183,17 +224,7 @@ inline void refine_keeping(CDT& cdt, GradedCriteria criteria, const std::vector<
   };
   flood(cdt.infinite_face());
   for (const Point2& s : seeds) flood(cdt.locate(s));
-  using Edges = CGAL::Mesh_2::Refine_edges<CDT, ConformingUnlessKept, RefineEdgesKeeping>;
-  using Faces = CGAL::Mesh_2::Refine_faces<CDT, GradedCriteria, Edges>;
-  CGAL::Null_mesher_level null_level;
-  CGAL::Null_mesh_visitor null_visitor;
-  Edges edges(cdt, null_level);
-  Faces faces(cdt, criteria, edges);
-  // Marks the faces that edge splits make in the domain and queues the bad ones.
-  CGAL::Mesh_2::Refine_edges_visitor_from_faces<Faces> visitor(faces, edges, null_visitor);
-  edges.scan_triangulation();
-  faces.scan_triangulation();
-  faces.refine(visitor);
+  refine_domain(cdt, std::move(criteria));
 }
 
-}  // namespace crackmesh::cracks::detail
+}  // namespace crackmesh::mesh2d
