@@ -279,8 +279,25 @@ std::optional<std::vector<Triangle>> mesh_planar_patch(geometry::SurfaceMesh& me
 
 }  // namespace
 
+std::set<Index> patches_of_at_least(const geometry::SurfaceMesh& mesh, const std::set<Index>& candidates,
+                                    const std::function<double(Index)>& size_of, double min_triangles) {
+  std::map<Index, double> area;
+  for (Index t = 0; t < mesh.nb_triangles(); ++t) {
+    if (!candidates.count(mesh.patch[t])) continue;
+    const Triangle& f = mesh.triangles[t];
+    area[mesh.patch[t]] += 0.5 * geometry::norm(geometry::cross(mesh.points[f[1]] - mesh.points[f[0]],
+                                                                mesh.points[f[2]] - mesh.points[f[0]]));
+  }
+  std::set<Index> out;
+  for (const auto& [patch, a] : area) {
+    const double h = size_of(patch);
+    if (a >= min_triangles * (std::sqrt(3.0) / 4.0) * h * h) out.insert(patch);
+  }
+  return out;
+}
+
 std::set<Index> mesh_planar_patches(geometry::SurfaceMesh& mesh, const std::set<Index>& planar,
-                                    const std::function<double(Index)>& size_of, double longest, double min_triangles) {
+                                    const std::function<double(Index)>& size_of, double longest) {
   std::map<Index, std::vector<Index>> tris_of;
   for (Index t = 0; t < mesh.nb_triangles(); ++t)
     if (planar.count(mesh.patch[t])) tris_of[mesh.patch[t]].push_back(t);
@@ -289,15 +306,7 @@ std::set<Index> mesh_planar_patches(geometry::SurfaceMesh& mesh, const std::set<
   std::vector<std::pair<Index, Triangle>> made;
   for (const auto& [patch, tris] : tris_of) {
     geometry::check_stop();
-    double area = 0.0;
-    for (Index t : tris) {
-      const Triangle& f = mesh.triangles[t];
-      area += 0.5 * geometry::norm(
-                        geometry::cross(mesh.points[f[1]] - mesh.points[f[0]], mesh.points[f[2]] - mesh.points[f[0]]));
-    }
-    const double h = size_of(patch);
-    if (area < min_triangles * (std::sqrt(3.0) / 4.0) * h * h) continue;
-    const auto triangles = mesh_planar_patch(mesh, tris, longest * h);
+    const auto triangles = mesh_planar_patch(mesh, tris, longest * size_of(patch));
     if (!triangles) continue;
     done.insert(patch);
     for (Index t : tris) dead[t] = 1;

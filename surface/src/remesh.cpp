@@ -262,10 +262,11 @@ geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double 
   flip_flat_triangles(in);
   bisect_long_edges(in, size_of, 4.0);
   std::set<Index> done;
-  if (!planar.empty()) {
+  const std::set<Index> large = patches_of_at_least(in, planar, size_of, PLANAR_MIN_TRIANGLES);
+  if (!large.empty()) {
     bisect_long_edges(in, size_of, 4.0 / 3.0, nullptr,
-                      [&](Index a, Index b) { return planar.count(a) > 0 || planar.count(b) > 0; });
-    done = mesh_planar_patches(in, planar, size_of, PLANAR_LONGEST, PLANAR_MIN_TRIANGLES);
+                      [&](Index a, Index b) { return large.count(a) > 0 || large.count(b) > 0; });
+    done = mesh_planar_patches(in, large, size_of, PLANAR_LONGEST);
     geometry::drop_unused_points(in);  // the planar faces' inner points
   }
   return remesh_closed(in, target, patch_size, done, false);
