@@ -44,7 +44,10 @@ double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
     const double d = norm(u) * norm(v);
     return d > 0 ? std::acos(std::clamp(dot(u, v) / d, -1.0, 1.0)) : 0.0;
   };
-  return std::min({at(a, b, c), at(b, c, a), at(c, a, b)});
+  // The smallest angle is the one across the shortest edge: one arc cosine, not three.
+  const double ab = squared_distance(a, b), bc = squared_distance(b, c), ca = squared_distance(c, a);
+  if (ab <= bc && ab <= ca) return at(c, a, b);
+  return bc <= ca ? at(a, b, c) : at(b, c, a);
 }
 
 double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {

@@ -14,6 +14,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "crackmesh/geometry/quality.h"
+
 namespace crackmesh::surface {
 namespace {
 
@@ -310,13 +312,8 @@ class Cleaner {
   Vec3 normal(const Triangle& f) const {
     return geometry::cross(m_.points[f[1]] - m_.points[f[0]], m_.points[f[2]] - m_.points[f[0]]);
   }
-  // (The smallest angle is the one across the shortest edge.)
   double min_angle(const Triangle& f) const {
-    const Vec3 &a = m_.points[f[0]], &b = m_.points[f[1]], &c = m_.points[f[2]];
-    const double ab = geometry::squared_distance(a, b), bc = geometry::squared_distance(b, c),
-                 ca = geometry::squared_distance(c, a);
-    if (ab <= bc && ab <= ca) return corner_angle(c, a, b);
-    return bc <= ca ? corner_angle(a, b, c) : corner_angle(b, c, a);
+    return geometry::triangle_min_angle(m_.points[f[0]], m_.points[f[1]], m_.points[f[2]]);
   }
   static bool facing(const Vec3& n0, const Vec3& n1, double cos_limit) {
     const double d = geometry::norm(n0) * geometry::norm(n1);
@@ -484,8 +481,9 @@ class Cleaner {
         std::tuple{P[a], at, P[c], n_t}, std::tuple{at, P[b], P[c], n_t}, std::tuple{P[b], at, P[d], n_u},
         std::tuple{at, P[a], P[d], n_u}};
     for (const auto& [p0, p1, p2, n] : pieces) {
-      const double smallest = std::min({corner_angle(p0, p1, p2), corner_angle(p1, p2, p0), corner_angle(p2, p0, p1)});
-      if (smallest < MIN_SPLIT_ANGLE || !facing(geometry::cross(p1 - p0, p2 - p0), n, 0.0)) return false;
+      if (geometry::triangle_min_angle(p0, p1, p2) < MIN_SPLIT_ANGLE ||
+          !facing(geometry::cross(p1 - p0, p2 - p0), n, 0.0))
+        return false;
     }
     m_.points.push_back(at);
     size_.push_back(size_at_ ? std::min(0.5 * (size_[a] + size_[b]), size_at_(at)) : 0.5 * (size_[a] + size_[b]));

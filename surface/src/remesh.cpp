@@ -249,16 +249,21 @@ geometry::SurfaceMesh remesh_closed(const geometry::SurfaceMesh& in, double targ
   return out;
 }
 
+// A patch's size: its entry in `patch_size`, else `target`.
+std::function<double(Index)> size_of_patch(const std::map<Index, double>& patch_size, double target) {
+  return [&patch_size, target](Index p) {
+    const auto it = patch_size.find(p);
+    return it != patch_size.end() ? it->second : target;
+  };
+}
+
 }  // namespace
 
 geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double target,
                                      const std::map<geometry::Index, double>& patch_size,
                                      const std::set<Index>& planar) {
   geometry::SurfaceMesh in = input;
-  const auto size_of = [&](Index p) {
-    const auto it = patch_size.find(p);
-    return it != patch_size.end() ? it->second : target;
-  };
+  const auto size_of = size_of_patch(patch_size, target);
   flip_flat_triangles(in);
   bisect_long_edges(in, size_of, 4.0);
   std::set<Index> done;
@@ -278,10 +283,7 @@ geometry::SurfaceMesh remesh_assembly(const geometry::SurfaceMesh& input, const 
                                       const FinishShell& finish) {
   geometry::SurfaceMesh in = input;
   std::vector<int> owner = input_owner;
-  const auto size_of = [&](Index p) {
-    const auto it = patch_size.find(p);
-    return it != patch_size.end() ? it->second : target;
-  };
+  const auto size_of = size_of_patch(patch_size, target);
   flip_flat_triangles(in, &owner);
   bisect_long_edges(in, size_of, 4.0, &owner);
   bisect_long_edges(in, size_of, 4.0 / 3.0, &owner, [](Index, Index) { return true; });
