@@ -8,10 +8,10 @@
 
 #include "commands.h"
 #include "crackmesh/geometry/error.h"
-#include "crackmesh/geometry/surface_check.h"
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/predicates.h"
 #include "crackmesh/geometry/quality.h"
+#include "crackmesh/geometry/surface_check.h"
 #include "crackmesh/surface/cad.h"
 #include "crackmesh/volume/improve.h"
 #include "crackmesh/volume/mesher.h"
@@ -56,9 +56,18 @@ void print_limited_tets(std::int64_t count, const std::vector<LimitedTet>& worst
     if (t.boundary_triangle < 0)
       std::printf(": away from the boundary\n");
     else
-      std::printf(": boundary triangle %lld (%s, smallest angle %.1f deg)%s\n",
+      std::printf(": boundary triangle %lld (%s, smallest angle %.1f deg)%s",
                   static_cast<long long>(t.boundary_triangle), t.patch.c_str(), t.triangle_min_angle,
                   t.fixed ? ", all four points on the boundary" : "");
+    if (t.sharp_edge_angle > 0.0 && t.on_sharp_edge)
+      std::printf("; on an edge where %s and %s meet at %.2g deg inside the solid (no tet there can be good)",
+                  t.sharp_edge_patches[0].c_str(), t.sharp_edge_patches[1].c_str(), t.sharp_edge_angle);
+    else if (t.sharp_edge_angle > 0.0)
+      std::printf(
+          "; between %s and %s, which face each other across the solid at %.2g deg (a wedge or a sheet "
+          "thinner than the triangles)",
+          t.sharp_edge_patches[0].c_str(), t.sharp_edge_patches[1].c_str(), t.sharp_edge_angle);
+    if (t.boundary_triangle >= 0) std::printf("\n");
   }
 }
 

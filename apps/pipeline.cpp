@@ -474,11 +474,22 @@ RunSummary run_scenario(const Scenario& s, const RunOptions& options, RunResult*
 std::vector<LimitedTet> limited_tets(const geometry::TetMesh& mesh, std::int64_t* count) {
   std::size_t n = 0;
   std::vector<LimitedTet> out;
-  for (const volume::BadTet& b : volume::bad_tets(mesh, 0.1, 5, &n))
-    out.push_back({b.alpha, b.centre, b.boundary_triangle == geometry::NO_INDEX ? -1 : b.boundary_triangle,
-                   b.boundary_triangle == geometry::NO_INDEX ? std::string()
-                                                             : geometry::patch_name(mesh.patch_names, b.patch, "patch"),
-                   b.triangle_min_angle, b.fixed});
+  for (const volume::BadTet& b : volume::bad_tets(mesh, 0.1, 5, &n)) {
+    LimitedTet t;
+    t.alpha = b.alpha;
+    t.centre = b.centre;
+    if (b.boundary_triangle != geometry::NO_INDEX) {
+      t.boundary_triangle = b.boundary_triangle;
+      t.patch = geometry::patch_name(mesh.patch_names, b.patch, "patch");
+    }
+    t.triangle_min_angle = b.triangle_min_angle;
+    t.fixed = b.fixed;
+    t.sharp_edge_angle = b.sharp_edge_angle;
+    t.on_sharp_edge = b.sharp_edge_on_tet;
+    for (int s = 0; s < 2 && b.sharp_edge_angle > 0.0; ++s)
+      t.sharp_edge_patches[s] = geometry::patch_name(mesh.patch_names, b.sharp_edge_patches[s], "patch");
+    out.push_back(std::move(t));
+  }
   *count = static_cast<std::int64_t>(n);
   return out;
 }
@@ -585,12 +596,18 @@ std::string summary_json(const RunSummary& s) {
   j["quality"] = {{"generated", quality_json(s.generated)}, {"improved", quality_json(s.improved)}};
   nlohmann::json worst = nlohmann::json::array();
   for (const LimitedTet& t : s.worst_tets)
-    worst.push_back({{"alpha", t.alpha},
-                     {"centre", {t.centre.x, t.centre.y, t.centre.z}},
-                     {"boundary_triangle", t.boundary_triangle},
-                     {"patch", t.patch},
-                     {"triangle_min_angle", t.triangle_min_angle},
-                     {"all_points_on_boundary", t.fixed}});
+    worst.push_back(
+        {{"alpha", t.alpha},
+         {"centre", {t.centre.x, t.centre.y, t.centre.z}},
+         {"boundary_triangle", t.boundary_triangle},
+         {"patch", t.patch},
+         {"triangle_min_angle", t.triangle_min_angle},
+         {"all_points_on_boundary", t.fixed},
+         {"sharp_edge", t.sharp_edge_angle > 0.0
+                            ? nlohmann::json{{"inner_angle_deg", t.sharp_edge_angle},
+                                             {"patches", {t.sharp_edge_patches[0], t.sharp_edge_patches[1]}},
+                                             {"on_edge", t.on_sharp_edge}}
+                            : nlohmann::json()}});
   j["below_alpha_01"] = {{"count", s.limited_tets}, {"worst", worst}};
   j["improve"] = s.improve;
   j["cracks"] = nlohmann::json::array();

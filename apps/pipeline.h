@@ -76,6 +76,12 @@ struct LimitedTet {
   std::string patch;
   double triangle_min_angle = 0.0;  // degrees
   bool fixed = false;               // all four points on the boundary
+  // On a boundary edge sharper than volume::SHARP_EDGE_DEG (`on_sharp_edge`), or between
+  // two boundary triangles that face each other across the solid within that angle: the
+  // angle (degrees; 0: neither) and the patches.
+  double sharp_edge_angle = 0.0;
+  std::string sharp_edge_patches[2];
+  bool on_sharp_edge = false;
 };
 
 // The tets of `mesh` below alpha 0.1, the worst five with their limiting boundary
@@ -87,7 +93,7 @@ struct RunSummary {
   std::string model;  // the file, or "box primitive", ...
   std::string units;
   std::vector<StageTime> stages;
-  std::int64_t cad_faces = 0;  // 0 for a surface-mesh model
+  std::int64_t cad_faces = 0;                       // 0 for a surface-mesh model
   std::vector<surface::CadInfo::Overlap> overlaps;  // solids of the file that shared volume
   std::int64_t surface_points = 0, surface_triangles = 0;
   std::optional<surface::TriangulationReport> sizing;  // a CAD model's: triangles against the plain size

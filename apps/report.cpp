@@ -381,14 +381,19 @@ std::string html_report(const RunSummary& s, const geometry::TetMesh& mesh) {
     h << "<p class=\"note\">" << s.limited_tets
       << " tets below &alpha; 0.1 remain; the worst, with the boundary triangle that limits each:</p>\n"
          "<table><tr><th>&alpha;</th><th>at</th><th>boundary triangle</th><th>patch</th><th>its smallest angle</th>"
-         "<th>all points on the boundary</th></tr>";
+         "<th>all points on the boundary</th><th>sharp edge or wedge (angle inside)</th></tr>";
     for (const LimitedTet& t : s.worst_tets)
       h << "<tr><td>" << num(t.alpha, "%.4f") << "</td><td>(" << num(t.centre.x, "%g") << ", " << num(t.centre.y, "%g")
         << ", " << num(t.centre.z, "%g") << ")</td><td>"
         << (t.boundary_triangle < 0 ? std::string("none") : std::to_string(t.boundary_triangle)) << "</td><td>"
         << escape(t.patch) << "</td><td>"
         << (t.boundary_triangle < 0 ? std::string() : num(t.triangle_min_angle, "%.1f")) << "</td><td>"
-        << (t.fixed ? "yes" : "no") << "</td></tr>";
+        << (t.fixed ? "yes" : "no") << "</td><td>"
+        << (t.sharp_edge_angle > 0.0 ? std::string(t.on_sharp_edge ? "edge " : "across ") +
+                                           escape(t.sharp_edge_patches[0] + " / " + t.sharp_edge_patches[1]) + ", " +
+                                           num(t.sharp_edge_angle, "%.2g") + " deg"
+                                     : std::string())
+        << "</td></tr>";
     h << "</table>\n";
   }
   h << "<h2>&alpha; histogram</h2>\n";

@@ -195,7 +195,8 @@ TEST(Improve, BadTetsNameTheBoundaryTriangleThatLimitsThem) {
   auto smallest_angle = [&](const geometry::Triangle& t) {
     double best = 180.0;
     for (int i = 0; i < 3; ++i) {
-      const auto u = mesh.points[t[(i + 1) % 3]] - mesh.points[t[i]], v = mesh.points[t[(i + 2) % 3]] - mesh.points[t[i]];
+      const auto u = mesh.points[t[(i + 1) % 3]] - mesh.points[t[i]],
+                 v = mesh.points[t[(i + 2) % 3]] - mesh.points[t[i]];
       best = std::min(best, std::acos(geometry::dot(u, v) / (geometry::norm(u) * geometry::norm(v))) * 180.0 / M_PI);
     }
     return best;
@@ -220,13 +221,65 @@ TEST(Improve, BadTetsNameTheBoundaryTriangleThatLimitsThem) {
   EXPECT_EQ(count, 0u);
 }
 
+// A tet on a knife edge (two boundary faces meeting at 1.1 degrees) is reported with that
+// edge's angle inside the solid and the two patches; the tets of a sheet thinner than its
+// triangles, which touch no sharp edge, with the two sides that face each other across it.
+TEST(Improve, BadTetsNameTheSharpEdgeOrSheetThatPinsThem) {
+  geometry::TetMesh wedge;
+  wedge.points = {{0, 0, 0}, {0, 0, 1}, {1, 0, 0.5}, {1, 0.02, 0.5}};
+  wedge.tets = {{0, 1, 2, 3}};
+  if (geometry::signed_volume(wedge.points[0], wedge.points[1], wedge.points[2], wedge.points[3]) < 0)
+    wedge.tets[0] = {0, 1, 3, 2};
+  for (const auto& f : geometry::TET_FACES)
+    wedge.boundary.push_back({wedge.tets[0][f[0]], wedge.tets[0][f[1]], wedge.tets[0][f[2]]});
+  wedge.boundary_patch = {0, 1, 2, 3};
+  // The dihedral angle at edge (0, 1), computed here: the planes of (0, 1, 2) and (0, 1, 3)
+  // both hold the z axis; their other directions are (1, 0) and (1, 0.02) in x, y.
+  const double dihedral = std::atan2(0.02, 1.0) * 180.0 / M_PI;
+  auto bad = volume::bad_tets(wedge, 0.1, 10);
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_TRUE(bad[0].sharp_edge_on_tet);
+  EXPECT_NEAR(bad[0].sharp_edge_angle, dihedral, 1e-9);
+  // The two faces on edge (0, 1): those opposite points 2 and 3.
+  std::set<geometry::Index> patches, expected;
+  for (int s = 0; s < 2; ++s) patches.insert(bad[0].sharp_edge_patches[s]);
+  for (geometry::Index b = 0; b < 4; ++b) {
+    const auto& f = wedge.boundary[b];
+    if (std::count(f.begin(), f.end(), 0) && std::count(f.begin(), f.end(), 1)) expected.insert(b);
+  }
+  EXPECT_EQ(patches, expected);
+
+  // A prism 0.01 high over a right triangle of side 1, as three tets: every boundary edge
+  // meets at 45 degrees or more, but the bottom and the top face each other across it.
+  geometry::TetMesh sheet;
+  const double h = 0.01;
+  sheet.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, h}, {1, 0, h}, {0, 1, h}};
+  sheet.tets = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
+  for (auto& k : sheet.tets)
+    if (geometry::signed_volume(sheet.points[k[0]], sheet.points[k[1]], sheet.points[k[2]], sheet.points[k[3]]) < 0)
+      std::swap(k[2], k[3]);
+  // Outward: the bottom, the top, the sides y = 0, x = 0 and x + y = 1 (split as the tets are).
+  sheet.boundary = {{0, 2, 1}, {3, 4, 5}, {0, 1, 3}, {1, 4, 3}, {0, 3, 2}, {2, 3, 5}, {1, 2, 4}, {2, 5, 4}};
+  sheet.boundary_patch = {10, 11, 12, 12, 13, 13, 14, 14};
+  std::size_t count = 0;
+  bad = volume::bad_tets(sheet, 0.1, 10, &count);
+  ASSERT_EQ(count, 3u);
+  for (const volume::BadTet& b : bad) {
+    EXPECT_TRUE(b.fixed);
+    EXPECT_FALSE(b.sharp_edge_on_tet);
+    EXPECT_GT(b.sharp_edge_angle, 0.0);
+    EXPECT_LT(b.sharp_edge_angle, 1e-6);
+    EXPECT_EQ(std::min(b.sharp_edge_patches[0], b.sharp_edge_patches[1]), 10);
+    EXPECT_EQ(std::max(b.sharp_edge_patches[0], b.sharp_edge_patches[1]), 11);
+  }
+}
+
 // A flat tet split into four by an inner point: no place of the point makes its four tets
 // as good as the one tet without it, so the point goes (edge contraction onto a corner).
 // Without point removal, the four stay.
 TEST(Improve, PointRemovalContractsAPointNoMoveCanPlace) {
   geometry::TetMesh mesh;
-  mesh.points = {{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0}, {0.5, std::sqrt(3.0) / 6, 0.25},
-                 {0.5, 0.3, 0.08}};
+  mesh.points = {{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0}, {0.5, std::sqrt(3.0) / 6, 0.25}, {0.5, 0.3, 0.08}};
   const geometry::Index p = 4;
   // The tet (0, 1, 2, 3) is positive, and so is each of the four with p in place of a
   // corner (p is inside).

@@ -14,10 +14,37 @@ namespace {
 using geometry::Index;
 using geometry::NO_INDEX;
 
+// A boundary triangle this round does not limit a tet on it.
+constexpr double GOOD_TRIANGLE_DEG = 20.0;
+
 std::array<Index, 3> face_key(Index a, Index b, Index c) {
   std::array<Index, 3> v = {a, b, c};
   std::sort(v.begin(), v.end());
   return v;
+}
+
+// The angle between two triangles' normals, degrees (0 when one has no area).
+double normal_angle(const std::vector<geometry::Vec3>& P, const geometry::Triangle& f, const geometry::Triangle& g) {
+  const geometry::Vec3 n1 = geometry::cross(P[f[1]] - P[f[0]], P[f[2]] - P[f[0]]);
+  const geometry::Vec3 n2 = geometry::cross(P[g[1]] - P[g[0]], P[g[2]] - P[g[0]]);
+  const double l1 = geometry::norm(n1), l2 = geometry::norm(n2);
+  if (!(l1 > 0.0 && l2 > 0.0)) return 0.0;
+  return std::acos(std::clamp(geometry::dot(n1, n2) / (l1 * l2), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+// The boundary's angle inside the solid at edge (a, b) of outward triangle `first` = (a, b,
+// c), with `second` the other triangle on the edge (its point d off the edge): pi minus the
+// angle between their normals where the edge is convex (d behind first's plane), pi plus it
+// where it is concave. Degrees.
+double inner_angle(const std::vector<geometry::Vec3>& P, const geometry::Triangle& first,
+                   const geometry::Triangle& second, Index a, Index b) {
+  Index d = NO_INDEX;
+  for (Index v : second)
+    if (v != a && v != b) d = v;
+  const geometry::Vec3 n1 = geometry::cross(P[first[1]] - P[first[0]], P[first[2]] - P[first[0]]);
+  if (d == NO_INDEX || !(geometry::norm(n1) > 0.0)) return 180.0;
+  const double between = normal_angle(P, first, second);
+  return geometry::dot(n1, P[d] - P[a]) <= 0.0 ? 180.0 - between : 180.0 + between;
 }
 
 }  // namespace
@@ -31,9 +58,8 @@ std::vector<BadTet> bad_tets(const geometry::TetMesh& mesh, double threshold, st
     if (alpha < threshold) bad.push_back({t, alpha, (P[k[0]] + P[k[1]] + P[k[2]] + P[k[3]]) / 4.0});
   }
   if (count) *count = bad.size();
-  std::sort(bad.begin(), bad.end(), [](const BadTet& a, const BadTet& b) {
-    return a.alpha != b.alpha ? a.alpha < b.alpha : a.tet < b.tet;
-  });
+  std::sort(bad.begin(), bad.end(),
+            [](const BadTet& a, const BadTet& b) { return a.alpha != b.alpha ? a.alpha < b.alpha : a.tet < b.tet; });
   if (bad.size() > limit) bad.resize(limit);
   if (bad.empty()) return bad;
   // Boundary triangles by their (sorted) points, and at each point.
@@ -50,6 +76,9 @@ std::vector<BadTet> bad_tets(const geometry::TetMesh& mesh, double threshold, st
   }
   for (BadTet& bt : bad) {
     const auto& k = mesh.tets[bt.tet];
+    const auto patch_of = [&](Index b) {
+      return b < static_cast<Index>(mesh.boundary_patch.size()) ? mesh.boundary_patch[b] : NO_INDEX;
+    };
     bt.fixed = on_boundary[k[0]] && on_boundary[k[1]] && on_boundary[k[2]] && on_boundary[k[3]];
     auto consider = [&](Index b) {
       const auto& f = mesh.boundary[b];
@@ -63,11 +92,47 @@ std::vector<BadTet> bad_tets(const geometry::TetMesh& mesh, double threshold, st
       const auto it = by_face.find(face_key(k[lf[0]], k[lf[1]], k[lf[2]]));
       if (it != by_face.end()) consider(it->second);
     }
-    if (bt.boundary_triangle == NO_INDEX)
+    // (Its own triangles may be good while the tet reaches a bad one at its points: a
+    // flat tet from a face down to the foot of a step lower than the triangles.)
+    if (bt.boundary_triangle == NO_INDEX || bt.triangle_min_angle >= GOOD_TRIANGLE_DEG)
       for (Index v : k)
         for (Index b : at_point[v]) consider(b);
     if (bt.boundary_triangle != NO_INDEX && bt.boundary_triangle < static_cast<Index>(mesh.boundary_patch.size()))
       bt.patch = mesh.boundary_patch[bt.boundary_triangle];
+    // Its sharpest boundary edge (one of exactly two boundary triangles).
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        std::vector<Index> on_edge;
+        for (Index b : at_point[k[i]]) {
+          const auto& f = mesh.boundary[b];
+          if (std::find(f.begin(), f.end(), k[j]) != f.end()) on_edge.push_back(b);
+        }
+        if (on_edge.size() != 2) continue;
+        const double angle = inner_angle(P, mesh.boundary[on_edge[0]], mesh.boundary[on_edge[1]], k[i], k[j]);
+        if (angle >= SHARP_EDGE_DEG || (bt.sharp_edge_angle > 0.0 && angle >= bt.sharp_edge_angle)) continue;
+        bt.sharp_edge_angle = std::max(angle, 1e-9);
+        bt.sharp_edge_on_tet = true;
+        for (int s = 0; s < 2; ++s) bt.sharp_edge_patches[s] = patch_of(on_edge[s]);
+      }
+    if (bt.sharp_edge_angle > 0.0 || !bt.fixed) continue;
+    // Two boundary triangles at its points that face each other across the solid.
+    std::vector<Index> around;
+    for (Index v : k) around.insert(around.end(), at_point[v].begin(), at_point[v].end());
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    double apart = 0.0;  // the largest angle between two of their outward normals
+    for (std::size_t i = 0; i < around.size(); ++i)
+      for (std::size_t j = i + 1; j < around.size(); ++j) {
+        const double a = normal_angle(P, mesh.boundary[around[i]], mesh.boundary[around[j]]);
+        if (a <= apart) continue;
+        apart = a;
+        bt.sharp_edge_patches[0] = patch_of(around[i]);
+        bt.sharp_edge_patches[1] = patch_of(around[j]);
+      }
+    if (180.0 - apart < SHARP_EDGE_DEG)
+      bt.sharp_edge_angle = std::max(180.0 - apart, 1e-9);
+    else
+      bt.sharp_edge_patches[0] = bt.sharp_edge_patches[1] = NO_INDEX;
   }
   return bad;
 }

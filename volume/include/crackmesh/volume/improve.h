@@ -72,14 +72,25 @@ struct BadTet {
   geometry::Index tet = geometry::NO_INDEX;
   double alpha = 0.0;
   geometry::Vec3 centre;
-  // The worst-shaped boundary triangle among its faces, else among the boundary
-  // triangles at its points (NO_INDEX when it touches the boundary nowhere), its smallest
-  // angle in degrees and its patch.
+  // The worst-shaped boundary triangle among its faces, else (none, or all with angles of
+  // 20 degrees or more) among the boundary triangles at its points (NO_INDEX when it
+  // touches the boundary nowhere), its smallest angle in degrees and its patch.
   geometry::Index boundary_triangle = geometry::NO_INDEX;
   double triangle_min_angle = 0.0;
   geometry::Index patch = geometry::NO_INDEX;
   bool fixed = false;  // all four points are boundary points: no smoothing can move them
+  // The sharpest boundary edge among its edges, when the boundary meets itself there at less
+  // than SHARP_EDGE_DEG inside the solid (a knife edge, a cusp where two faces touch
+  // tangentially): no tet on that edge has a dihedral angle above it, so none is good. The
+  // angle in degrees (0: no such edge) and the patches of its two triangles. Else, for a tet
+  // with all four points on the boundary, two boundary triangles at its points that face
+  // each other across the solid within that angle (a wedge or a sheet thinner than the
+  // triangles): `sharp_edge_on_tet` false.
+  double sharp_edge_angle = 0.0;
+  geometry::Index sharp_edge_patches[2] = {geometry::NO_INDEX, geometry::NO_INDEX};
+  bool sharp_edge_on_tet = false;
 };
+inline constexpr double SHARP_EDGE_DEG = 30.0;
 
 // The tets of `mesh` with radius ratio below `threshold`, worst first, at most `limit`;
 // `count` (when given) receives how many there are in all.
