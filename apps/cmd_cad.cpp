@@ -106,6 +106,7 @@ void add_surface(CLI::App& app, Command& run) {
       print_overlaps(model.info());
       std::printf("  %s\n", describe_sizing(sizing).c_str());
       print_face_sizing(sizing, 5);
+      if (!sizing.sharp_edges.empty()) std::printf("  %s\n", describe_sharp_edges(sizing).c_str());
       std::printf(
           "  enclosed volume %.10g (CAD %.10g, %+.3f%%)\n  import %.3f s, triangulation %.3f s (%s), check %.3f s\n",
           check.enclosed_volume, cad_volume, 100.0 * (check.enclosed_volume - cad_volume) / cad_volume,

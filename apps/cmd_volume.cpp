@@ -172,9 +172,11 @@ void add_volume(CLI::App& app, Command& run) {
       if (!opt->quiet) {
         const geometry::QualityStats q = geometry::quality_stats(mesh);
         std::printf("crackmesh volume: %s -> %s\n", opt->input.c_str(), opt->output.c_str());
-        if (sizing)
+        if (sizing) {
           std::printf("  surface: %s\n  surface steps: %s\n", describe_sizing(*sizing).c_str(),
                       describe_surface_seconds(*sizing).c_str());
+          if (!sizing->sharp_edges.empty()) std::printf("  %s\n", describe_sharp_edges(*sizing).c_str());
+        }
         std::printf("  %lld tets, %lld points (%lld inserted), %lld regions\n", static_cast<long long>(stats.tets),
                     static_cast<long long>(mesh.points.size()), static_cast<long long>(stats.inserted_points),
                     static_cast<long long>(

@@ -516,6 +516,20 @@ std::string describe_sizing(const surface::TriangulationReport& report) {
   return out;
 }
 
+std::string describe_sharp_edges(const surface::TriangulationReport& report, std::size_t pairs) {
+  if (report.sharp_edges.empty()) return {};
+  std::string out =
+      fmt("knife edges (CAD faces meeting at less than %g deg inside the solid; no tet on them can be good):",
+          geometry::SHARP_EDGE_DEG);
+  for (std::size_t k = 0; k < report.sharp_edges.size() && k < pairs; ++k) {
+    const surface::SharpEdge& e = report.sharp_edges[k];
+    out += fmt("%s faces %d and %d at %.2g deg near (%g, %g, %g)", k == 0 ? "" : ";", e.faces[0], e.faces[1],
+               e.angle_deg, e.at.x, e.at.y, e.at.z);
+  }
+  if (report.sharp_edges.size() > pairs) out += fmt("; %zu more pairs", report.sharp_edges.size() - pairs);
+  return out;
+}
+
 std::string describe_surface_seconds(const surface::TriangulationReport& report) {
   std::string out;
   for (const auto& [step, seconds] : report.seconds)
@@ -551,10 +565,17 @@ nlohmann::json sizing_json(const surface::TriangulationReport& report, const std
                      {"plain_size_triangles", f.plain_triangles},
                      {"by_rule", f.by_rule}});
   }
+  nlohmann::json sharp = nlohmann::json::array();
+  for (const surface::SharpEdge& e : report.sharp_edges)
+    sharp.push_back({{"faces", {e.faces[0], e.faces[1]}},
+                     {"inner_angle_deg", e.angle_deg},
+                     {"at", {e.at.x, e.at.y, e.at.z}},
+                     {"edges", e.edges}});
   return {{"triangles", report.triangles},
           {"plain_size_triangles", report.plain_triangles},
           {"by_rule", report.by_rule},
-          {"faces", faces}};
+          {"faces", faces},
+          {"sharp_edges", sharp}};
 }
 
 std::string summary_json(const RunSummary& s) {

@@ -76,7 +76,7 @@ struct LimitedTet {
   std::string patch;
   double triangle_min_angle = 0.0;  // degrees
   bool fixed = false;               // all four points on the boundary
-  // On a boundary edge sharper than volume::SHARP_EDGE_DEG (`on_sharp_edge`), or between
+  // On a boundary edge sharper than geometry::SHARP_EDGE_DEG (`on_sharp_edge`), or between
   // two boundary triangles that face each other across the solid within that angle: the
   // angle (degrees; 0: neither) and the patches.
   double sharp_edge_angle = 0.0;
@@ -127,6 +127,8 @@ std::string summary_json(const RunSummary& summary);
 // One line: "6,812 triangles, 2.31x the 2,950 of the plain size; finer by curvature 2,901,
 // border 611" (the rules that made more than the plain size, most first).
 std::string describe_sizing(const surface::TriangulationReport& report);
+// The CAD faces that meet at knife edges (up to `pairs` of them), one line; empty when none.
+std::string describe_sharp_edges(const surface::TriangulationReport& report, std::size_t pairs = 3);
 // "BRepMesh 0.012 s, remesh 1.2 s, ...": the surface stage's steps and their times.
 std::string describe_surface_seconds(const surface::TriangulationReport& report);
 

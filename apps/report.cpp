@@ -342,6 +342,7 @@ void sif_section(std::ostringstream& h, const RunSummary& s) {
 void sizing_table(std::ostringstream& h, const surface::TriangulationReport& r,
                   const std::vector<std::pair<std::string, std::string>>& patches) {
   h << "<h2>Surface sizes</h2>\n<p>" << escape(describe_sizing(r)) << ".</p>\n";
+  if (!r.sharp_edges.empty()) h << "<p class=\"note\">" << escape(describe_sharp_edges(r, 10)) << ".</p>\n";
   std::vector<const surface::FaceSizing*> faces = faces_by_excess(r);
   if (faces.size() > 12) faces.resize(12);
   h << "<table><tr><th>CAD face</th><th>target</th><th>triangles</th><th>plain size</th><th>finer by</th></tr>";

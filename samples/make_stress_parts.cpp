@@ -12,17 +12,22 @@
 //   cone.step            a cone of radius 10, height 20 (an apex)
 //   torus.step           a torus of radii 15 and 4 (periodic both ways)
 //   near_coincident.step a block fused with a second whose top lies 1e-4 below the first's
+//   knife.step           a prism 10 high over a triangle 20 long and 1 high: a knife edge
+//                        where two faces meet at 2.9 degrees inside the solid
 //   bracket_m.step       a filleted bracket in metres (0.04 m long)
 //   bracket_in.igs       the same bracket in inches
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepOffsetAPI_ThruSections.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <GC_MakeCircle.hxx>
@@ -85,6 +90,11 @@ TopoDS_Shape near_coincident() {
   return BRepAlgoAPI_Fuse(box(0, 0, 0, 20, 20, 10), box(15, 5, 0, 20, 10, 10 - 1e-4)).Shape();
 }
 
+TopoDS_Shape knife() {
+  BRepBuilderAPI_MakePolygon wire(gp_Pnt(0, 0, 0), gp_Pnt(20, 0, 0), gp_Pnt(20, 1, 0), true);
+  return BRepPrimAPI_MakePrism(BRepBuilderAPI_MakeFace(wire.Wire()).Face(), gp_Vec(0, 0, 10)).Shape();
+}
+
 // An L-bracket 40 x 20 x 30 (model units), 5 thick, its inner edge rounded, with a hole.
 TopoDS_Shape bracket(double unit) {
   const TopoDS_Shape l =
@@ -115,7 +125,8 @@ int main(int argc, char** argv) {
         {"sphere.step", BRepPrimAPI_MakeSphere(10.0).Shape()},
         {"cone.step", BRepPrimAPI_MakeCone(10.0, 0.0, 20.0).Shape()},
         {"torus.step", BRepPrimAPI_MakeTorus(15.0, 4.0).Shape()},
-        {"near_coincident.step", near_coincident()}};
+        {"near_coincident.step", near_coincident()},
+        {"knife.step", knife()}};
     for (const auto& [name, shape] : parts)
       if (!write_step(shape, dir / name)) {
         std::cerr << "make_stress_parts: writing " << name << " failed\n";

@@ -8,6 +8,7 @@ crackmesh_library(surface
   src/face_map.cpp
   src/sizing.cpp
   src/feature_size.cpp
+  src/sharp_edges.cpp
 )
 target_include_directories(surface SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_include_directories(surface PRIVATE ${PROJECT_SOURCE_DIR}/geometry/private)

@@ -50,6 +50,21 @@ double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   return bc <= ca ? at(a, b, c) : at(b, c, a);
 }
 
+double normal_angle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e, const Vec3& f) {
+  const Vec3 n1 = cross(b - a, c - a), n2 = cross(e - d, f - d);
+  const double l = norm(n1) * norm(n2);
+  if (!(l > 0.0)) return 0.0;
+  return std::acos(std::clamp(dot(n1, n2) / l, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+double inner_angle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e, const Vec3& f,
+                   const Vec3& apex) {
+  const Vec3 n1 = cross(b - a, c - a);
+  if (!(norm(n1) > 0.0)) return 180.0;
+  const double between = normal_angle(a, b, c, d, e, f);
+  return dot(n1, apex - a) <= 0.0 ? 180.0 - between : 180.0 + between;
+}
+
 double radius_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return RadiusRatioOnBase(a, b, c)(d);
 }

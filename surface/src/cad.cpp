@@ -56,10 +56,12 @@
 #include "cad_impl.h"
 #include "cleanup.h"
 #include "crackmesh/geometry/error.h"
+#include "crackmesh/geometry/quality.h"
 #include "crackmesh/geometry/surface_check.h"
 #include "crackmesh/surface/surface.h"
 #include "feature_size.h"
 #include "remesh.h"
+#include "sharp_edges.h"
 #include "sizing.h"
 
 namespace crackmesh::surface {
@@ -1004,6 +1006,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     *report = sizing_report(remeshed, face_target, field, params.size_function);
     report->seconds = seconds;
     report->check = std::move(checked);
+    report->sharp_edges = sharp_edges(remeshed, geometry::SHARP_EDGE_DEG);
   }
   return remeshed;
 }

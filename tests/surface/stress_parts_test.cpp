@@ -90,16 +90,38 @@ INSTANTIATE_TEST_SUITE_P(
     // 0.46, 0.000 (faces 1e-4 apart), 0.44, 0.39; volume off by 0, 0,
     // 0.09%, 0.46%, 0.62%, 0.47%, 1.07%, 0, 0.03%, 0.06%; surfaces 49x
     // (the floor sized to its 0.1), 1.1x, 6.1x (fillets of radius 2), 1.4x,
-    // 1.2x, 1.5x, 3.1x, 1.4x, 1.6x, 1.5x the plain size's count.
+    // 1.2x, 1.5x, 3.1x, 1.4x, 1.6x, 1.5x the plain size's count; the knife (2.9 degrees)
+    // alpha min 0.003 on its edge, its thin walls 15x.
     ::testing::Values(StressCase{"thin_floor.step", 0.1, 0.001, 60.0}, StressCase{"tiny_step.step", 0.02, 0.001, 2.0},
                       StressCase{"fillet_chain.step", 0.1, 0.005, 8.0}, StressCase{"loft.step", 0.1, 0.012, 3.0},
                       StressCase{"sphere.step", 0.1, 0.01, 2.0}, StressCase{"cone.step", 0.1, 0.008, 2.5},
                       StressCase{"torus.step", 0.1, 0.015, 5.0}, StressCase{"near_coincident.step", 0.0, 0.001, 2.0},
-                      StressCase{"bracket_m.step", 0.1, 0.002, 2.5}, StressCase{"bracket_in.igs", 0.1, 0.002, 2.5}),
+                      StressCase{"bracket_m.step", 0.1, 0.002, 2.5}, StressCase{"bracket_in.igs", 0.1, 0.002, 2.5},
+                      StressCase{"knife.step", 0.001, 0.001, 18.0}),
     [](const ::testing::TestParamInfo<StressCase>& info) {
       std::string name = fs::path(info.param.file).stem().string();
       return name + (fs::path(info.param.file).extension() == ".igs" ? "_iges" : "");
     });
+
+// The knife's two long faces meet at atan(1/20) = 2.86 degrees inside the solid: the
+// triangulation names that pair of faces, and only it (the prism's other edges meet at 87 and
+// 90 degrees), at a spot on the knife's line.
+TEST_F(StressParts, KnifeEdgeIsNamedWithItsAngle) {
+  const surface::CadModel model = surface::import_cad(dir_->path() / "knife.step");
+  surface::TriangulationParams params;
+  params.remesh = true;
+  surface::TriangulationReport report;
+  surface::triangulate(model, params, &report);
+  ASSERT_EQ(report.sharp_edges.size(), 1u);
+  const surface::SharpEdge& e = report.sharp_edges[0];
+  EXPECT_NEAR(e.angle_deg, std::atan2(1.0, 20.0) * 180.0 / M_PI, 0.01);
+  EXPECT_NEAR(e.at.x, 0.0, 1e-9);
+  EXPECT_NEAR(e.at.y, 0.0, 1e-9);
+  EXPECT_GT(e.at.z, 0.0);
+  EXPECT_LT(e.at.z, 10.0);
+  EXPECT_GE(e.edges, 10);  // the 10-long edge at the knife's size, 0.9
+  EXPECT_LT(e.faces[0], e.faces[1]);
+}
 
 }  // namespace
 }  // namespace crackmesh

@@ -23,28 +23,19 @@ std::array<Index, 3> face_key(Index a, Index b, Index c) {
   return v;
 }
 
-// The angle between two triangles' normals, degrees (0 when one has no area).
+// The angle between the normals of two triangles, degrees.
 double normal_angle(const std::vector<geometry::Vec3>& P, const geometry::Triangle& f, const geometry::Triangle& g) {
-  const geometry::Vec3 n1 = geometry::cross(P[f[1]] - P[f[0]], P[f[2]] - P[f[0]]);
-  const geometry::Vec3 n2 = geometry::cross(P[g[1]] - P[g[0]], P[g[2]] - P[g[0]]);
-  const double l1 = geometry::norm(n1), l2 = geometry::norm(n2);
-  if (!(l1 > 0.0 && l2 > 0.0)) return 0.0;
-  return std::acos(std::clamp(geometry::dot(n1, n2) / (l1 * l2), -1.0, 1.0)) * 180.0 / M_PI;
+  return geometry::normal_angle(P[f[0]], P[f[1]], P[f[2]], P[g[0]], P[g[1]], P[g[2]]);
 }
 
-// The boundary's angle inside the solid at edge (a, b) of outward triangle `first` = (a, b,
-// c), with `second` the other triangle on the edge (its point d off the edge): pi minus the
-// angle between their normals where the edge is convex (d behind first's plane), pi plus it
-// where it is concave. Degrees.
+// The boundary's angle inside the solid at edge (a, b) of the triangles `first` and `second`.
 double inner_angle(const std::vector<geometry::Vec3>& P, const geometry::Triangle& first,
                    const geometry::Triangle& second, Index a, Index b) {
   Index d = NO_INDEX;
   for (Index v : second)
     if (v != a && v != b) d = v;
-  const geometry::Vec3 n1 = geometry::cross(P[first[1]] - P[first[0]], P[first[2]] - P[first[0]]);
-  if (d == NO_INDEX || !(geometry::norm(n1) > 0.0)) return 180.0;
-  const double between = normal_angle(P, first, second);
-  return geometry::dot(n1, P[d] - P[a]) <= 0.0 ? 180.0 - between : 180.0 + between;
+  if (d == NO_INDEX) return 180.0;
+  return geometry::inner_angle(P[first[0]], P[first[1]], P[first[2]], P[second[0]], P[second[1]], P[second[2]], P[d]);
 }
 
 }  // namespace
@@ -109,7 +100,7 @@ std::vector<BadTet> bad_tets(const geometry::TetMesh& mesh, double threshold, st
         }
         if (on_edge.size() != 2) continue;
         const double angle = inner_angle(P, mesh.boundary[on_edge[0]], mesh.boundary[on_edge[1]], k[i], k[j]);
-        if (angle >= SHARP_EDGE_DEG || (bt.sharp_edge_angle > 0.0 && angle >= bt.sharp_edge_angle)) continue;
+        if (angle >= geometry::SHARP_EDGE_DEG || (bt.sharp_edge_angle > 0.0 && angle >= bt.sharp_edge_angle)) continue;
         bt.sharp_edge_angle = std::max(angle, 1e-9);
         bt.sharp_edge_on_tet = true;
         for (int s = 0; s < 2; ++s) bt.sharp_edge_patches[s] = patch_of(on_edge[s]);
@@ -129,7 +120,7 @@ std::vector<BadTet> bad_tets(const geometry::TetMesh& mesh, double threshold, st
         bt.sharp_edge_patches[0] = patch_of(around[i]);
         bt.sharp_edge_patches[1] = patch_of(around[j]);
       }
-    if (180.0 - apart < SHARP_EDGE_DEG)
+    if (180.0 - apart < geometry::SHARP_EDGE_DEG)
       bt.sharp_edge_angle = std::max(180.0 - apart, 1e-9);
     else
       bt.sharp_edge_patches[0] = bt.sharp_edge_patches[1] = NO_INDEX;

@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "crackmesh/geometry/mesh.h"
@@ -140,6 +141,18 @@ struct FaceSizing {
   double plain_triangles = 0.0;
   std::map<std::string, std::int64_t> by_rule;
 };
+// Two CAD faces that meet at a knife edge: along `edges` triangle edges, at less than
+// geometry::SHARP_EDGE_DEG (30) inside the solid (a cusp where a fillet touches a plane tangentially, a sliver
+// wedge): no tet on such an edge can be good. The sharpest spot: its angle, its middle,
+// and its two triangulation point ids.
+struct SharpEdge {
+  int faces[2] = {0, 0};  // CAD face ids, the smaller first
+  double angle_deg = 0.0;
+  geometry::Vec3 at;
+  std::int64_t edges = 0;
+  std::pair<geometry::Index, geometry::Index> points{0, 0};
+};
+
 struct TriangulationReport {
   std::int64_t triangles = 0;
   double plain_triangles = 0.0;
@@ -152,6 +165,8 @@ struct TriangulationReport {
   // With remesh: surface::check of the triangulation returned (made by its last step, so
   // that a caller need not check again).
   std::optional<geometry::SurfaceCheck> check;
+  // With remesh: the faces that meet at knife edges (sharp_edges.h), sharpest first.
+  std::vector<SharpEdge> sharp_edges;
 };
 
 // A closed, outward triangulation of all solids of `model`, patch = CAD face id, patch

@@ -80,7 +80,7 @@ struct BadTet {
   geometry::Index patch = geometry::NO_INDEX;
   bool fixed = false;  // all four points are boundary points: no smoothing can move them
   // The sharpest boundary edge among its edges, when the boundary meets itself there at less
-  // than SHARP_EDGE_DEG inside the solid (a knife edge, a cusp where two faces touch
+  // than geometry::SHARP_EDGE_DEG inside the solid (a knife edge, a cusp where two faces touch
   // tangentially): no tet on that edge has a dihedral angle above it, so none is good. The
   // angle in degrees (0: no such edge) and the patches of its two triangles. Else, for a tet
   // with all four points on the boundary, two boundary triangles at its points that face
@@ -90,7 +90,6 @@ struct BadTet {
   geometry::Index sharp_edge_patches[2] = {geometry::NO_INDEX, geometry::NO_INDEX};
   bool sharp_edge_on_tet = false;
 };
-inline constexpr double SHARP_EDGE_DEG = 30.0;
 
 // The tets of `mesh` with radius ratio below `threshold`, worst first, at most `limit`;
 // `count` (when given) receives how many there are in all.
