@@ -4,6 +4,8 @@
 // advancing front, as the paper falls back to the volume mesher's face deletion.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <map>
 
 #include "crackmesh/geometry/error.h"
@@ -13,6 +15,37 @@
 #include "improver.h"
 
 namespace crackmesh::volume::detail {
+namespace {
+
+// A 64-bit hash of a cavity's refill input: its points' coordinates (their bits), its
+// triangles and the quality to beat, each word mixed in turn (splitmix64's finaliser).
+std::uint64_t input_hash(const geometry::SurfaceMesh& sub, double old_worst) {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  const auto mix = [&h](std::uint64_t w) {
+    h ^= w + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    h ^= h >> 30;
+    h *= 0xBF58476D1CE4E5B9ull;
+    h ^= h >> 27;
+    h *= 0x94D049BB133111EBull;
+    h ^= h >> 31;
+  };
+  const auto bits = [](double x) {
+    std::uint64_t w;
+    std::memcpy(&w, &x, sizeof w);
+    return w;
+  };
+  for (const Vec3& p : sub.points) {
+    mix(bits(p.x));
+    mix(bits(p.y));
+    mix(bits(p.z));
+  }
+  for (const Triangle& f : sub.triangles)
+    mix((static_cast<std::uint64_t>(f[0]) << 42) ^ (static_cast<std::uint64_t>(f[1]) << 21) ^ f[2]);
+  mix(bits(old_worst));
+  return h;
+}
+
+}  // namespace
 
 // The tets of `region` across the inner faces of the tets in `cavity`, added to it.
 void Improver::grow_cavity(std::vector<Index>& cavity, Index region) const {
@@ -102,12 +135,15 @@ bool Improver::refill_by_front(const std::vector<Index>& cavity, const std::vect
         sub.points.push_back(mesh_.points[v]);
       }
   for (const Triangle& f : hull) sub.triangles.push_back({local[f[0]], local[f[2]], local[f[1]]});  // outward
+  const std::uint64_t key = input_hash(sub, old_worst);
+  if (failed_refills_.count(key)) return false;
   ++stats_.front_refill_attempts;
   geometry::TetMesh filled;
   try {
     filled = generate(sub);
   } catch (const geometry::Error& e) {
     if (e.code() == geometry::ErrorCode::Stopped) throw;
+    failed_refills_.insert(key);
     return false;  // the front could not close it
   }
   // Points the front inserted get ids after the mesh's own.
@@ -120,7 +156,10 @@ bool Improver::refill_by_front(const std::vector<Index>& cavity, const std::vect
     new_worst =
         std::min(new_worst, geometry::radius_ratio(a, filled.points[k[1]], filled.points[k[2]], filled.points[k[3]]));
   }
-  if (!(new_worst > old_worst + 1e-9)) return false;
+  if (!(new_worst > old_worst + 1e-9)) {
+    failed_refills_.insert(key);
+    return false;
+  }
   for (std::size_t v = global.size(); v < filled.points.size(); ++v) add_point(filled.points[v]);
   for (const Tet& k : filled.tets)
     if (!positive({id[k[0]], id[k[1]], id[k[2]], id[k[3]]})) {

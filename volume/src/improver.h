@@ -48,7 +48,7 @@ class Improver {
   bool remove_point(Index v);             // point_removal.cpp: edge contraction
   struct Link;
   Link link_of(Index v, Index skip) const;  // leaving out the tets that hold `skip`
-  bool refill_cavity(Index t);            // cavity_refill.cpp
+  bool refill_cavity(Index t);              // cavity_refill.cpp
   void grow_cavity(std::vector<Index>& cavity, Index region) const;
   bool refill(const std::vector<Index>& cavity, Index region);
   bool refill_by_front(const std::vector<Index>& cavity, const std::vector<Triangle>& hull, double old_worst,
@@ -86,6 +86,11 @@ class Improver {
     }
   };
   std::unordered_set<std::array<Index, 3>, TripleHash> boundary_faces_;  // sorted triples
+  // Cavities the front failed to refill better, by a hash of all its input (the cavity's
+  // boundary, its points' coordinates, the quality to beat): the front is deterministic, so
+  // the same input fails again, and it is not tried again (the pinned tets at a cusp came
+  // back round after round: 19k attempts for 20 refills on a 25k-tet part).
+  std::unordered_set<std::uint64_t> failed_refills_;
 };
 
 }  // namespace crackmesh::volume::detail
