@@ -4,11 +4,13 @@
 #include "crackmesh/volume/mesher.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <utility>
@@ -18,8 +20,6 @@
 #include "crackmesh/geometry/io.h"
 #include "crackmesh/geometry/quality.h"
 #include "crackmesh/geometry/surface_check.h"
-#include <filesystem>
-#include <unistd.h>
 #include "crackmesh/volume/size_field.h"
 #include "crackmesh/volume/validate.h"
 #include "surfaces.h"
@@ -58,14 +58,30 @@ SurfaceMesh two_bodies() {
 }
 
 const Case CASES[] = {
-    {"sphere", [] { return samples::sphere_surface({0, 0, 0}, 1.0, 3); }, 1},
+    {"sphere",
+     [] {
+       return samples::sphere_surface({0, 0, 0}, 1.0, 3);
+     },
+     1},
     {"torus", [] { return samples::torus_surface(1.0, 0.35, 32, 14); }, 1},
     {"cube_with_inclined_cylindrical_void", cube_void, 1},
     {"hollow_sphere", hollow_sphere, 1},
     {"two_disjoint_bodies", two_bodies, 2},
-    {"thin_plate_20_to_1", [] { return samples::box_surface({20, 20, 1}, 40, 40, 2); }, 1},
-    {"box_graded_100_to_1", [] { return samples::box_surface({1, 1, 1}, 10, 10, 10, 100.0); }, 1},
-    {"coarse_cube", [] { return samples::box_surface({1, 1, 1}, 3, 3, 3); }, 1},
+    {"thin_plate_20_to_1",
+     [] {
+       return samples::box_surface({20, 20, 1}, 40, 40, 2);
+     },
+     1},
+    {"box_graded_100_to_1",
+     [] {
+       return samples::box_surface({1, 1, 1}, 10, 10, 10, 100.0);
+     },
+     1},
+    {"coarse_cube",
+     [] {
+       return samples::box_surface({1, 1, 1}, 3, 3, 3);
+     },
+     1},
 };
 
 class MeshEveryInput : public ::testing::TestWithParam<Case> {};
@@ -208,7 +224,8 @@ TEST(Mesher, ScaledByAPowerOfTwoTheSameMesh) {
     EXPECT_EQ(got.tets, want.tets) << "scale 2^" << e;
     ASSERT_EQ(got.points.size(), want.points.size()) << "scale 2^" << e;
     std::size_t moved = 0;
-    for (std::size_t v = 0; v < got.points.size(); ++v) moved += !(got.points[v] == std::ldexp(1.0, e) * want.points[v]);
+    for (std::size_t v = 0; v < got.points.size(); ++v)
+      moved += !(got.points[v] == std::ldexp(1.0, e) * want.points[v]);
     EXPECT_EQ(moved, 0u) << "scale 2^" << e;
   }
 }
@@ -271,18 +288,31 @@ TEST(MesherBadInput, SelfIntersection) {
   const int first = static_cast<int>(s.triangles.size());
   SurfaceMesh t = cube();
   for (auto& p : t.points) p = p + geometry::Vec3{0.5, 0.25, 0.3};
-  samples::append(s, t);
+  samples::append(s, t, 10);  // the second cube's patches are 10-15
+  s.patch_names[10] = "pin";
   const std::string m = refusal(s);
   // The five crossing pairs of lowest ids, in order (each a triangle of the first cube and
-  // one of the second), then the count of the others.
+  // one of the second), each with its patch and a point between the two, then the count of
+  // the others.
   EXPECT_NE(m.find("self-intersection: triangle "), std::string::npos) << m;
   std::istringstream lines(m);
   std::string line;
   std::vector<std::pair<int, int>> pairs;
   while (std::getline(lines, line)) {
     int t = -1, u = -1;
-    if (std::sscanf(line.c_str(), "self-intersection: triangle %d crosses triangle %d", &t, &u) == 2)
-      pairs.push_back({t, u});
+    char first_patch[64] = {}, second_patch[64] = {};
+    double x = 0, y = 0, z = 0;
+    if (std::sscanf(line.c_str(),
+                    "self-intersection: triangle %d (%63[^)]) crosses triangle %d (%63[^)]) near (%lf, %lf, %lf)", &t,
+                    first_patch, &u, second_patch, &x, &y, &z) != 7)
+      continue;
+    pairs.push_back({t, u});
+    EXPECT_EQ(std::string(first_patch), "patch_" + std::to_string(s.patch[t])) << line;
+    EXPECT_EQ(std::string(second_patch), s.patch[u] == 10 ? "pin" : "patch_" + std::to_string(s.patch[u])) << line;
+    // Between the two cubes' overlap: inside [0.5, 1] x [0.25, 1] x [0.3, 1], give or take
+    // a triangle.
+    EXPECT_GT(x, 0.5 - 0.34) << line;
+    EXPECT_LT(x, 1.0 + 0.34) << line;
   }
   ASSERT_EQ(pairs.size(), 5u) << m;
   EXPECT_TRUE(std::is_sorted(pairs.begin(), pairs.end())) << m;

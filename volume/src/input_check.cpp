@@ -69,9 +69,23 @@ std::string check_boundary_impl(const geometry::SurfaceMesh& boundary, const std
     if (geometry::triangles_cross(P, a, b)) crossings.push_back({t, u});
   });
   std::sort(crossings.begin(), crossings.end());
-  for (std::size_t k = 0; k < std::min<std::size_t>(crossings.size(), 5); ++k)
-    out << (k ? "\n" : "") << "self-intersection: triangle " << crossings[k].first << " crosses triangle "
-        << crossings[k].second;
+  // Each triangle with its patch (a CAD face's name) where the surface has patches, and a
+  // point between the two, so that the crossing can be found in the model.
+  const auto triangle = [&](std::int32_t t) {
+    std::string s = "triangle " + std::to_string(t);
+    if (static_cast<std::size_t>(t) < boundary.patch.size())
+      s += " (" + geometry::patch_name(boundary.patch_names, boundary.patch[t], "patch") + ")";
+    return s;
+  };
+  const auto centre = [&](std::int32_t t) {
+    const geometry::Triangle& f = boundary.triangles[t];
+    return (1.0 / 3.0) * (P[f[0]] + P[f[1]] + P[f[2]]);
+  };
+  for (std::size_t k = 0; k < std::min<std::size_t>(crossings.size(), 5); ++k) {
+    const geometry::Vec3 at = 0.5 * (centre(crossings[k].first) + centre(crossings[k].second));
+    out << (k ? "\n" : "") << "self-intersection: " << triangle(crossings[k].first) << " crosses "
+        << triangle(crossings[k].second) << " near (" << at.x << ", " << at.y << ", " << at.z << ")";
+  }
   if (crossings.size() > 5) out << "\n... and " << crossings.size() - 5 << " more crossing pairs";
   return out.str();
 }
