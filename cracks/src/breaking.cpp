@@ -158,6 +158,9 @@ std::vector<Loop> section(const SurfaceMesh& body, const Outline& o) {
       c.t = 0.5 * (lo + hi);
     }
     c.p = pu + c.t * (pv - pu);
+    // On a plane, exactly in it as far as rounding allows (to the bit for a plane normal to
+    // an axis): the edge's interpolation leaves it 1e-16 off, and the mouth's points with it.
+    if (!o.chart) c.p = c.p - o.height(c.p) * o.n;
     return c;
   };
   std::vector<Loop> loops;

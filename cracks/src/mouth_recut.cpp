@@ -19,8 +19,8 @@ using mesh2d::CDT;
 using mesh2d::GradedCriteria;
 using mesh2d::K2;
 using mesh2d::Point2;
-using mesh2d::VertexInfo;
 using mesh2d::refine_keeping;
+using mesh2d::VertexInfo;
 
 using geometry::CrackedSurface;
 using geometry::edge_key;
@@ -32,9 +32,7 @@ using geometry::Triangle;
 using geometry::Vec3;
 
 // The id a point goes by in the re-cut: its upper id for a twin on the lower side.
-Index key_of(const CrackedSurface& s, Index v) {
-  return s.point_side[v] < 0 && s.twin[v] != NO_INDEX ? s.twin[v] : v;
-}
+Index key_of(const CrackedSurface& s, Index v) { return s.point_side[v] < 0 && s.twin[v] != NO_INDEX ? s.twin[v] : v; }
 
 struct Region {
   std::vector<Index> triangles;
@@ -160,10 +158,10 @@ void check_mouth_on_face(const CrackedSurface& s, const std::string& crack, cons
     const Vec3& p = s.surface.points[mouth[i]];
     Vec3 on;
     if (!old.lift(chart.to2(p), on, 1e-6) || geometry::distance(on, p) > 0.05 * h)
-      throw Error(ErrorCode::InvalidArgument,
-                  "crack " + crack + ": its mouth would leave the face it lies on at (" + std::to_string(p.x) + ", " +
-                      std::to_string(p.y) + ", " + std::to_string(p.z) +
-                      "); a mouth growing across a face border is not supported");
+      throw Error(ErrorCode::InvalidArgument, "crack " + crack + ": its mouth would leave the face it lies on at (" +
+                                                  std::to_string(p.x) + ", " + std::to_string(p.y) + ", " +
+                                                  std::to_string(p.z) +
+                                                  "); a mouth growing across a face border is not supported");
   }
 }
 
@@ -190,6 +188,7 @@ struct Recut {
   std::set<std::uint64_t> mouth_edges;  // by key ids: the constraints the crack opens along
   std::vector<Point2> seeds;            // outside the region, beside its border
   std::vector<K2::Segment_2> mouth_segments;
+  std::vector<std::pair<Vec3, Vec3>> mouth_ends;  // each mouth segment's ends in space
 };
 
 // Step 3: the constrained triangulation of the region's border, the old mouth in it, and
@@ -240,9 +239,30 @@ void triangulate(const CrackedSurface& s, const Region& r, const Chart& chart, c
     if (va->info().id != a || vb->info().id != b)
       throw Error(ErrorCode::MeshingFailed, "two points of the mouth coincide in the face around it");
     out.cdt.insert_constraint(va, vb);
-    if (out.mouth_edges.count(edge_key(a, b)))
+    if (out.mouth_edges.count(edge_key(a, b))) {
       out.mouth_segments.emplace_back(chart.to2(s.surface.points[a]), chart.to2(s.surface.points[b]));
+      out.mouth_ends.emplace_back(s.surface.points[a], s.surface.points[b]);
+    }
   }
+}
+
+// A refinement point on a mouth segment goes on that segment in space, between its ends (on
+// the crack's own surface: a planar crack's mouth points stay in its plane to the bit, which
+// a lift onto the old triangles does not keep).
+bool on_mouth(const Recut& r, const Point2& q, Vec3& out) {
+  for (std::size_t k = 0; k < r.mouth_segments.size(); ++k) {
+    const K2::Segment_2& m = r.mouth_segments[k];
+    const double length2 = m.squared_length();
+    if (!(length2 > 0.0) || CGAL::squared_distance(q, m) > 1e-20 * length2) continue;
+    const double t = std::clamp(((q.x() - m.source().x()) * (m.target().x() - m.source().x()) +
+                                 (q.y() - m.source().y()) * (m.target().y() - m.source().y())) /
+                                    length2,
+                                0.0, 1.0);
+    const auto& [a, b] = r.mouth_ends[k];
+    out = a + t * (b - a);
+    return true;
+  }
+  return false;
 }
 
 // Step 5: which side of the crack each triangle at a mouth point is on. Around each such
@@ -321,7 +341,7 @@ std::vector<std::array<Vec3, 3>> recut_mouth(CrackedSurface& s, const std::strin
       VertexInfo& info = f->vertex(i)->info();
       if (info.id >= 0) continue;
       Vec3 p;
-      if (!old.lift(f->vertex(i)->point(), p, 1e-6))
+      if (!on_mouth(r, f->vertex(i)->point(), p) && !old.lift(f->vertex(i)->point(), p, 1e-6))
         p = chart.origin + f->vertex(i)->point().x() * chart.e1 + f->vertex(i)->point().y() * chart.e2;
       info.id = static_cast<Index>(P.size());
       P.push_back(p);

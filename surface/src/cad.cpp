@@ -351,6 +351,9 @@ CadModel import_cad(const std::filesystem::path& path, const ImportParams& param
 
 namespace {
 
+// The angle BRepMesh is given, in units of the angle asked, when its triangles are remeshed.
+constexpr double BREPMESH_ANGLE_FACTOR = 2.0;
+
 // Projection of points onto single CAD faces. A projection that fails, lands on the
 // bounds of the face's parameter box (on top of its border points: flat or doubled
 // triangles) or outside the face's trimmed domain (a point near the border of a partial
@@ -765,7 +768,12 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
     // one would.
     BRepTools::Clean(shape);
     const bool meshed = timed("BRepMesh", [&] {
-      return BRepMesh_IncrementalMesh(shape, deflection, false, params.angle_deg * M_PI / 180.0, false).IsDone();
+      // (Remeshing refines by the curvature rule itself, borders included: BRepMesh only
+      // starts it. Its curves turn by half the angle asked per segment, a circle at 30 degrees
+      // in 24; at twice the angle they turn by the angle the rule allows, and the borders no
+      // longer grade their faces twice finer than asked.)
+      const double angle = (params.remesh ? BREPMESH_ANGLE_FACTOR : 1.0) * params.angle_deg * M_PI / 180.0;
+      return BRepMesh_IncrementalMesh(shape, deflection, false, std::min(angle, M_PI / 2), false).IsDone();
     });
     if (!meshed) throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed");
     TopTools_IndexedMapOfShape faces, edges, vertices;

@@ -229,7 +229,7 @@ class Cleaner {
     std::int64_t snaps = 0;
     for (Index t = 0; t < static_cast<Index>(m_.triangles.size()); ++t)
       for (int k = 0; k < 3; ++k)
-        if (try_snap_apex(t, k)) {
+        if (try_snap_apex(t, k) || try_split_under_cap(t, k)) {
           ++snaps;
           break;
         }
@@ -502,6 +502,29 @@ class Cleaner {
     m_.patch.push_back(m_.patch[u]);
     add(t_new + 1);
     return true;
+  }
+
+  // t = (a, b, c), a cap over the border edge k (a, b) whose apex c is on a border itself (a
+  // face narrower than its border edges, c on its far side, where c cannot move): the border
+  // edge splits at its CAD point, when that raises the smallest angle of t and the triangle
+  // across. (The angles of t at a and b stay, so this helps where the triangle across is the
+  // worse of the two: on the M6 screw's thread, alpha min 0.002 -> 0.018.)
+  bool try_split_under_cap(Index t, int k) {
+    constexpr double CAP = 120.0 * M_PI / 180.0;
+    const Triangle f = m_.triangles[t];
+    const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
+    const auto& P = m_.points;
+    if (!on_border_[c] || !is_border(a, b) || is_frozen(t) || !(corner_angle(P[c], P[a], P[b]) > CAP)) return false;
+    const auto other = across(t, a, b);
+    if (!other || is_frozen(other->first)) return false;
+    const auto [u, d] = *other;
+    const auto at = onto_border_(m_.patch[t], m_.patch[u], 0.5 * (P[a] + P[b]));
+    if (!at) return false;
+    const double before = std::min(min_angle(f), min_angle(m_.triangles[u]));
+    const double after =
+        std::min({geometry::triangle_min_angle(P[a], *at, P[c]), geometry::triangle_min_angle(*at, P[b], P[c]),
+                  geometry::triangle_min_angle(P[b], *at, P[d]), geometry::triangle_min_angle(*at, P[a], P[d])});
+    return after > before + 1e-3 && split_edge(t, k);
   }
 
   // t = (a, b, c) with the border edge k (a, b) and its apex c: c moves onto the CAD edge
