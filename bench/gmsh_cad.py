@@ -27,6 +27,10 @@ if len(volumes) > 1:
     gmsh.model.occ.fragment(volumes[:1], volumes[1:])
 gmsh.model.occ.synchronize()
 if diagonal:
+    # The box of the triangulated shape: OpenCASCADE's own box of a B-spline face holds its
+    # control points (a screw's came out twice its size, and gmsh then meshed at twice the
+    # size asked).
+    gmsh.option.setNumber("Geometry.OCCBoundsUseStl", 1)
     b = gmsh.model.getBoundingBox(-1, -1)
     size *= ((b[3] - b[0]) ** 2 + (b[4] - b[1]) ** 2 + (b[5] - b[2]) ** 2) ** 0.5 / diagonal
 gmsh.option.setNumber("Mesh.MeshSizeMin", 0.0)
