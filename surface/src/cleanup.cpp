@@ -449,8 +449,9 @@ class Cleaner {
   }
 
   // Splits edge k of t at its midpoint, in both triangles along it: on their patch's
-  // surface inside a patch, on the CAD edge between the two patches on a border.
-  bool split_edge(Index t, int k) {
+  // surface inside a patch, on the CAD edge between the two patches on a border. With
+  // `must_beat` (radians), only when the four new triangles' smallest angle is above it.
+  bool split_edge(Index t, int k, double must_beat = -HUGE_VAL) {
     const Triangle f = m_.triangles[t];
     const Index a = f[k], b = f[(k + 1) % 3], c = f[(k + 2) % 3];
     const auto other = across(t, a, b);
@@ -481,8 +482,8 @@ class Cleaner {
         std::tuple{P[a], at, P[c], n_t}, std::tuple{at, P[b], P[c], n_t}, std::tuple{P[b], at, P[d], n_u},
         std::tuple{at, P[a], P[d], n_u}};
     for (const auto& [p0, p1, p2, n] : pieces) {
-      if (geometry::triangle_min_angle(p0, p1, p2) < MIN_SPLIT_ANGLE ||
-          !facing(geometry::cross(p1 - p0, p2 - p0), n, 0.0))
+      const double angle = geometry::triangle_min_angle(p0, p1, p2);
+      if (angle < MIN_SPLIT_ANGLE || !(angle > must_beat) || !facing(geometry::cross(p1 - p0, p2 - p0), n, 0.0))
         return false;
     }
     m_.points.push_back(at);
@@ -517,14 +518,7 @@ class Cleaner {
     if (!on_border_[c] || !is_border(a, b) || is_frozen(t) || !(corner_angle(P[c], P[a], P[b]) > CAP)) return false;
     const auto other = across(t, a, b);
     if (!other || is_frozen(other->first)) return false;
-    const auto [u, d] = *other;
-    const auto at = onto_border_(m_.patch[t], m_.patch[u], 0.5 * (P[a] + P[b]));
-    if (!at) return false;
-    const double before = std::min(min_angle(f), min_angle(m_.triangles[u]));
-    const double after =
-        std::min({geometry::triangle_min_angle(P[a], *at, P[c]), geometry::triangle_min_angle(*at, P[b], P[c]),
-                  geometry::triangle_min_angle(P[b], *at, P[d]), geometry::triangle_min_angle(*at, P[a], P[d])});
-    return after > before + 1e-3 && split_edge(t, k);
+    return split_edge(t, k, std::min(min_angle(f), min_angle(m_.triangles[other->first])) + 1e-3);
   }
 
   // t = (a, b, c) with the border edge k (a, b) and its apex c: c moves onto the CAD edge
