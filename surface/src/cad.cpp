@@ -762,6 +762,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   std::vector<int> owner;  // per triangle: the solid whose shell it belongs to
   std::map<geometry::Index, std::vector<CurvatureNode>> face_nodes;  // BRepMesh nodes on curved faces
   std::set<geometry::Index> planar_faces;                            // meshed in their planes
+  std::map<geometry::Index, Cylinder> cylinder_faces;                // meshed unrolled
   try {
     // BRepMesh keeps a triangulation the faces already hold when it is finer than asked:
     // drop it, so that a model triangulated before (with other options) gives what a fresh
@@ -857,7 +858,16 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           mesh.points.push_back({q.X(), q.Y(), q.Z()});
         }
       if (params.remesh && tri->HasUVNodes()) sample_curvature(face, *tri, 0.5 * face_target(fi), face_nodes[fi]);
-      if (params.remesh && BRepAdaptor_Surface(face, false).GetType() == GeomAbs_Plane) planar_faces.insert(fi);
+      if (params.remesh) {
+        const BRepAdaptor_Surface surface(face, false);
+        if (surface.GetType() == GeomAbs_Plane) planar_faces.insert(fi);
+        if (surface.GetType() == GeomAbs_Cylinder) {
+          const gp_Cylinder c = surface.Cylinder();
+          const gp_Pnt o = c.Location();
+          const gp_Dir d = c.Axis().Direction();
+          cylinder_faces[fi] = {{o.X(), o.Y(), o.Z()}, {d.X(), d.Y(), d.Z()}, c.Radius()};
+        }
+      }
       const bool reversed = face.Orientation() == TopAbs_REVERSED;
       const std::size_t first_triangle = mesh.triangles.size();
       // The solid the triangles as wound here bound (the one that has the face as the map
@@ -928,7 +938,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   }();
   std::optional<geometry::SurfaceMesh> first;  // the remeshing, when the targets stay
   if (!assembly) {
-    first = timed("remesh", [&] { return remesh_patches(mesh, size, patch_size, planar_faces); });
+    first = timed("remesh", [&] { return remesh_patches(mesh, size, patch_size, planar_faces, cylinder_faces); });
     std::vector<SizeSample> walls = timed(
         "thin walls", [&] { return thin_wall_samples(*first, [&](geometry::Index p) { return patch_size[p]; }); });
     for (SizeSample& w : walls) w.size = std::max(w.size, params.min_size);
@@ -984,7 +994,7 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
           });
     geometry::SurfaceMesh m =
         first ? std::move(*first)
-              : timed("remesh", [&] { return remesh_patches(mesh, size, patch_size, planar_faces); });
+              : timed("remesh", [&] { return remesh_patches(mesh, size, patch_size, planar_faces, cylinder_faces); });
     first.reset();
     CleanupOptions options;
     options.size_at = cleanup_size;

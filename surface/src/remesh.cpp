@@ -107,8 +107,11 @@ void flip_flat_triangles(geometry::SurfaceMesh& mesh, std::vector<int>* owner = 
 // `owner` (if given) is a per-triangle tag that the halves keep. Edges of more than two
 // triangles (an assembly's) are split in all of them.
 using BorderFilter = std::function<bool(Index, Index)>;
+// How an edge is cut: in halves (each again while too long), or in equal pieces, as many
+// as its limit asks (AtLimit) or, at least as many, of the size nearest its length (AtSize).
+enum class Pieces { Halves, AtLimit, AtSize };
 void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(Index)>& size_of, double factor,
-                       std::vector<int>* owner = nullptr, const BorderFilter& borders = {}) {
+                       std::vector<int>* owner = nullptr, const BorderFilter& borders = {}, Pieces cut = Pieces::Halves) {
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> edge_tris;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) edge_tris[edge_key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])].push_back(t);
@@ -116,6 +119,16 @@ void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(I
     double h = HUGE_VAL;
     for (std::size_t t : tris) h = std::min(h, size_of(mesh.patch[t]));
     return factor * h;
+  };
+  // In equal pieces, an edge is split where a whole number of its pieces ends, and the two
+  // parts cut into the rest.
+  std::unordered_map<std::uint64_t, int> pieces;
+  auto pieces_of = [&](Index a, Index b, double l, const std::vector<std::size_t>& tris) {
+    const auto it = pieces.find(edge_key(a, b));
+    if (it != pieces.end()) return it->second;
+    const double most = limit(tris);
+    const long at_limit = std::lround(std::ceil(l / most));
+    return static_cast<int>(cut == Pieces::AtSize ? std::max(std::lround(l * factor / most), at_limit) : at_limit);
   };
   using Entry = std::tuple<double, Index, Index>;  // length, ends (the smaller first)
   std::priority_queue<Entry> heap;
@@ -130,7 +143,7 @@ void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(I
       if (other == it->second.end() || !borders(p, mesh.patch[*other])) return;
     }
     const double l = geometry::distance(mesh.points[a], mesh.points[b]);
-    if (l > limit(it->second)) heap.push({l, a, b});
+    if (cut == Pieces::Halves ? l > limit(it->second) : pieces_of(a, b, l, it->second) > 1) heap.push({l, a, b});
   };
   // (The heap's order is total, so that the map's order does not matter.)
   for (const auto& [key, tris] : edge_tris)
@@ -141,9 +154,16 @@ void bisect_long_edges(geometry::SurfaceMesh& mesh, const std::function<double(I
     const auto it = edge_tris.find(edge_key(a, b));
     if (it == edge_tris.end() || it->second.empty()) continue;
     const std::vector<std::size_t> tris = it->second;
+    double at = 0.5;
+    if (cut != Pieces::Halves) {
+      const int n = pieces_of(a, b, l, tris);
+      at = static_cast<double>(n / 2) / n;
+      pieces[edge_key(a, static_cast<Index>(mesh.nb_points()))] = n / 2;
+      pieces[edge_key(static_cast<Index>(mesh.nb_points()), b)] = n - n / 2;
+    }
     edge_tris.erase(it);
     const Index m = mesh.nb_points();
-    mesh.points.push_back(0.5 * (mesh.points[a] + mesh.points[b]));
+    mesh.points.push_back((1.0 - at) * mesh.points[a] + at * mesh.points[b]);
     for (std::size_t t : tris) {
       const geometry::Triangle f = mesh.triangles[t];
       int k = 0;
@@ -261,17 +281,24 @@ std::function<double(Index)> size_of_patch(const std::map<Index, double>& patch_
 
 geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& input, double target,
                                      const std::map<geometry::Index, double>& patch_size,
-                                     const std::set<Index>& planar) {
+                                     const std::set<Index>& planar, const std::map<Index, Cylinder>& cylinders) {
   geometry::SurfaceMesh in = input;
   const auto size_of = size_of_patch(patch_size, target);
   flip_flat_triangles(in);
+  // The faces meshed in their plane or unrolled: large planar ones and cylinders.
+  const std::set<Index> large = patches_of_at_least(in, planar, size_of, PLANAR_MIN_TRIANGLES);
+  const auto frontal_border = [&](Index a, Index b) {
+    return large.count(a) > 0 || large.count(b) > 0 || cylinders.count(a) > 0 || cylinders.count(b) > 0;
+  };
+  // Their borders cut in equal pieces (halves of halves would leave pieces anywhere between
+  // 2/3 and 4/3 of the size, and their fronts would meet in poor triangles), the rest halved.
+  bisect_long_edges(in, size_of, 4.0, nullptr, frontal_border, Pieces::AtLimit);
   bisect_long_edges(in, size_of, 4.0);
   std::set<Index> done;
-  const std::set<Index> large = patches_of_at_least(in, planar, size_of, PLANAR_MIN_TRIANGLES);
-  if (!large.empty()) {
-    bisect_long_edges(in, size_of, 4.0 / 3.0, nullptr,
-                      [&](Index a, Index b) { return large.count(a) > 0 || large.count(b) > 0; });
+  if (!large.empty() || !cylinders.empty()) {
+    bisect_long_edges(in, size_of, 4.0 / 3.0, nullptr, frontal_border, Pieces::AtSize);
     done = mesh_planar_patches(in, large, size_of, PLANAR_LONGEST);
+    for (Index p : mesh_cylinder_patches(in, cylinders, size_of)) done.insert(p);
     geometry::drop_unused_points(in);  // the planar faces' inner points
   }
   return remesh_closed(in, target, patch_size, done, false);

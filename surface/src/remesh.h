@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "crackmesh/geometry/mesh.h"
+#include "planar.h"
 
 namespace crackmesh::surface {
 
@@ -16,10 +17,12 @@ namespace crackmesh::surface {
 // geometry::Error{MeshingFailed} when `in` is not manifold.
 // The patches in `planar` (planar CAD faces) are meshed in their plane instead
 // (mesh_planar_patches, planar.h), their borders split to 4/3 of the finer size beside them
-// first; one that cannot be is remeshed as the others.
+// first; one that cannot be is remeshed as the others. So are the patches in `cylinders`
+// (CAD faces on cylinders), unrolled (mesh_cylinder_patches).
 geometry::SurfaceMesh remesh_patches(const geometry::SurfaceMesh& in, double target,
                                      const std::map<geometry::Index, double>& patch_size,
-                                     const std::set<geometry::Index>& planar = {});
+                                     const std::set<geometry::Index>& planar = {},
+                                     const std::map<geometry::Index, Cylinder>& cylinders = {});
 
 // The same for an assembly: `in` holds the closed shells of several solids that share
 // faces (each shared face twice, wound both ways) and edges; `owner[t]` is the solid whose
