@@ -103,7 +103,7 @@ void add_volume(CLI::App& app, Command& run) {
                   ".iges .brep), triangulated and remeshed to --size first")
       ->required();
   cmd->add_option("-o,--output", opt->output, "Tet mesh to write (.msh .vtu .inp .mesh)")->required();
-  cmd->add_option("--size", opt->size, "Target edge length inside the volume (model units)")
+  cmd->add_option("--size", opt->size, "Target edge length: the CAD model's surface at it, the volume graded from the surface up to it (model units)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-size", opt->max_size, "Largest edge length inside the volume (model units)")
       ->check(CLI::PositiveNumber);
@@ -142,7 +142,7 @@ void add_volume(CLI::App& app, Command& run) {
       }
       volume::MesherParams params;
       params.max_tets = max_tets();
-      if (opt->size > 0) params.min_size = params.max_size = opt->size;
+      if (opt->size > 0) params.max_size = opt->size;
       if (opt->max_size > 0)
         params.max_size = params.max_size > 0 ? std::min(params.max_size, opt->max_size) : opt->max_size;
       const bool tty = !opt->quiet && isatty(fileno(stderr));
