@@ -480,6 +480,58 @@ TEST(Cad, SizeFunctionRefinesLocally) {
   EXPECT_TRUE(report.ok()) << report.describe();
 }
 
+// Cylinder faces are meshed unrolled (frontal insertion in the plane of angle and height,
+// the border kept): a cylinder's side, a tube between its two circles, is cut open along a
+// line from circle to circle first. Its points stay on the cylinder, its count is close to
+// the plain size's, its triangles are near equilateral (the isotropic remeshing gives a
+// mean smallest angle of some 47 degrees on cylinders), and the surface is closed and
+// outward, the same twice over.
+TEST(Cad, CylinderFacesAreMeshedUnrolled) {
+  surface::Primitive cylinder;
+  cylinder.kind = surface::Primitive::Kind::Cylinder;
+  cylinder.radius = 10.0;
+  cylinder.height = 20.0;
+  const surface::CadModel model = surface::make_primitive(cylinder);
+  surface::TriangulationParams params;
+  params.remesh = true;
+  params.size = 1.0;
+  surface::TriangulationReport report;
+  const geometry::SurfaceMesh mesh = surface::triangulate(model, params, &report);
+  ASSERT_TRUE(report.check.has_value());
+  ASSERT_TRUE(report.check->ok()) << report.check->describe();
+  EXPECT_NEAR(report.check->enclosed_volume, model.info().volume, 0.002 * model.info().volume);
+  geometry::Index side = -1;
+  for (const auto& [id, name] : mesh.patch_names)
+    if (name == "side") side = id;
+  ASSERT_GE(side, 0);
+  // Its points on the cylinder, its angles.
+  const std::vector<double> angles = min_angles(mesh);
+  double worst_radius = 0.0, angle_sum = 0.0, smallest = 180.0;
+  std::int64_t count = 0;
+  for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t) {
+    if (mesh.patch[t] != side) continue;
+    ++count;
+    angle_sum += angles[t];
+    smallest = std::min(smallest, angles[t]);
+    for (geometry::Index v : mesh.triangles[t]) {
+      const geometry::Vec3& p = mesh.points[v];
+      worst_radius = std::max(worst_radius, std::fabs(std::hypot(p.x, p.y) - cylinder.radius));
+    }
+  }
+  EXPECT_LE(worst_radius, 1e-9 * cylinder.radius);  // 1.8e-15 measured
+  EXPECT_GE(angle_sum / count, 54.0);                // 56.3 measured
+  EXPECT_GE(smallest, 30.0);                         // 35.5 measured
+  bool sized = false;
+  for (const surface::FaceSizing& f : report.faces)
+    if (f.face == side) {
+      sized = true;
+      EXPECT_GE(static_cast<double>(count), 1.0 * f.plain_triangles);  // 2,970 for 2,901 measured
+      EXPECT_LE(static_cast<double>(count), 1.12 * f.plain_triangles);
+    }
+  EXPECT_TRUE(sized);
+  EXPECT_EQ(surface::triangulate(model, params).triangles, mesh.triangles);
+}
+
 TEST(Cad, PrimitivesAreBuiltWithNamedFaces) {
   surface::Primitive box;
   box.size = {4, 2, 1};
@@ -533,10 +585,10 @@ TEST(Cad, PrimitivesAreBuiltWithNamedFaces) {
   }
 }
 
-// Large planar faces are meshed in their plane (constrained Delaunay refinement, border
-// kept): the CT specimen's two sides at size 0.5, each some 31,000 triangles of its size
-// with two load holes and the notch cut into it. Their points stay on their plane exactly,
-// the count is close to the plain size's, the angles are good after the cleanup, and the
+// Large planar faces are meshed in their plane (frontal-Delaunay insertion, border kept):
+// the CT specimen's two sides at size 0.5, each some 31,000 triangles of its size with two
+// load holes and the notch cut into it. Their points stay on their plane exactly, the
+// count is close to the plain size's, the triangles near equilateral, and the
 // surface is closed, outward and free of crossings, the same twice over.
 TEST(Cad, LargePlanarFacesAreMeshedInTheirPlane) {
   surface::Primitive ct;
@@ -556,6 +608,7 @@ TEST(Cad, LargePlanarFacesAreMeshedInTheirPlane) {
   std::map<geometry::Index, std::set<double>> heights;
   for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t)
     for (geometry::Index v : mesh.triangles[t]) heights[mesh.patch[t]].insert(mesh.points[v].z);
+  const std::vector<double> angles = min_angles(mesh);
   int sides = 0;
   for (const surface::FaceSizing& f : report.faces) {
     const std::set<double>& z = heights[f.face];
@@ -563,11 +616,16 @@ TEST(Cad, LargePlanarFacesAreMeshedInTheirPlane) {
     ++sides;
     SCOPED_TRACE("CAD face " + std::to_string(f.face));
     EXPECT_GT(f.plain_triangles, 25000.0);
-    EXPECT_GE(static_cast<double>(f.triangles), 1.0 * f.plain_triangles);  // 1.23x measured
-    EXPECT_LE(static_cast<double>(f.triangles), 1.4 * f.plain_triangles);
+    // 1.05x measured (frontal insertion; 1.23x with CGAL's Delaunay refinement)
+    EXPECT_GE(static_cast<double>(f.triangles), 1.0 * f.plain_triangles);
+    EXPECT_LE(static_cast<double>(f.triangles), 1.15 * f.plain_triangles);
+    double sum = 0.0;
+    std::int64_t count = 0;
+    for (geometry::Index t = 0; t < mesh.nb_triangles(); ++t)
+      if (mesh.patch[t] == f.face) sum += angles[t], ++count;
+    EXPECT_GE(sum / count, 55.0);  // 57.1 and 56.7 measured (49.6 with the Delaunay refinement)
   }
   EXPECT_EQ(sides, 2);
-  const std::vector<double> angles = min_angles(mesh);
   EXPECT_GE(*std::min_element(angles.begin(), angles.end()), 25.0);
   EXPECT_EQ(surface::triangulate(model, params).triangles, mesh.triangles);
 }
