@@ -19,6 +19,9 @@
 //   wire_only.step          a closed polygon wire, no face
 //   open_box.step           five faces of a box (an open shell no healing closes)
 //   flat_solid.step         a box whose void is the box itself (zero volume)
+//   faulting.step           a box whose DIRECTION entities have no ratios ("$"), on which
+//                           OpenCASCADE 7.6's STEP reader faults (a null dereference in
+//                           StepGeom_Direction::NbDirectionRatios)
 // With --units OUTDIR it writes a box 10 x 20 x 30 in other length units:
 //   box_m.step   the numbers 10, 20, 30 in metres
 //   box_in.igs   the box of 10 x 20 x 30 mm, written in inches
@@ -52,8 +55,11 @@
 #include <TopoDS_Wire.hxx>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <gp_Ax2.hxx>
 #include <iostream>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -191,6 +197,20 @@ TopoDS_Shape flat_solid() {
   return solid;
 }
 
+// Writes a box as STEP, then its DIRECTIONs' ratios as "$" (unset).
+bool write_faulting(const std::filesystem::path& path) {
+  if (!write_step(BRepPrimAPI_MakeBox(10, 10, 10).Shape(), path)) return false;
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  in.close();
+  const std::string faulting =
+      std::regex_replace(text.str(), std::regex(R"(DIRECTION\('([^']*)',\([^)]*\)\))"), "DIRECTION('$1',$$)");
+  std::ofstream out(path);
+  out << faulting;
+  return static_cast<bool>(out);
+}
+
 TopoDS_Shape overlapping_boxes() {
   return compound_of({BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), 10, 10, 10).Shape(),
                       BRepPrimAPI_MakeBox(gp_Pnt(5, 5, 5), 10, 10, 10).Shape()});
@@ -225,12 +245,12 @@ int main(int argc, char** argv) {
     if (bad) {
       if (!write_step(overlapping_boxes(), dir / "overlapping_boxes.step") ||
           !write_step(wire_only(), dir / "wire_only.step") || !write_step(open_box(), dir / "open_box.step") ||
-          !write_step(flat_solid(), dir / "flat_solid.step")) {
+          !write_step(flat_solid(), dir / "flat_solid.step") || !write_faulting(dir / "faulting.step")) {
         std::cerr << "make_cad_samples: writing STEP failed\n";
         return 1;
       }
-      std::cout << "wrote overlapping_boxes.step, wire_only.step, open_box.step and flat_solid.step in " << dir.string()
-                << '\n';
+      std::cout << "wrote overlapping_boxes.step, wire_only.step, open_box.step, flat_solid.step and faulting.step in "
+                << dir.string() << '\n';
       return 0;
     }
     if (!write_step(bracket(), dir / "bracket.step") || !write_step(housing(), dir / "housing.step") ||

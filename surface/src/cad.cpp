@@ -24,11 +24,14 @@
 #include <IGESData_IGESModel.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
+#include <OSD.hxx>
+#include <OSD_Signal.hxx>
 #include <Poly_PolygonOnTriangulation.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Reader.hxx>
 #include <ShapeFix_Shape.hxx>
 #include <ShapeUpgrade_UnifySameDomain.hxx>
+#include <Standard_ErrorHandler.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TopExp.hxx>
@@ -42,7 +45,10 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <TopoDS_Vertex.hxx>
+#include <signal.h>
+
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -87,6 +93,34 @@ void silence_occt() {
   }();
   (void)once;
 }
+
+// While it lives, a fault inside OpenCASCADE (an access violation, a bus error, an illegal
+// instruction or an integer division by zero: its readers have them on malformed files)
+// is turned into an OSD_Signal exception, a Standard_Failure, at the OCC_CATCH_SIGNALS of
+// the innermost try block, instead of ending the process. OpenCASCADE's handlers go in for
+// these four signals only (every other handler, SIGINT's and SIGTERM's stop included, is
+// put back at once), and the ones before are put back at the end. The handlers are the
+// process's: not for two threads at a time.
+class FaultsAsExceptions {
+ public:
+  FaultsAsExceptions() {
+    for (std::size_t i = 0; i < ALL.size(); ++i) sigaction(ALL[i], nullptr, &before_[i]);
+    OSD::SetSignal(OSD_SignalMode_Set, false);  // (no floating-point traps)
+    for (std::size_t i = FAULTS; i < ALL.size(); ++i) sigaction(ALL[i], &before_[i], nullptr);
+  }
+  ~FaultsAsExceptions() {
+    for (std::size_t i = 0; i < FAULTS; ++i) sigaction(ALL[i], &before_[i], nullptr);
+  }
+  FaultsAsExceptions(const FaultsAsExceptions&) = delete;
+  FaultsAsExceptions& operator=(const FaultsAsExceptions&) = delete;
+
+ private:
+  // The faults first; then the others OpenCASCADE sets a handler for.
+  static constexpr std::size_t FAULTS = 4;
+  static constexpr std::array<int, 10> ALL = {SIGSEGV, SIGBUS, SIGILL,  SIGFPE,  SIGHUP,
+                                              SIGINT,  SIGQUIT, SIGTERM, SIGSYS, SIGTRAP};
+  std::array<struct sigaction, ALL.size()> before_{};
+};
 
 // A length unit's short name and size in mm, by its STEP name (lower case) or IGES unit flag.
 std::optional<std::pair<std::string, double>> step_length_unit(const std::string& name) {
@@ -299,6 +333,8 @@ CadModel import_cad(const std::filesystem::path& path, const ImportParams& param
   info.units = "mm";
   TopoDS_Shape shape;
   try {
+    const FaultsAsExceptions faults;  // (put back when the block ends, before any catch)
+    OCC_CATCH_SIGNALS
     if (ext == ".step" || ext == ".stp") {
       STEPControl_Reader reader;
       if (reader.ReadFile(p.c_str()) != IFSelect_RetDone)
@@ -318,7 +354,11 @@ CadModel import_cad(const std::filesystem::path& path, const ImportParams& param
           info.units = "mm (converted from " + u + ")";
         }
       }
-      reader.TransferRoots();
+      const int roots = reader.NbRootsForTransfer();
+      if (reader.TransferRoots() == 0 && roots > 0)
+        throw Error(ErrorCode::FileFormat, p + ": the file holds no shape: OpenCASCADE could not translate its " +
+                                               (roots == 1 ? std::string("root entity")
+                                                           : "root entities (" + std::to_string(roots) + ")"));
       shape = reader.OneShape();
     } else if (ext == ".igs" || ext == ".iges") {
       IGESControl_Reader reader;
@@ -343,6 +383,10 @@ CadModel import_cad(const std::filesystem::path& path, const ImportParams& param
     }
     if (shape.IsNull()) throw Error(ErrorCode::FileFormat, p + ": the file holds no shape");
     adopt_shape(model, shape, params);
+  } catch (const OSD_Signal& e) {
+    throw Error(ErrorCode::FileFormat, p + ": OpenCASCADE's reader faulted on it (" +
+                                           std::string(e.DynamicType()->Name()) + ": " + e.GetMessageString() +
+                                           "): the file is malformed or holds what the reader cannot take");
   } catch (const Standard_Failure& e) {
     throw Error(ErrorCode::FileFormat, p + ": OpenCASCADE failed to read it: " + e.GetMessageString());
   }
@@ -764,6 +808,8 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
   std::set<geometry::Index> planar_faces;                            // meshed in their planes
   std::map<geometry::Index, Cylinder> cylinder_faces;                // meshed unrolled
   try {
+    const FaultsAsExceptions faults;  // (put back when the block ends, before any catch)
+    OCC_CATCH_SIGNALS
     // BRepMesh keeps a triangulation the faces already hold when it is finer than asked:
     // drop it, so that a model triangulated before (with other options) gives what a fresh
     // one would.
@@ -897,6 +943,9 @@ geometry::SurfaceMesh triangulate(const CadModel& model, const TriangulationPara
         }
       }
     }
+  } catch (const OSD_Signal& e) {
+    throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh faulted on it (" +
+                                              std::string(e.DynamicType()->Name()) + ": " + e.GetMessageString() + ")");
   } catch (const Standard_Failure& e) {
     throw Error(ErrorCode::MeshingFailed, info.path + ": BRepMesh failed: " + e.GetMessageString());
   }

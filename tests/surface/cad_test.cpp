@@ -338,14 +338,17 @@ TEST(Cad, OverlappingSolidsAreFragmentedFusedOrRefused) {
 }
 
 // Models that are no solid to mesh (make_cad_samples --bad) are refused with the file and
-// the problem named, by the library and by the command (non-zero exit, no output file).
+// the problem named, by the library and by the command (non-zero exit, no output file);
+// faulting.step crashes OpenCASCADE's own reader (a null dereference, found by fuzzing),
+// which must end in the refusal too.
 TEST(Cad, BadModelsAreRefused) {
   test::TempDir d;
   ASSERT_EQ(std::system((std::string(CRACKMESH_MAKE_CAD_SAMPLES) + " --bad " + d.path().string() + " > /dev/null").c_str()), 0);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"wire_only.step", "wire_only.step: the file holds no solid and no face"},
       {"open_box.step", "open_box.step: the file holds no solid, and its 5 faces do not close into one"},
-      {"flat_solid.step", "flat_solid.step: solid 1 has zero volume"}};
+      {"flat_solid.step", "flat_solid.step: solid 1 has zero volume"},
+      {"faulting.step", "faulting.step: the file holds no shape: OpenCASCADE could not translate its root entity"}};
   for (const auto& [file, message] : cases) {
     SCOPED_TRACE(file);
     try {
