@@ -3,17 +3,13 @@
 // inp vmesh for volumes; scripts/fuzz.sh sets it) and read back. A reader must answer
 // with a mesh or a geometry::Error; anything else (a crash, a sanitizer report, another
 // exception, a hang caught by -timeout, an allocation past -rss_limit_mb) is a bug.
-#include <unistd.h>
-
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <filesystem>
 #include <string>
 
-#include "crackmesh/geometry/error.h"
 #include "crackmesh/geometry/io.h"
+#include "fuzz_input.h"
 
 namespace {
 
@@ -26,24 +22,15 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const char* f = std::getenv("CRACKMESH_FUZZ_FORMAT");
   format = f ? f : "stl";
   const std::string ext = format == "vmesh" ? "mesh" : format;
-  file = std::filesystem::temp_directory_path() / ("crackmesh_fuzz_" + std::to_string(::getpid()) + "." + ext);
+  file = crackmesh::fuzz::input_file(ext);
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  {
-    std::FILE* out = std::fopen(file.c_str(), "wb");
-    if (!out) std::abort();
-    if (size) std::fwrite(data, 1, size, out);
-    std::fclose(out);
-  }
-  try {
+  return crackmesh::fuzz::run_input(file, data, size, [] {
     if (format == "msh" || format == "vtu" || format == "inp" || format == "vmesh")
       crackmesh::geometry::read_volume(file);
     else
       crackmesh::geometry::read_surface(file);
-  } catch (const crackmesh::geometry::Error&) {
-    // a refusal: what bad input must get
-  }
-  return 0;
+  });
 }

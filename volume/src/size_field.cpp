@@ -259,7 +259,9 @@ struct SizeField::Impl {
     };
     BigVector<Located> finer;
     while (!queue.empty()) {
-      const auto [h, at] = queue.top();
+      // (Copies, not a structured binding: the lambda below takes h, which clang 14 cannot.)
+      const double h = queue.top().size;
+      const Located at = queue.top().at;
       queue.pop();
       if (h > size[at.cell]) continue;
       const Vec3 c0 = cell_centre(at);
