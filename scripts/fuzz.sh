@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer target of crackmesh for SECONDS (issue 29).
-#   scripts/fuzz.sh TARGET SECONDS
+#   scripts/fuzz.sh TARGET SECONDS [LIBFUZZER OPTIONS...]
 # TARGET: stl obj off mesh (surface readers), msh vtu inp vmesh (volume readers), scenario
 # (the scenario parser, with a dictionary of the contract's keys) or step (the CAD entry).
 # Builds build-fuzz/ with clang (-DCRACKMESH_FUZZ=ON) when missing; the corpus lives in
@@ -10,6 +10,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 target=${1:?usage: scripts/fuzz.sh TARGET SECONDS}
 seconds=${2:?usage: scripts/fuzz.sh TARGET SECONDS}
+shift 2
+# (The rest goes to libFuzzer: -fork=1 -ignore_crashes=1, say, to go on past a crash that
+# kills the process outright, a stack overflow inside OpenCASCADE, and keep every input.)
 case "$target" in
   stl|obj|off|mesh|msh|vtu|inp|vmesh) binary=fuzz_reader ext=$target ;;
   scenario) binary=fuzz_scenario ext=yaml ;;
@@ -43,4 +46,4 @@ leaks=1
 [ "$target" = step ] && leaks=0
 CRACKMESH_FUZZ_FORMAT=$target ASAN_OPTIONS=detect_leaks=$leaks:allocator_may_return_null=0 \
   $build/tests/fuzz/$binary "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-  -artifact_prefix="$crashes/" -print_final_stats=1 "${options[@]}"
+  -artifact_prefix="$crashes/" -print_final_stats=1 "${options[@]}" "$@"

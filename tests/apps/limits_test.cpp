@@ -3,8 +3,13 @@
 // its next check with the right exit status and no file left behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "crackmesh/geometry/io.h"
 #include "surfaces.h"
@@ -108,4 +113,52 @@ TEST(Determinism, SameScenarioTwiceWritesTheSameBytes) {
     EXPECT_GT(first.size(), 10000u) << file;
     EXPECT_TRUE(first == second) << file << " differs between two runs";
   }
+}
+
+// Two cracks listed the other way round: the same mesh, point for point and tet for tet
+// (its numbering follows the scenario's order, as do the groups' ids), and each crack's
+// faces and front the same under its name.
+TEST(Determinism, CrackOrderChangesOnlyTheNumbering) {
+  const std::string p = "  - {name: p, type: penny, center: [3, 5, 5], normal: [0, 1, 1], radius: 1.2, front_size: 0.3}\n";
+  const std::string q = "  - {name: q, type: penny, center: [7, 5, 5], normal: [1, 0, 1], radius: 1.2, front_size: 0.3}\n";
+  const std::string head = "model: {primitive: box, size: [10, 10, 10]}\nmesh: {size: 1.5}\ncracks:\n";
+  TempDir a, b;
+  test::write_text(a / "s.yaml", head + p + q + "outputs: [m.msh]\n");
+  test::write_text(b / "s.yaml", head + q + p + "outputs: [m.msh]\n");
+  for (const TempDir* dir : {&a, &b}) {
+    const auto r = run_command(BIN + " run " + (*dir / "s.yaml").string() + " -q");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  using Corners = std::vector<std::array<double, 3>>;
+  // The tets and each named group's boundary triangles by their corners' coordinates.
+  const auto describe = [](const geometry::TetMesh& m) {
+    const auto corners = [&](auto begin, auto end) {
+      Corners c;
+      for (auto it = begin; it != end; ++it) c.push_back({m.points[*it].x, m.points[*it].y, m.points[*it].z});
+      std::sort(c.begin(), c.end());
+      return c;
+    };
+    std::vector<Corners> tets;
+    for (const geometry::Tet& t : m.tets) tets.push_back(corners(t.begin(), t.end()));
+    std::sort(tets.begin(), tets.end());
+    std::map<std::string, std::vector<Corners>> groups;
+    for (std::size_t i = 0; i < m.boundary.size(); ++i)
+      groups[m.patch_names.at(m.boundary_patch[i])].push_back(corners(m.boundary[i].begin(), m.boundary[i].end()));
+    for (auto& [name, faces] : groups) std::sort(faces.begin(), faces.end());
+    // The fronts in their order along the line.
+    for (const geometry::PolyLine& line : m.lines) {
+      Corners c;
+      for (geometry::Index v : line.points) c.push_back({m.points[v].x, m.points[v].y, m.points[v].z});
+      groups[line.name].push_back(c);
+    }
+    return std::pair{tets, groups};
+  };
+  const geometry::TetMesh ma = geometry::read_volume(a / "m.msh"), mb = geometry::read_volume(b / "m.msh");
+  ASSERT_GT(ma.nb_tets(), 5000);
+  EXPECT_EQ(ma.nb_points(), mb.nb_points());
+  const auto [tets_a, groups_a] = describe(ma);
+  const auto [tets_b, groups_b] = describe(mb);
+  EXPECT_TRUE(tets_a == tets_b);
+  EXPECT_TRUE(groups_a == groups_b);
+  EXPECT_TRUE(groups_a.count("p_upper") && groups_a.count("q_lower") && groups_a.count("q_front"));
 }

@@ -29,7 +29,8 @@ class TempDir {
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = std::string("crackmesh_") + (info ? info->test_suite_name() : "t") + "_" +
-                       (info ? info->name() : "x") + "_" + std::to_string(::getpid());
+                       (info ? info->name() : "x") + "_" + std::to_string(::getpid()) + "_" +
+                       std::to_string(serial()++);  // (two in one test are two folders)
     std::replace(name.begin(), name.end(), '/', '_');
     path_ = fs::temp_directory_path() / name;
     fs::remove_all(path_);
@@ -40,6 +41,10 @@ class TempDir {
     fs::remove_all(path_, ec);
   }
   fs::path operator/(const std::string& name) const { return path_ / name; }
+  static int& serial() {
+    static int next = 0;
+    return next;
+  }
   const fs::path& path() const { return path_; }
 
  private:
