@@ -94,22 +94,35 @@ void silence_occt() {
   (void)once;
 }
 
-// While it lives, a fault inside OpenCASCADE (an access violation, a bus error, an illegal
-// instruction or an integer division by zero: its readers have them on malformed files)
-// is turned into an OSD_Signal exception, a Standard_Failure, at the OCC_CATCH_SIGNALS of
-// the innermost try block, instead of ending the process. OpenCASCADE's handlers go in for
-// these four signals only (every other handler, SIGINT's and SIGTERM's stop included, is
-// put back at once), and the ones before are put back at the end. The handlers are the
-// process's: not for two threads at a time.
+// While it lives, a fault inside OpenCASCADE (an access violation, a stack overflow in its
+// recursion, a bus error, an illegal instruction or an integer division by zero: its
+// readers have them on malformed files) is turned into an OSD_Signal exception, a
+// Standard_Failure, at the OCC_CATCH_SIGNALS of the innermost try block, instead of ending
+// the process. OpenCASCADE's handlers go in for these four signals only (every other
+// handler, SIGINT's and SIGTERM's stop included, is put back at once), on a stack of their
+// own (a handler on the overflowed stack would fault again), and the handlers and stack
+// before are put back at the end. The handlers are the process's: not for two threads at a
+// time.
 class FaultsAsExceptions {
  public:
-  FaultsAsExceptions() {
+  FaultsAsExceptions() : stack_(ALT_STACK_BYTES) {
     for (std::size_t i = 0; i < ALL.size(); ++i) sigaction(ALL[i], nullptr, &before_[i]);
     OSD::SetSignal(OSD_SignalMode_Set, false);  // (no floating-point traps)
     for (std::size_t i = FAULTS; i < ALL.size(); ++i) sigaction(ALL[i], &before_[i], nullptr);
+    stack_t own{};
+    own.ss_sp = stack_.data();
+    own.ss_size = stack_.size();
+    sigaltstack(&own, &stack_before_);
+    for (std::size_t i = 0; i < FAULTS; ++i) {
+      struct sigaction on_own;
+      sigaction(ALL[i], nullptr, &on_own);
+      on_own.sa_flags |= SA_ONSTACK;
+      sigaction(ALL[i], &on_own, nullptr);
+    }
   }
   ~FaultsAsExceptions() {
     for (std::size_t i = 0; i < FAULTS; ++i) sigaction(ALL[i], &before_[i], nullptr);
+    sigaltstack(&stack_before_, nullptr);
   }
   FaultsAsExceptions(const FaultsAsExceptions&) = delete;
   FaultsAsExceptions& operator=(const FaultsAsExceptions&) = delete;
@@ -119,7 +132,10 @@ class FaultsAsExceptions {
   static constexpr std::size_t FAULTS = 4;
   static constexpr std::array<int, 10> ALL = {SIGSEGV, SIGBUS, SIGILL,  SIGFPE,  SIGHUP,
                                               SIGINT,  SIGQUIT, SIGTERM, SIGSYS, SIGTRAP};
+  static constexpr std::size_t ALT_STACK_BYTES = 256 * 1024;
   std::array<struct sigaction, ALL.size()> before_{};
+  std::vector<char> stack_;
+  stack_t stack_before_{};
 };
 
 // A length unit's short name and size in mm, by its STEP name (lower case) or IGES unit flag.
