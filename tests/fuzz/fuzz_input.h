@@ -35,8 +35,10 @@ inline int run_input(const std::filesystem::path& file, const std::uint8_t* data
   write_input(file, data, size);
   try {
     read();
-  } catch (const geometry::Error&) {
-    // a refusal
+  } catch (const geometry::Error& e) {
+    // a refusal (CRACKMESH_FUZZ_LOG=1 prints it: what came before a timeout, say)
+    static const bool log = std::getenv("CRACKMESH_FUZZ_LOG") != nullptr;
+    if (log) std::fprintf(stderr, "refused: %s\n", e.what());
   }
   return 0;
 }
