@@ -16,8 +16,15 @@
 
 namespace crackmesh::fuzz {
 
+// (Removed when the process exits normally.)
 inline std::filesystem::path input_file(const std::string& extension) {
-  return std::filesystem::temp_directory_path() / ("crackmesh_fuzz_" + std::to_string(::getpid()) + "." + extension);
+  static std::filesystem::path file;
+  file = std::filesystem::temp_directory_path() / ("crackmesh_fuzz_" + std::to_string(::getpid()) + "." + extension);
+  std::atexit([] {
+    std::error_code ec;
+    std::filesystem::remove(file, ec);
+  });
+  return file;
 }
 
 // Writes the input to `file`, whole (an empty input makes an empty file).
