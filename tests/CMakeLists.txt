@@ -6,7 +6,11 @@ include(GoogleTest)
 # them skip when the folder is absent.
 get_filename_component(CRACKMESH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
+# Each test's limit: 600 s, or CRACKMESH_TEST_TIMEOUT where it is set before the call.
 function(crackmesh_test name)
+  if(NOT CRACKMESH_TEST_TIMEOUT)
+    set(CRACKMESH_TEST_TIMEOUT 600)
+  endif()
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${name} PRIVATE GTest::gtest_main geometry surface cracks fracture volume crackmesh_samples)
@@ -17,7 +21,7 @@ function(crackmesh_test name)
     CRACKMESH_MAKE_SURFACE="$<TARGET_FILE:make_surface>"
     CRACKMESH_MAKE_CAD_SAMPLES="$<TARGET_FILE:make_cad_samples>"
     CRACKMESH_MAKE_STRESS_PARTS="$<TARGET_FILE:make_stress_parts>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CRACKMESH_TEST_TIMEOUT})
 endfunction()
 
 crackmesh_test(geometry_tests
@@ -40,7 +44,11 @@ crackmesh_test(app_tests apps/cli_test.cpp apps/interop_test.cpp apps/limits_tes
 target_link_libraries(app_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(app_tests crackmesh make_surface)
 
+# The growth tests run CalculiX nine times on meshes of 23-42k tets, some 50-60 s a solve on
+# one core of this machine: 600 s is too close (Grow.PennyInItsPlane... hit it twice of three).
+set(CRACKMESH_TEST_TIMEOUT 1500)
 crackmesh_test(scenario_tests apps/scenario_test.cpp apps/sif_test.cpp apps/grow_test.cpp)
+unset(CRACKMESH_TEST_TIMEOUT)
 target_link_libraries(scenario_tests PRIVATE crackmesh_app nlohmann_json::nlohmann_json)
 add_dependencies(scenario_tests crackmesh)
 
