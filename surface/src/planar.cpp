@@ -237,6 +237,27 @@ void smooth_in_plane(geometry::SurfaceMesh& mesh, const std::vector<Triangle>& t
   }
 }
 
+// The triangles of `cdt`'s domain, by the patch's point ids: a vertex without one (a point
+// the refinement made) gets the next id, `chart.to3` of it appended to `mesh`.
+template <class Chart>
+std::vector<Triangle> domain_triangles(CDT& cdt, geometry::SurfaceMesh& mesh, const Chart& chart) {
+  std::vector<Triangle> out;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    Triangle t;
+    for (int k = 0; k < 3; ++k) {
+      mesh2d::VertexInfo& info = f->vertex(k)->info();
+      if (info.id == NO_INDEX) {
+        info.id = mesh.nb_points();
+        mesh.points.push_back(chart.to3(f->vertex(k)->point()));
+      }
+      t[k] = info.id;
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
 // One patch: its new triangles (and new points appended to `mesh`), or nullopt when it is
 // left as it was.
 std::optional<std::vector<Triangle>> mesh_planar_patch(geometry::SurfaceMesh& mesh, const std::vector<Index>& tris,
@@ -263,20 +284,7 @@ std::optional<std::vector<Triangle>> mesh_planar_patch(geometry::SurfaceMesh& me
   mesh2d::frontal_refine(*cdt, [size](const Point2&) { return size; }, FRONTAL_ACCEPT);
   // Step 4: the triangles, new points appended, then smoothed.
   const Index first_new = mesh.nb_points();
-  std::vector<Triangle> out;
-  for (auto f = cdt->finite_faces_begin(); f != cdt->finite_faces_end(); ++f) {
-    if (!f->is_in_domain()) continue;
-    Triangle t;
-    for (int k = 0; k < 3; ++k) {
-      mesh2d::VertexInfo& info = f->vertex(k)->info();
-      if (info.id == NO_INDEX) {
-        info.id = mesh.nb_points();
-        mesh.points.push_back(plane->to3(f->vertex(k)->point()));
-      }
-      t[k] = info.id;
-    }
-    out.push_back(t);
-  }
+  std::vector<Triangle> out = domain_triangles(*cdt, mesh, *plane);
   // Step 5: rounds of smoothing, each followed by flips to the Delaunay triangulation of the
   // points where they now are (the refinement's triangles had no angle below 20.7 degrees;
   // these come closer to equilateral).
@@ -535,23 +543,12 @@ std::optional<std::vector<Triangle>> mesh_cylinder_patch(geometry::SurfaceMesh& 
   }
   // Step 3: frontal insertion, the border kept; step 4: the triangles, new points on the cylinder.
   mesh2d::frontal_refine(*cdt, [size](const Point2&) { return size; }, FRONTAL_ACCEPT);
-  std::vector<Triangle> out;
-  for (auto f = cdt->finite_faces_begin(); f != cdt->finite_faces_end(); ++f) {
-    if (!f->is_in_domain()) continue;
-    Triangle t;
-    for (int k = 0; k < 3; ++k) {
-      mesh2d::VertexInfo& info = f->vertex(k)->info();
-      if (info.id == NO_INDEX) {
-        info.id = mesh.nb_points();
-        mesh.points.push_back(chart->to3(f->vertex(k)->point()));
-      }
-      t[k] = info.id;
-    }
-    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) {  // across the strip: a tube too thin for its size
-      mesh.points.resize(old_points);
-      return std::nullopt;
-    }
-    out.push_back(t);
+  std::vector<Triangle> out = domain_triangles(*cdt, mesh, *chart);
+  // A triangle across the strip (from a cut point to its own copy): a tube too thin for its size.
+  const auto flat = [](const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[2] == t[0]; };
+  if (std::any_of(out.begin(), out.end(), flat)) {
+    mesh.points.resize(old_points);
+    return std::nullopt;
   }
   return out;
 }
