@@ -1,8 +1,8 @@
 // Planar and cylindrical CAD faces meshed in their plane or unrolled, by frontal-Delaunay
 // insertion in a constrained Delaunay triangulation of their border (frontal_2d.h): rows of
-// near-equilateral triangles (smallest angle 56 degrees on average on a box's faces, where
-// CGAL's isotropic remeshing gives 49 and Delaunay refinement 50), several times faster
-// than remeshing. (See planar.h.)
+// near-equilateral triangles (a mean smallest angle of 56-57 degrees on a box's and a CT
+// specimen's faces, 49.6 with CGAL's Delaunay refinement; 56 on a cylinder's side, some 47
+// with CGAL's isotropic remeshing). (See planar.h.)
 #include "planar.h"
 
 #include <algorithm>
